@@ -1,0 +1,153 @@
+//! Builds the candidate lists of [`crate::contact::store`] from a cell structure, carrying
+//! each contact's history over from the previous lists (sorted rows merged in one pass).
+
+use super::{CellGrid, CellLayout, LinkedCellList};
+use crate::contact::geometry::distance_squared_to_segment;
+use crate::contact::store::{ContactState, PairList, WallContactList};
+use crate::math::Vec2;
+
+/// Scratch space of the broad phase, kept between builds so that steady state allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct NeighborBuilder {
+    /// Cell layout of the last build.
+    pub layout: Option<CellLayout>,
+    grid: CellGrid,
+    linked: LinkedCellList,
+    row: Vec<u32>,
+    next_pairs: PairList,
+    next_walls: WallContactList,
+}
+
+/// Which cell structure enumerates the candidates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CellMethod {
+    /// The paper's linked lists.
+    LinkedList,
+    /// The counting-sorted grid.
+    Grid,
+}
+
+impl NeighborBuilder {
+    /// Rebuilds `pairs` with every pair closer than R_i + R_j + `skin`. Returns `false` (and
+    /// leaves `pairs` alone) if a position is not finite.
+    #[allow(clippy::too_many_arguments)]
+    pub fn build_pairs(
+        &mut self,
+        method: CellMethod,
+        positions: &[Vec2],
+        radius: &[f64],
+        skin: f64,
+        pairs: &mut PairList,
+    ) -> bool {
+        let r_max = radius.iter().copied().fold(0.0, f64::max);
+        let min_cell = (2.0 * r_max + skin).max(f64::MIN_POSITIVE);
+        let Some(layout) = CellLayout::covering(positions, min_cell) else {
+            return false;
+        };
+        self.layout = Some(layout);
+        match method {
+            CellMethod::Grid => self.grid.build(&layout, positions),
+            CellMethod::LinkedList => self.linked.build(&layout, positions),
+        }
+        let next = &mut self.next_pairs;
+        next.first.clear();
+        next.first.push(0);
+        next.j.clear();
+        next.state.clear();
+        let old_rows = pairs.discs();
+        for i in 0..positions.len() {
+            let (p_i, r_i) = (positions[i], radius[i]);
+            let row = &mut self.row;
+            row.clear();
+            let mut visit = |j: usize| {
+                if j > i {
+                    let cut = r_i + radius[j] + skin;
+                    if (positions[j] - p_i).length_squared() <= cut * cut {
+                        row.push(j as u32);
+                    }
+                }
+            };
+            match method {
+                CellMethod::Grid => self.grid.for_each_near(&layout, p_i, &mut visit),
+                CellMethod::LinkedList => self.linked.for_each_near(&layout, p_i, &mut visit),
+            }
+            row.sort_unstable();
+            // Merge with the old row: both sorted by j.
+            let old = if i < old_rows { pairs.row(i) } else { 0..0 };
+            let mut q = old.start;
+            for &j in row.iter() {
+                while q < old.end && pairs.j[q] < j {
+                    q += 1;
+                }
+                let hit = q < old.end && pairs.j[q] == j;
+                next.j.push(j);
+                next.state.push(if hit {
+                    pairs.state[q].history()
+                } else {
+                    ContactState::default()
+                });
+            }
+            next.first.push(next.j.len() as u32);
+        }
+        std::mem::swap(pairs, next);
+        pairs.build_reverse();
+        true
+    }
+
+    /// The disc indices sorted by cell (row-major cells, ascending index within a cell): the
+    /// order that keeps neighbours close in memory. `None` if a position is not finite.
+    pub fn cell_order(
+        &mut self,
+        positions: &[Vec2],
+        radius: &[f64],
+        skin: f64,
+    ) -> Option<Vec<u32>> {
+        let r_max = radius.iter().copied().fold(0.0, f64::max);
+        let layout = CellLayout::covering(positions, (2.0 * r_max + skin).max(f64::MIN_POSITIVE))?;
+        self.grid.build(&layout, positions);
+        Some(self.grid.items.clone())
+    }
+
+    /// Rebuilds `walls` with every disc–wall pair closer than R + `skin`.
+    pub fn build_walls(
+        &mut self,
+        positions: &[Vec2],
+        radius: &[f64],
+        wall_p: &[Vec2],
+        wall_q: &[Vec2],
+        skin: f64,
+        walls: &mut WallContactList,
+    ) {
+        let next = &mut self.next_walls;
+        next.first.clear();
+        next.first.push(0);
+        next.wall.clear();
+        next.disc.clear();
+        next.state.clear();
+        let old_rows = walls.first.len().saturating_sub(1);
+        for i in 0..positions.len() {
+            let old = if i < old_rows { walls.row(i) } else { 0..0 };
+            let mut q = old.start;
+            let cut = radius[i] + skin;
+            for w in 0..wall_p.len() {
+                if distance_squared_to_segment(positions[i], wall_p[w], wall_q[w]) > cut * cut {
+                    continue;
+                }
+                let w = w as u16;
+                while q < old.end && walls.wall[q] < w {
+                    q += 1;
+                }
+                let hit = q < old.end && walls.wall[q] == w;
+                next.wall.push(w);
+                next.disc.push(i as u32);
+                next.state.push(if hit {
+                    walls.state[q].history()
+                } else {
+                    ContactState::default()
+                });
+            }
+            next.first.push(next.wall.len() as u32);
+        }
+        std::mem::swap(walls, next);
+    }
+}

@@ -1,0 +1,188 @@
+//! Flat stores of candidate contacts and their history (spec §3, "Decision — history").
+//!
+//! Disc–disc candidates are kept in compressed-sparse-row form: the partners `j > i` of disc `i`
+//! are `j[first[i]..first[i+1]]`, sorted. Each entry carries the tangential spring force F_s of
+//! the contact (0 while the pair does not touch, so that a new contact starts at 0), the normal
+//! spring force in incremental mode, and the force of the last step. A reverse index lists, for
+//! every disc, the entries where it is the second disc, so that per-disc force sums can be made
+//! in a fixed order whatever the number of threads (bit-identical results).
+//!
+//! Candidates are all pairs closer than R_i + R_j + skin; the list is rebuilt when any disc or
+//! wall has moved more than skin/2 since the last build, so no touching pair is ever missing.
+
+use crate::math::Vec2;
+
+/// History and last-step force of one candidate contact.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactState {
+    /// Tangential spring force F_s along +t (N): the contact's history, 0 while not touching.
+    pub f_s: f64,
+    /// Normal spring force (N): history of the incremental mode, unused otherwise.
+    pub f_n: f64,
+    /// Force on the first body (the disc) during the last step (N); the other body gets −force.
+    pub force: Vec2,
+    /// F_s + D_s during the last step (N): torque R·(F_s + D_s) on each disc (P15).
+    pub f_t: f64,
+}
+
+impl ContactState {
+    /// History carried to a rebuilt list: the springs, not the last forces.
+    #[inline]
+    pub(crate) fn history(&self) -> Self {
+        Self {
+            f_s: self.f_s,
+            f_n: self.f_n,
+            ..Self::default()
+        }
+    }
+}
+
+/// Disc–disc candidate pairs with history, CSR by first disc.
+#[derive(Debug, Clone, Default)]
+pub struct PairList {
+    /// Row offsets: disc i's pairs are `first[i]..first[i+1]` (len = discs + 1).
+    pub first: Vec<u32>,
+    /// Second disc of each pair (> first disc), sorted within a row.
+    pub j: Vec<u32>,
+    /// History and last force of each pair.
+    pub state: Vec<ContactState>,
+    /// Reverse row offsets: entries where disc k is the second disc are
+    /// `rev_pair[rev_first[k]..rev_first[k+1]]` (len = discs + 1).
+    pub rev_first: Vec<u32>,
+    /// Pair indices, grouped by second disc, ascending within a group.
+    pub rev_pair: Vec<u32>,
+}
+
+impl PairList {
+    /// Number of candidate pairs.
+    pub fn len(&self) -> usize {
+        self.j.len()
+    }
+
+    /// Whether there are no candidates.
+    pub fn is_empty(&self) -> bool {
+        self.j.is_empty()
+    }
+
+    /// Number of discs the rows cover.
+    pub fn discs(&self) -> usize {
+        self.first.len().saturating_sub(1)
+    }
+
+    /// Pair range of disc `i` as first disc.
+    #[inline(always)]
+    pub fn row(&self, i: usize) -> std::ops::Range<usize> {
+        self.first[i] as usize..self.first[i + 1] as usize
+    }
+
+    /// Builds the reverse index from `first` and `j` (counting sort by second disc).
+    pub(crate) fn build_reverse(&mut self) {
+        let n = self.discs();
+        self.rev_first.clear();
+        self.rev_first.resize(n + 1, 0);
+        for &j in &self.j {
+            self.rev_first[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            self.rev_first[k + 1] += self.rev_first[k];
+        }
+        self.rev_pair.clear();
+        self.rev_pair.resize(self.j.len(), 0);
+        let mut fill: Vec<u32> = self.rev_first[..n].to_vec();
+        for p in 0..self.j.len() {
+            let j = self.j[p] as usize;
+            self.rev_pair[fill[j] as usize] = p as u32;
+            fill[j] += 1;
+        }
+    }
+
+    /// Renumbers discs after a change of order or a removal: `map[old] = new` or `u32::MAX` for a
+    /// removed disc; `n_new` discs remain. Pairs of removed discs are dropped; history is kept.
+    pub(crate) fn remap(&mut self, map: &[u32], n_new: usize) {
+        let mut entries: Vec<(u32, u32, ContactState)> = Vec::with_capacity(self.j.len());
+        for i in 0..self.discs() {
+            for p in self.row(i) {
+                let (a, b) = (map[i], map[self.j[p] as usize]);
+                if a != u32::MAX && b != u32::MAX {
+                    entries.push((a.min(b), a.max(b), self.state[p].history()));
+                }
+            }
+        }
+        entries.sort_unstable_by_key(|e| (e.0, e.1));
+        self.first.clear();
+        self.first.resize(n_new + 1, 0);
+        self.j.clear();
+        self.state.clear();
+        for &(a, b, s) in &entries {
+            self.first[a as usize + 1] += 1;
+            self.j.push(b);
+            self.state.push(s);
+        }
+        for k in 0..n_new {
+            self.first[k + 1] += self.first[k];
+        }
+        self.build_reverse();
+    }
+}
+
+/// Disc–wall candidate contacts with history, CSR by disc.
+#[derive(Debug, Clone, Default)]
+pub struct WallContactList {
+    /// Row offsets: disc i's wall candidates are `first[i]..first[i+1]`.
+    pub first: Vec<u32>,
+    /// Wall index of each candidate, ascending within a row.
+    pub wall: Vec<u16>,
+    /// Disc of each candidate (the row it belongs to).
+    pub disc: Vec<u32>,
+    /// History and last force (on the disc) of each candidate.
+    pub state: Vec<ContactState>,
+}
+
+impl WallContactList {
+    /// Number of candidates.
+    pub fn len(&self) -> usize {
+        self.wall.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.wall.is_empty()
+    }
+
+    /// Candidate range of disc `i`.
+    #[inline(always)]
+    pub fn row(&self, i: usize) -> std::ops::Range<usize> {
+        self.first[i] as usize..self.first[i + 1] as usize
+    }
+
+    /// Renumbers discs as [`PairList::remap`] does.
+    pub(crate) fn remap(&mut self, map: &[u32], n_new: usize) {
+        let mut entries: Vec<(u32, u16, ContactState)> = Vec::with_capacity(self.wall.len());
+        for (i, &new) in map
+            .iter()
+            .enumerate()
+            .take(self.first.len().saturating_sub(1))
+        {
+            if new != u32::MAX {
+                for p in self.row(i) {
+                    entries.push((new, self.wall[p], self.state[p].history()));
+                }
+            }
+        }
+        entries.sort_unstable_by_key(|e| (e.0, e.1));
+        self.first.clear();
+        self.first.resize(n_new + 1, 0);
+        self.wall.clear();
+        self.disc.clear();
+        self.state.clear();
+        for &(a, w, s) in &entries {
+            self.first[a as usize + 1] += 1;
+            self.wall.push(w);
+            self.disc.push(a);
+            self.state.push(s);
+        }
+        for k in 0..n_new {
+            self.first[k + 1] += self.first[k];
+        }
+    }
+}

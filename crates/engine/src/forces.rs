@@ -1,0 +1,198 @@
+//! Stage "compute forces": the contact law over every candidate pair and disc–wall candidate.
+//!
+//! Reads positions, half-step velocities, radii, masses and materials; writes each candidate's
+//! history and last-step force in the contact stores. A candidate that does not touch has its
+//! history reset to 0 (the contact is dropped at separation). Each candidate is written by
+//! exactly one task, so the work splits over threads without changing any result.
+
+use crate::contact::cundall_strack::{contact_force, elastic_energy, ContactCoeffs, LawOptions};
+use crate::contact::geometry::{closest_point_on_segment, tangent};
+use crate::contact::store::ContactState;
+use crate::material::MaterialTable;
+use crate::math::Vec2;
+
+/// Sums over a chunk of work, combined in chunk order (deterministic).
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct ChunkStats {
+    pub contacts: usize,
+    pub elastic: f64,
+    pub max_overlap_ratio: f64,
+    /// Index of the body with the largest overlap ratio (disc, or wall candidate).
+    pub worst: usize,
+    pub kinetic: f64,
+    pub rotational: f64,
+    pub potential: f64,
+    pub max_disp2: f64,
+    pub finite_check: f64,
+}
+
+impl ChunkStats {
+    pub fn merge(mut self, o: &ChunkStats) -> Self {
+        self.contacts += o.contacts;
+        self.elastic += o.elastic;
+        if o.max_overlap_ratio > self.max_overlap_ratio {
+            self.max_overlap_ratio = o.max_overlap_ratio;
+            self.worst = o.worst;
+        }
+        self.kinetic += o.kinetic;
+        self.rotational += o.rotational;
+        self.potential += o.potential;
+        self.max_disp2 = self.max_disp2.max(o.max_disp2);
+        self.finite_check += o.finite_check;
+        self
+    }
+}
+
+/// What the pair kernel reads.
+pub(crate) struct PairInput<'a> {
+    pub first: &'a [u32],
+    pub j: &'a [u32],
+    pub position: &'a [Vec2],
+    pub velocity: &'a [Vec2],
+    pub omega: &'a [f64],
+    pub radius: &'a [f64],
+    pub mass: &'a [f64],
+    pub material: &'a [u16],
+    pub table: &'a MaterialTable,
+    pub law: LawOptions,
+}
+
+/// Disc–disc law for the pairs `p0..p0 + states.len()` (P2–P15, P23–P25).
+pub(crate) fn pair_chunk(
+    inp: &PairInput,
+    p0: usize,
+    states: &mut [ContactState],
+    want: bool,
+) -> ChunkStats {
+    let mut st = ChunkStats::default();
+    if states.is_empty() {
+        return st;
+    }
+    let first = inp.first;
+    let mut i = first.partition_point(|&f| (f as usize) <= p0) - 1;
+    for (k, s) in states.iter_mut().enumerate() {
+        let p = p0 + k;
+        while first[i + 1] as usize <= p {
+            i += 1;
+        }
+        let j = inp.j[p] as usize;
+        let (r_i, r_j) = (inp.radius[i], inp.radius[j]);
+        let d = inp.position[j] - inp.position[i];
+        let dist2 = d.length_squared();
+        let touch = r_i + r_j;
+        if dist2 >= touch * touch {
+            *s = ContactState::default(); // separated: history dropped
+            continue;
+        }
+        let dist = dist2.sqrt();
+        let e = d / dist; // (P3), from i to j
+        let t = tangent(e); // (P4)
+        let overlap = touch - dist;
+        let dv = inp.velocity[i] - inp.velocity[j];
+        let v_n = dv.dot(e); // (P6)
+        let v_s = dv.dot(t) - (inp.omega[i] * r_i + inp.omega[j] * r_j); // (P7)
+        let pc = inp
+            .table
+            .pair(inp.material[i] as usize, inp.material[j] as usize);
+        let (m_i, m_j) = (inp.mass[i], inp.mass[j]);
+        let beta = pc.beta_for(m_i * m_j / (m_i + m_j));
+        let c = ContactCoeffs {
+            k_n: pc.k_n,
+            k_s: pc.k_s,
+            c_n: beta * pc.k_n,
+            c_s: beta * pc.k_s,
+            friction: pc.friction,
+            cohesion: pc.cohesion,
+        };
+        let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut s.f_n);
+        s.force = -f.normal * e - f.tangential * t;
+        s.f_t = f.tangential;
+        let ratio = overlap / r_i.min(r_j);
+        if ratio > st.max_overlap_ratio {
+            st.max_overlap_ratio = ratio;
+            st.worst = i;
+        }
+        if want {
+            st.contacts += 1;
+            st.elastic += elastic_energy(overlap, s.f_s, pc.k_n, pc.k_s);
+        }
+    }
+    st
+}
+
+/// What the wall kernel reads.
+pub(crate) struct WallInput<'a> {
+    pub disc: &'a [u32],
+    pub wall: &'a [u16],
+    pub position: &'a [Vec2],
+    pub velocity: &'a [Vec2],
+    pub omega: &'a [f64],
+    pub radius: &'a [f64],
+    pub mass: &'a [f64],
+    pub material: &'a [u16],
+    pub wall_p: &'a [Vec2],
+    pub wall_q: &'a [Vec2],
+    pub wall_velocity: &'a [Vec2],
+    pub wall_material: &'a [u16],
+    pub table: &'a MaterialTable,
+    pub law: LawOptions,
+}
+
+/// Disc–wall law for every wall candidate: the wall is body b with its velocity, no rotation and
+/// infinite mass (spec §3, "Decision — walls").
+pub(crate) fn wall_contacts(
+    inp: &WallInput,
+    states: &mut [ContactState],
+    want: bool,
+) -> ChunkStats {
+    let mut st = ChunkStats::default();
+    for (p, s) in states.iter_mut().enumerate() {
+        let i = inp.disc[p] as usize;
+        let w = inp.wall[p] as usize;
+        let r = inp.radius[i];
+        let x = inp.position[i];
+        let d = closest_point_on_segment(x, inp.wall_p[w], inp.wall_q[w]) - x;
+        let dist2 = d.length_squared();
+        if dist2 >= r * r {
+            *s = ContactState::default();
+            continue;
+        }
+        let dist = dist2.sqrt();
+        let overlap = r - dist;
+        let ratio = overlap / r;
+        if ratio > st.max_overlap_ratio {
+            st.max_overlap_ratio = ratio;
+            st.worst = i;
+        }
+        if dist == 0.0 {
+            // Centre on the wall: no normal direction. Reported as a full overlap (ratio 1).
+            *s = ContactState::default();
+            continue;
+        }
+        let e = d / dist; // from the disc towards the wall
+        let t = tangent(e);
+        let dv = inp.velocity[i] - inp.wall_velocity[w];
+        let v_n = dv.dot(e);
+        let v_s = dv.dot(t) - inp.omega[i] * r;
+        let pc = inp
+            .table
+            .pair(inp.material[i] as usize, inp.wall_material[w] as usize);
+        let beta = pc.beta_for(inp.mass[i]);
+        let c = ContactCoeffs {
+            k_n: pc.k_n,
+            k_s: pc.k_s,
+            c_n: beta * pc.k_n,
+            c_s: beta * pc.k_s,
+            friction: pc.friction,
+            cohesion: pc.cohesion,
+        };
+        let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut s.f_n);
+        s.force = -f.normal * e - f.tangential * t;
+        s.f_t = f.tangential;
+        if want {
+            st.contacts += 1;
+            st.elastic += elastic_energy(overlap, s.f_s, pc.k_n, pc.k_s);
+        }
+    }
+    st
+}

@@ -1,0 +1,179 @@
+//! Disc state as a structure of arrays (spec §1, §4).
+//!
+//! Velocities and angular velocities live at half steps (leapfrog, P18–P20): after step N the
+//! arrays hold x^{N+1}, θ^{N+1}, v^{N+½}, ω^{N+½}. Every array has one entry per disc, in the
+//! same order; the order may change when discs are removed or reordered for locality, the `id`
+//! never does.
+
+use crate::math::Vec2;
+
+/// How a disc's mass and moment of inertia follow from its radius and density (spec §1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MassModel {
+    /// A disc of the given thickness t (m): m = ρπR²t, I = ½mR². The default.
+    Disc {
+        /// Thickness t (m).
+        thickness: f64,
+    },
+    /// A sphere: m = 4/3 πR³ρ, I = 2/5 mR² (what LAMMPS uses for finite-size particles).
+    Sphere,
+    /// Sphere mass m = 4/3 πR³ρ with disc inertia I = ½mR² (LAMMPS `fix nve/sphere disc`).
+    SphereMassDiscInertia,
+}
+
+impl MassModel {
+    /// Mass (kg) and moment of inertia (kg·m²) of a disc of radius `r` (m), density `rho` (kg/m³).
+    pub fn mass_inertia(&self, r: f64, rho: f64) -> (f64, f64) {
+        use std::f64::consts::PI;
+        match *self {
+            MassModel::Disc { thickness } => {
+                let m = rho * PI * r * r * thickness;
+                (m, 0.5 * m * r * r)
+            }
+            MassModel::Sphere => {
+                let m = 4.0 / 3.0 * PI * r * r * r * rho;
+                (m, 0.4 * m * r * r)
+            }
+            MassModel::SphereMassDiscInertia => {
+                let m = 4.0 / 3.0 * PI * r * r * r * rho;
+                (m, 0.5 * m * r * r)
+            }
+        }
+    }
+}
+
+/// What is needed to add one disc.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiscInit {
+    /// Centre position (m).
+    pub position: Vec2,
+    /// Velocity (m/s), taken as v^{−½}.
+    pub velocity: Vec2,
+    /// Angular velocity, counter-clockwise positive (rad/s).
+    pub omega: f64,
+    /// Radius (m), > 0.
+    pub radius: f64,
+    /// Index into the material table.
+    pub material: usize,
+}
+
+impl DiscInit {
+    /// A disc at rest.
+    pub fn at_rest(position: Vec2, radius: f64, material: usize) -> Self {
+        Self {
+            position,
+            velocity: Vec2::ZERO,
+            omega: 0.0,
+            radius,
+            material,
+        }
+    }
+}
+
+/// The discs, one entry per disc in each array.
+#[derive(Debug, Clone, Default)]
+pub struct Particles {
+    /// Stable identifier, unique over the run.
+    pub id: Vec<u32>,
+    /// Centre position x (m).
+    pub position: Vec<Vec2>,
+    /// Velocity v at the half step (m/s).
+    pub velocity: Vec<Vec2>,
+    /// Angle θ, counter-clockwise (rad).
+    pub theta: Vec<f64>,
+    /// Angular velocity ω at the half step (rad/s).
+    pub omega: Vec<f64>,
+    /// Radius R (m).
+    pub radius: Vec<f64>,
+    /// Mass m (kg).
+    pub mass: Vec<f64>,
+    /// 1/m (1/kg).
+    pub inv_mass: Vec<f64>,
+    /// 1/I (1/(kg·m²)).
+    pub inv_inertia: Vec<f64>,
+    /// Material index.
+    pub material: Vec<u16>,
+}
+
+impl Particles {
+    /// Number of discs.
+    pub fn len(&self) -> usize {
+        self.id.len()
+    }
+
+    /// Whether there are no discs.
+    pub fn is_empty(&self) -> bool {
+        self.id.is_empty()
+    }
+
+    /// Appends a disc with precomputed mass and inertia.
+    pub(crate) fn push(&mut self, id: u32, d: &DiscInit, mass: f64, inertia: f64) {
+        self.id.push(id);
+        self.position.push(d.position);
+        self.velocity.push(d.velocity);
+        self.theta.push(0.0);
+        self.omega.push(d.omega);
+        self.radius.push(d.radius);
+        self.mass.push(mass);
+        self.inv_mass.push(1.0 / mass);
+        self.inv_inertia.push(1.0 / inertia);
+        self.material.push(d.material as u16);
+    }
+
+    /// Keeps the discs with `keep[i]`, preserving order.
+    pub(crate) fn retain(&mut self, keep: &[bool]) {
+        fn retain_vec<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+            let mut k = 0;
+            for i in 0..v.len() {
+                if keep[i] {
+                    v[k] = v[i];
+                    k += 1;
+                }
+            }
+            v.truncate(k);
+        }
+        retain_vec(&mut self.id, keep);
+        retain_vec(&mut self.position, keep);
+        retain_vec(&mut self.velocity, keep);
+        retain_vec(&mut self.theta, keep);
+        retain_vec(&mut self.omega, keep);
+        retain_vec(&mut self.radius, keep);
+        retain_vec(&mut self.mass, keep);
+        retain_vec(&mut self.inv_mass, keep);
+        retain_vec(&mut self.inv_inertia, keep);
+        retain_vec(&mut self.material, keep);
+    }
+
+    /// Reorders every array so that new index `k` holds old disc `order[k]`.
+    pub(crate) fn permute(&mut self, order: &[u32]) {
+        fn permute_vec<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
+            let out: Vec<T> = order.iter().map(|&o| v[o as usize]).collect();
+            *v = out;
+        }
+        permute_vec(&mut self.id, order);
+        permute_vec(&mut self.position, order);
+        permute_vec(&mut self.velocity, order);
+        permute_vec(&mut self.theta, order);
+        permute_vec(&mut self.omega, order);
+        permute_vec(&mut self.radius, order);
+        permute_vec(&mut self.mass, order);
+        permute_vec(&mut self.inv_mass, order);
+        permute_vec(&mut self.inv_inertia, order);
+        permute_vec(&mut self.material, order);
+    }
+
+    /// Largest radius (m), 0 when empty.
+    pub fn max_radius(&self) -> f64 {
+        self.radius.iter().copied().fold(0.0, f64::max)
+    }
+
+    /// Smallest mass (kg), +∞ when empty.
+    pub fn min_mass(&self) -> f64 {
+        self.mass.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+
+    /// Index of the disc with identifier `id`, by linear search.
+    pub fn index_of_id(&self, id: u32) -> Option<usize> {
+        self.id.iter().position(|&x| x == id)
+    }
+}

@@ -1,0 +1,808 @@
+//! The world: owns every array and runs one time step as a list of stages.
+//!
+//! One step (t_N → t_{N+1}):
+//! 1. `move_walls`: wall end points at t_N, velocities at t_N − Δt/2.
+//! 2. `update_broad_phase`: rebuild the candidate lists when something moved more than skin/2
+//!    (every step with the paper's linked list), carrying the history over.
+//! 3. `compute_pair_forces`, `compute_wall_forces`: the contact law (P2–P15, P23–P25).
+//! 4. `integrate`: force sums in a fixed order, damped leapfrog (P18–P20, P33–P34).
+//! 5. `sum_wall_forces`, clock, diagnosis (non-finite state, overlap beyond the limit).
+//! 6. `apply_sinks`, `apply_sources`: remove and insert discs between steps.
+
+use crate::broad_phase::neighbors::{CellMethod, NeighborBuilder};
+use crate::broad_phase::BroadPhase;
+use crate::contact::store::{PairList, WallContactList};
+use crate::contact::LawOptions;
+use crate::error::{BlowUpKind, Diagnosis, EngineError};
+use crate::forces::{pair_chunk, wall_contacts, ChunkStats, PairInput, WallInput};
+use crate::integrate::{integrate_chunk, IntegrateInput};
+use crate::material::MaterialTable;
+use crate::math::Vec2;
+use crate::params::Params;
+use crate::particles::{DiscInit, Particles};
+use crate::rng::Rng;
+use crate::sources::{is_free, random_centre, Sink, Source, SourceState};
+use crate::summary::StepSummary;
+use crate::timestep::critical_time_step;
+use crate::walls::{Wall, Walls};
+use rayon::prelude::*;
+
+/// Discs per task of the integrator; fixed, so that sums do not depend on the thread count.
+const DISC_CHUNK: usize = 4096;
+/// Candidate pairs per task of the contact law.
+const PAIR_CHUNK: usize = 8192;
+
+/// One chunk of the integrator's mutable arrays: index, positions, velocities, angles, spins.
+type DiscChunk<'a> = (
+    usize,
+    (
+        ((&'a mut [Vec2], &'a mut [Vec2]), &'a mut [f64]),
+        &'a mut [f64],
+    ),
+);
+
+/// The other body of a contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Partner {
+    /// A disc, by index.
+    Disc(usize),
+    /// A wall, by index.
+    Wall(usize),
+}
+
+/// One touching contact, for outputs and coarse-graining.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactView {
+    /// Index of disc a.
+    pub a: usize,
+    /// The other body.
+    pub b: Partner,
+    /// Unit normal e from a towards b.
+    pub normal: Vec2,
+    /// Contact point: on a's surface along e (m).
+    pub point: Vec2,
+    /// Overlap δ (m).
+    pub overlap: f64,
+    /// Force on a during the last step (N); b receives −force.
+    pub force: Vec2,
+}
+
+/// The simulated system.
+pub struct World {
+    params: Params,
+    materials: MaterialTable,
+    particles: Particles,
+    walls: Walls,
+    pairs: PairList,
+    wall_contacts: WallContactList,
+    builder: NeighborBuilder,
+    sources: Vec<Source>,
+    source_state: Vec<SourceState>,
+    sinks: Vec<Sink>,
+    step: u64,
+    next_id: u32,
+    x_build: Vec<Vec2>,
+    wall_p_build: Vec<Vec2>,
+    max_disp2: f64,
+    needs_rebuild: bool,
+    builds: u64,
+    dt_checked: bool,
+    pool: Option<rayon::ThreadPool>,
+    pair_stats: Vec<ChunkStats>,
+    disc_stats: Vec<ChunkStats>,
+}
+
+impl World {
+    /// An empty world. Fails if a parameter is out of range or the thread pool cannot start.
+    pub fn new(params: Params, materials: MaterialTable) -> Result<Self, EngineError> {
+        params.validate().map_err(EngineError::InvalidInput)?;
+        let threads = if params.threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            params.threads
+        };
+        let pool = if threads > 1 {
+            Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map_err(|e| {
+                        EngineError::InvalidInput(format!("cannot start {threads} threads: {e}"))
+                    })?,
+            )
+        } else {
+            None
+        };
+        Ok(Self {
+            params,
+            materials,
+            particles: Particles::default(),
+            walls: Walls::default(),
+            pairs: PairList::default(),
+            wall_contacts: WallContactList::default(),
+            builder: NeighborBuilder::default(),
+            sources: Vec::new(),
+            source_state: Vec::new(),
+            sinks: Vec::new(),
+            step: 0,
+            next_id: 0,
+            x_build: Vec::new(),
+            wall_p_build: Vec::new(),
+            max_disp2: 0.0,
+            needs_rebuild: true,
+            builds: 0,
+            dt_checked: false,
+            pool,
+            pair_stats: Vec::new(),
+            disc_stats: Vec::new(),
+        })
+    }
+
+    // ----- set-up -------------------------------------------------------------------------
+
+    fn check_material(&self, m: usize, what: &str) -> Result<(), EngineError> {
+        if m >= self.materials.len() {
+            return Err(EngineError::InvalidInput(format!(
+                "{what}: material index {m} does not exist ({} materials)",
+                self.materials.len()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Adds a disc; returns its id. Mass and inertia follow from the mass model.
+    pub fn add_disc(&mut self, d: DiscInit) -> Result<u32, EngineError> {
+        if !(d.radius.is_finite() && d.radius > 0.0) {
+            return Err(EngineError::InvalidInput(format!(
+                "disc radius {} m must be > 0",
+                d.radius
+            )));
+        }
+        if !(d.position.is_finite() && d.velocity.is_finite() && d.omega.is_finite()) {
+            return Err(EngineError::InvalidInput(
+                "disc position and velocity must be finite".into(),
+            ));
+        }
+        self.check_material(d.material, "disc")?;
+        let rho = self.materials.materials()[d.material].density;
+        let (m, inertia) = self.params.mass_model.mass_inertia(d.radius, rho);
+        let id = self.next_id;
+        self.next_id = self.next_id.checked_add(1).ok_or_else(|| {
+            EngineError::InvalidInput("more than 2^32 discs inserted over the run".into())
+        })?;
+        self.particles.push(id, &d, m, inertia);
+        self.x_build.push(d.position);
+        self.needs_rebuild = true;
+        self.dt_checked = false;
+        Ok(id)
+    }
+
+    /// Adds a wall; returns its index.
+    pub fn add_wall(&mut self, w: Wall) -> Result<usize, EngineError> {
+        if !(w.p.is_finite() && w.q.is_finite()) || w.p == w.q {
+            return Err(EngineError::InvalidInput(format!(
+                "wall '{}': end points must be finite and distinct",
+                w.name
+            )));
+        }
+        if self.walls.len() >= u16::MAX as usize {
+            return Err(EngineError::InvalidInput(format!(
+                "at most {} walls",
+                u16::MAX
+            )));
+        }
+        self.check_material(w.material, &format!("wall '{}'", w.name))?;
+        self.wall_p_build.push(w.p);
+        self.walls.push(w);
+        self.needs_rebuild = true;
+        Ok(self.walls.len() - 1)
+    }
+
+    /// Adds a source; returns its index.
+    pub fn add_source(&mut self, s: Source) -> Result<usize, EngineError> {
+        s.size
+            .validate()
+            .map_err(|e| EngineError::InvalidInput(format!("source '{}': {e}", s.name)))?;
+        self.check_material(s.material, &format!("source '{}'", s.name))?;
+        if !(s.rate.is_finite() && s.rate >= 0.0) {
+            return Err(EngineError::InvalidInput(format!(
+                "source '{}': rate must be ≥ 0",
+                s.name
+            )));
+        }
+        let rng = Rng::seed_from_u64(
+            self.params.seed
+                ^ s.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                ^ self.sources.len() as u64,
+        );
+        self.source_state.push(SourceState {
+            owed: 0.0,
+            inserted: 0,
+            failed_attempts: 0,
+            started: false,
+            rng,
+        });
+        self.sources.push(s);
+        self.dt_checked = false;
+        Ok(self.sources.len() - 1)
+    }
+
+    /// Adds a sink; returns its index.
+    pub fn add_sink(&mut self, s: Sink) -> usize {
+        self.sinks.push(s);
+        self.sinks.len() - 1
+    }
+
+    // ----- time step ----------------------------------------------------------------------
+
+    /// Δt_critical = 2√(m_min/k_max) (P35) over the discs present and those the sources can
+    /// insert (s); `None` when there are none.
+    pub fn critical_time_step(&self) -> Option<f64> {
+        let mut m_min = self.particles.min_mass();
+        for s in &self.sources {
+            let rho = self.materials.materials()[s.material].density;
+            m_min = m_min.min(
+                self.params
+                    .mass_model
+                    .mass_inertia(s.size.min_radius(), rho)
+                    .0,
+            );
+        }
+        m_min
+            .is_finite()
+            .then(|| critical_time_step(m_min, self.materials.max_stiffness()))
+    }
+
+    /// Refuses a Δt above Δt_critical.
+    pub fn check_time_step(&self) -> Result<(), EngineError> {
+        match self.critical_time_step() {
+            Some(critical) if self.params.dt > critical => Err(EngineError::TimeStepTooLarge {
+                dt: self.params.dt,
+                critical,
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    // ----- the step -----------------------------------------------------------------------
+
+    /// Advances one time step.
+    pub fn step(&mut self) -> Result<(), EngineError> {
+        self.step_inner(false).map(|_| ())
+    }
+
+    /// Advances one time step and returns the summary of the state at its start, t_N.
+    pub fn step_with_summary(&mut self) -> Result<StepSummary, EngineError> {
+        self.step_inner(true)
+    }
+
+    fn step_inner(&mut self, want: bool) -> Result<StepSummary, EngineError> {
+        if !self.dt_checked {
+            self.check_time_step()?;
+            self.dt_checked = true;
+        }
+        let dt = self.params.dt;
+        let t = self.time();
+        self.walls.move_to(t, dt);
+        self.update_broad_phase()?;
+        let law = LawOptions {
+            normal: self.params.normal_force,
+            no_tension: self.params.no_tension,
+            dt,
+        };
+        let pair_stats = self.compute_pair_forces(law, want);
+        let wall_stats = self.compute_wall_forces(law, want);
+        let disc_stats = self.integrate(want);
+        self.sum_wall_forces();
+        let summary = StepSummary {
+            step: self.step,
+            time: t,
+            particles: self.particles.len(),
+            contacts: pair_stats.contacts,
+            wall_contacts: wall_stats.contacts,
+            kinetic_energy: disc_stats.kinetic,
+            rotational_energy: disc_stats.rotational,
+            elastic_energy: pair_stats.elastic + wall_stats.elastic,
+            potential_energy: disc_stats.potential,
+            max_overlap_ratio: pair_stats
+                .max_overlap_ratio
+                .max(wall_stats.max_overlap_ratio),
+        };
+        self.step += 1;
+        self.diagnose(&pair_stats, &wall_stats, &disc_stats)?;
+        self.apply_sinks();
+        self.apply_sources();
+        Ok(summary)
+    }
+
+    fn skin(&self) -> f64 {
+        match self.params.broad_phase {
+            BroadPhase::LinkedList => 0.0,
+            BroadPhase::VerletCells { skin: Some(s) } => s,
+            BroadPhase::VerletCells { skin: None } => 0.2 * self.particles.max_radius(),
+        }
+    }
+
+    fn update_broad_phase(&mut self) -> Result<(), EngineError> {
+        let skin = self.skin();
+        let half2 = 0.25 * skin * skin;
+        let linked = matches!(self.params.broad_phase, BroadPhase::LinkedList);
+        let walls_moved = (0..self.walls.len())
+            .any(|k| (self.walls.p[k] - self.wall_p_build[k]).length_squared() > half2);
+        if !(self.needs_rebuild || linked || self.max_disp2 > half2 || walls_moved) {
+            return Ok(());
+        }
+        let method = if linked {
+            CellMethod::LinkedList
+        } else {
+            CellMethod::Grid
+        };
+        if !linked
+            && self.params.reorder_interval > 0
+            && self.builds % self.params.reorder_interval as u64 == 0
+            && self.particles.len() > DISC_CHUNK
+        {
+            self.reorder_by_cell(skin);
+        }
+        let p = &self.particles;
+        if !self
+            .builder
+            .build_pairs(method, &p.position, &p.radius, skin, &mut self.pairs)
+        {
+            return Err(self.non_finite_diagnosis());
+        }
+        self.builder.build_walls(
+            &p.position,
+            &p.radius,
+            &self.walls.p,
+            &self.walls.q,
+            skin,
+            &mut self.wall_contacts,
+        );
+        self.x_build.clear();
+        self.x_build.extend_from_slice(&self.particles.position);
+        self.wall_p_build.clear();
+        self.wall_p_build.extend_from_slice(&self.walls.p);
+        self.max_disp2 = 0.0;
+        self.needs_rebuild = false;
+        self.builds += 1;
+        Ok(())
+    }
+
+    /// Sorts the discs by cell (for locality), keeping every contact's history.
+    fn reorder_by_cell(&mut self, skin: f64) {
+        let Some(order) =
+            self.builder
+                .cell_order(&self.particles.position, &self.particles.radius, skin)
+        else {
+            return;
+        };
+        if order.iter().enumerate().all(|(k, &o)| k as u32 == o) {
+            return;
+        }
+        let mut map = vec![0u32; order.len()];
+        for (new, &old) in order.iter().enumerate() {
+            map[old as usize] = new as u32;
+        }
+        self.particles.permute(&order);
+        self.pairs.remap(&map, order.len());
+        self.wall_contacts.remap(&map, order.len());
+    }
+
+    fn compute_pair_forces(&mut self, law: LawOptions, want: bool) -> ChunkStats {
+        let p = &self.particles;
+        let inp = PairInput {
+            first: &self.pairs.first,
+            j: &self.pairs.j,
+            position: &p.position,
+            velocity: &p.velocity,
+            omega: &p.omega,
+            radius: &p.radius,
+            mass: &p.mass,
+            material: &p.material,
+            table: &self.materials,
+            law,
+        };
+        let states = &mut self.pairs.state;
+        let stats = &mut self.pair_stats;
+        let n_chunks = states.len().div_ceil(PAIR_CHUNK);
+        match &self.pool {
+            Some(pool) if n_chunks > 1 => pool.install(|| {
+                states
+                    .par_chunks_mut(PAIR_CHUNK)
+                    .enumerate()
+                    .map(|(k, s)| pair_chunk(&inp, k * PAIR_CHUNK, s, want))
+                    .collect_into_vec(stats)
+            }),
+            _ => {
+                stats.clear();
+                stats.extend(
+                    states
+                        .chunks_mut(PAIR_CHUNK)
+                        .enumerate()
+                        .map(|(k, s)| pair_chunk(&inp, k * PAIR_CHUNK, s, want)),
+                );
+            }
+        }
+        stats.iter().fold(ChunkStats::default(), |a, b| a.merge(b))
+    }
+
+    fn compute_wall_forces(&mut self, law: LawOptions, want: bool) -> ChunkStats {
+        let p = &self.particles;
+        let inp = WallInput {
+            disc: &self.wall_contacts.disc,
+            wall: &self.wall_contacts.wall,
+            position: &p.position,
+            velocity: &p.velocity,
+            omega: &p.omega,
+            radius: &p.radius,
+            mass: &p.mass,
+            material: &p.material,
+            wall_p: &self.walls.p,
+            wall_q: &self.walls.q,
+            wall_velocity: &self.walls.velocity,
+            wall_material: &self.walls.material,
+            table: &self.materials,
+            law,
+        };
+        wall_contacts(&inp, &mut self.wall_contacts.state, want)
+    }
+
+    fn integrate(&mut self, want: bool) -> ChunkStats {
+        let (keep, kick) = IntegrateInput::factors(self.params.global_damping, self.params.dt);
+        let p = &mut self.particles;
+        let inp = IntegrateInput {
+            radius: &p.radius,
+            mass: &p.mass,
+            inv_mass: &p.inv_mass,
+            inv_inertia: &p.inv_inertia,
+            pair_first: &self.pairs.first,
+            pair_state: &self.pairs.state,
+            rev_first: &self.pairs.rev_first,
+            rev_pair: &self.pairs.rev_pair,
+            wall_first: &self.wall_contacts.first,
+            wall_state: &self.wall_contacts.state,
+            x_build: &self.x_build,
+            gravity: self.params.gravity,
+            keep,
+            kick,
+            dt: self.params.dt,
+        };
+        let stats = &mut self.disc_stats;
+        let n_chunks = p.position.len().div_ceil(DISC_CHUNK);
+        let work = |(k, (((x, v), th), w)): DiscChunk| {
+            integrate_chunk(&inp, k * DISC_CHUNK, x, v, th, w, want)
+        };
+        match &self.pool {
+            Some(pool) if n_chunks > 1 => pool.install(|| {
+                p.position
+                    .par_chunks_mut(DISC_CHUNK)
+                    .zip(p.velocity.par_chunks_mut(DISC_CHUNK))
+                    .zip(p.theta.par_chunks_mut(DISC_CHUNK))
+                    .zip(p.omega.par_chunks_mut(DISC_CHUNK))
+                    .enumerate()
+                    .map(work)
+                    .collect_into_vec(stats)
+            }),
+            _ => {
+                stats.clear();
+                stats.extend(
+                    p.position
+                        .chunks_mut(DISC_CHUNK)
+                        .zip(p.velocity.chunks_mut(DISC_CHUNK))
+                        .zip(p.theta.chunks_mut(DISC_CHUNK))
+                        .zip(p.omega.chunks_mut(DISC_CHUNK))
+                        .enumerate()
+                        .map(work),
+                );
+            }
+        }
+        let total = stats.iter().fold(ChunkStats::default(), |a, b| a.merge(b));
+        self.max_disp2 = total.max_disp2;
+        total
+    }
+
+    fn sum_wall_forces(&mut self) {
+        for f in &mut self.walls.force {
+            *f = Vec2::ZERO;
+        }
+        let wc = &self.wall_contacts;
+        for (s, &w) in wc.state.iter().zip(&wc.wall) {
+            self.walls.force[w as usize] -= s.force;
+        }
+    }
+
+    fn non_finite_diagnosis(&self) -> EngineError {
+        let p = &self.particles;
+        let bad: Vec<usize> = (0..p.len())
+            .filter(|&i| {
+                !(p.position[i].is_finite() && p.velocity[i].is_finite() && p.omega[i].is_finite())
+            })
+            .take(8)
+            .collect();
+        let ratio = self
+            .critical_time_step()
+            .map_or(f64::NAN, |c| self.params.dt / c);
+        EngineError::BlowUp(Box::new(Diagnosis {
+            kind: BlowUpKind::NonFinite,
+            step: self.step,
+            time: self.time(),
+            disc_ids: bad.iter().map(|&i| p.id[i]).collect(),
+            positions: bad.iter().map(|&i| p.position[i]).collect(),
+            value: f64::NAN,
+            advice: format!(
+                "Likely cause: the time step is too large for the stiffness (Δt = {:.3e} s is {ratio:.3} of \
+                 Δt_critical); try a safety factor of 0.1",
+                self.params.dt
+            ),
+        }))
+    }
+
+    fn diagnose(
+        &self,
+        pairs: &ChunkStats,
+        walls: &ChunkStats,
+        discs: &ChunkStats,
+    ) -> Result<(), EngineError> {
+        if !discs.finite_check.is_finite() {
+            return Err(self.non_finite_diagnosis());
+        }
+        let limit = self.params.max_overlap_ratio;
+        let worst = if pairs.max_overlap_ratio >= walls.max_overlap_ratio {
+            pairs
+        } else {
+            walls
+        };
+        if worst.max_overlap_ratio > limit {
+            let p = &self.particles;
+            let i = worst.worst;
+            let ratio = self
+                .critical_time_step()
+                .map_or(f64::NAN, |c| self.params.dt / c);
+            let kind = if worst.max_overlap_ratio >= 1.0
+                && walls.max_overlap_ratio >= pairs.max_overlap_ratio
+            {
+                BlowUpKind::ThroughWall
+            } else {
+                BlowUpKind::Overlap
+            };
+            return Err(EngineError::BlowUp(Box::new(Diagnosis {
+                kind,
+                step: self.step,
+                time: self.time(),
+                disc_ids: vec![p.id[i]],
+                positions: vec![p.position[i]],
+                value: worst.max_overlap_ratio,
+                advice: format!(
+                    "overlaps are limited to {limit} of the radius. Likely causes: stiffness too low for the \
+                     load or the impact speed (raise k_n), or Δt too large (Δt = {:.3e} s is {ratio:.3} of \
+                     Δt_critical; try a safety factor of 0.1)",
+                    self.params.dt
+                ),
+            })));
+        }
+        if let Some(domain) = self.params.domain {
+            if let Some(i) = self
+                .particles
+                .position
+                .iter()
+                .position(|&x| !domain.contains(x))
+            {
+                let p = &self.particles;
+                return Err(EngineError::BlowUp(Box::new(Diagnosis {
+                    kind: BlowUpKind::OutsideDomain,
+                    step: self.step,
+                    time: self.time(),
+                    disc_ids: vec![p.id[i]],
+                    positions: vec![p.position[i]],
+                    value: f64::NAN,
+                    advice: "a disc escaped the walls: check that the walls close the domain, or reduce Δt \
+                             so that discs cannot cross a wall in one step"
+                        .into(),
+                })));
+            }
+        }
+        Ok(())
+    }
+
+    fn apply_sinks(&mut self) {
+        if self.sinks.is_empty() {
+            return;
+        }
+        let p = &self.particles;
+        let mut keep = vec![true; p.len()];
+        let mut any = false;
+        for (i, &x) in p.position.iter().enumerate() {
+            if let Some(s) = self.sinks.iter_mut().find(|s| s.region.contains(x)) {
+                s.removed += 1;
+                keep[i] = false;
+                any = true;
+            }
+        }
+        if !any {
+            return;
+        }
+        let mut map = vec![u32::MAX; keep.len()];
+        let mut n = 0u32;
+        for (i, &k) in keep.iter().enumerate() {
+            if k {
+                map[i] = n;
+                n += 1;
+            }
+        }
+        self.particles.retain(&keep);
+        self.pairs.remap(&map, n as usize);
+        self.wall_contacts.remap(&map, n as usize);
+        self.x_build.clear();
+        self.x_build.extend_from_slice(&self.particles.position);
+        self.needs_rebuild = true;
+    }
+
+    fn apply_sources(&mut self) {
+        let t = self.time();
+        let dt = self.params.dt;
+        for k in 0..self.sources.len() {
+            let s = &self.sources[k];
+            if t < s.start || t >= s.end {
+                continue;
+            }
+            let st = &mut self.source_state[k];
+            if !st.started {
+                st.started = true;
+                st.owed += s.initial as f64;
+            }
+            st.owed += s.rate * dt;
+            while st.owed >= 1.0 && s.max_count.is_none_or(|m| st.inserted < m) {
+                let mut placed = None;
+                for _ in 0..s.attempts.max(1) {
+                    let r = s.size.sample(&mut st.rng);
+                    let Some(c) = random_centre(&s.region, r, &mut st.rng) else {
+                        continue;
+                    };
+                    let p = &self.particles;
+                    if is_free(c, r, &p.position, &p.radius, &self.walls.p, &self.walls.q) {
+                        placed = Some(DiscInit {
+                            position: c,
+                            velocity: s.velocity,
+                            omega: s.omega,
+                            radius: r,
+                            material: s.material,
+                        });
+                        break;
+                    }
+                }
+                let Some(d) = placed else {
+                    st.failed_attempts += 1;
+                    break;
+                };
+                st.owed -= 1.0;
+                st.inserted += 1;
+                let rho = self.materials.materials()[d.material].density;
+                let (m, inertia) = self.params.mass_model.mass_inertia(d.radius, rho);
+                let id = self.next_id;
+                self.next_id = self.next_id.wrapping_add(1);
+                self.particles.push(id, &d, m, inertia);
+                self.x_build.push(d.position);
+                self.needs_rebuild = true;
+            }
+        }
+    }
+
+    // ----- reading the state --------------------------------------------------------------
+
+    /// Current time t_N = N Δt (s).
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.params.dt
+    }
+
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    /// The run's parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The materials.
+    pub fn materials(&self) -> &MaterialTable {
+        &self.materials
+    }
+
+    /// The discs.
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// Mutable access to the discs' dynamic state (positions, velocities) for set-up code.
+    /// Forces a neighbour-list rebuild.
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        self.needs_rebuild = true;
+        &mut self.particles
+    }
+
+    /// The walls, with the force each received in the last step.
+    pub fn walls(&self) -> &Walls {
+        &self.walls
+    }
+
+    /// The sources and their state.
+    pub fn sources(&self) -> impl Iterator<Item = (&Source, &SourceState)> {
+        self.sources.iter().zip(&self.source_state)
+    }
+
+    /// The sinks and their counts.
+    pub fn sinks(&self) -> &[Sink] {
+        &self.sinks
+    }
+
+    /// Disc–disc candidates and their history.
+    pub fn pairs(&self) -> &PairList {
+        &self.pairs
+    }
+
+    /// Disc–wall candidates and their history.
+    pub fn wall_contacts(&self) -> &WallContactList {
+        &self.wall_contacts
+    }
+
+    /// Number of neighbour-list builds so far.
+    pub fn builds(&self) -> u64 {
+        self.builds
+    }
+
+    /// Calls `f` for every contact touching at the current positions, with the force of the
+    /// last step (computed at the positions one step earlier).
+    pub fn for_each_contact(&self, mut f: impl FnMut(ContactView)) {
+        let p = &self.particles;
+        if self.pairs.discs() == p.len() {
+            for i in 0..p.len() {
+                for k in self.pairs.row(i) {
+                    let j = self.pairs.j[k] as usize;
+                    let d = p.position[j] - p.position[i];
+                    let dist = d.length();
+                    let overlap = p.radius[i] + p.radius[j] - dist;
+                    if overlap > 0.0 && dist > 0.0 {
+                        let e = d / dist;
+                        f(ContactView {
+                            a: i,
+                            b: Partner::Disc(j),
+                            normal: e,
+                            point: p.position[i] + e * p.radius[i],
+                            overlap,
+                            force: self.pairs.state[k].force,
+                        });
+                    }
+                }
+            }
+        }
+        let wc = &self.wall_contacts;
+        for k in 0..wc.len() {
+            let i = wc.disc[k] as usize;
+            let w = wc.wall[k] as usize;
+            if i >= p.len() {
+                continue;
+            }
+            let c = crate::contact::geometry::closest_point_on_segment(
+                p.position[i],
+                self.walls.p[w],
+                self.walls.q[w],
+            );
+            let d = c - p.position[i];
+            let dist = d.length();
+            let overlap = p.radius[i] - dist;
+            if overlap > 0.0 && dist > 0.0 {
+                let e = d / dist;
+                f(ContactView {
+                    a: i,
+                    b: Partner::Wall(w),
+                    normal: e,
+                    point: p.position[i] + e * p.radius[i],
+                    overlap,
+                    force: wc.state[k].force,
+                });
+            }
+        }
+    }
+}
