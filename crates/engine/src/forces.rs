@@ -55,6 +55,8 @@ pub(crate) struct PairInput<'a> {
     pub material: &'a [u16],
     pub table: &'a MaterialTable,
     pub law: LawOptions,
+    /// Overlap ratios above this are always recorded (the diagnosis limit).
+    pub overlap_limit: f64,
 }
 
 /// Disc–disc law for the pairs `p0..p0 + states.len()` (P2–P15, P23–P25).
@@ -68,53 +70,72 @@ pub(crate) fn pair_chunk(
     if states.is_empty() {
         return st;
     }
+    let p1 = p0 + states.len();
     let first = inp.first;
     let mut i = first.partition_point(|&f| (f as usize) <= p0) - 1;
-    for (k, s) in states.iter_mut().enumerate() {
-        let p = p0 + k;
-        while first[i + 1] as usize <= p {
-            i += 1;
-        }
-        let j = inp.j[p] as usize;
-        let (r_i, r_j) = (inp.radius[i], inp.radius[j]);
-        let d = inp.position[j] - inp.position[i];
-        let dist2 = d.length_squared();
-        let touch = r_i + r_j;
-        if dist2 >= touch * touch {
-            *s = ContactState::default(); // separated: history dropped
+    let mut p = p0;
+    while p < p1 {
+        let end = (first[i + 1] as usize).min(p1);
+        let row = p..end;
+        p = end;
+        let disc = i;
+        i += 1;
+        if row.is_empty() {
             continue;
         }
-        let dist = dist2.sqrt();
-        let e = d / dist; // (P3), from i to j
-        let t = tangent(e); // (P4)
-        let overlap = touch - dist;
-        let dv = inp.velocity[i] - inp.velocity[j];
-        let v_n = dv.dot(e); // (P6)
-        let v_s = dv.dot(t) - (inp.omega[i] * r_i + inp.omega[j] * r_j); // (P7)
-        let pc = inp
-            .table
-            .pair(inp.material[i] as usize, inp.material[j] as usize);
-        let (m_i, m_j) = (inp.mass[i], inp.mass[j]);
-        let beta = pc.beta_for(m_i * m_j / (m_i + m_j));
-        let c = ContactCoeffs {
-            k_n: pc.k_n,
-            k_s: pc.k_s,
-            c_n: beta * pc.k_n,
-            c_s: beta * pc.k_s,
-            friction: pc.friction,
-            cohesion: pc.cohesion,
-        };
-        let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut s.f_n);
-        s.force = -f.normal * e - f.tangential * t;
-        s.f_t = f.tangential;
-        let ratio = overlap / r_i.min(r_j);
-        if ratio > st.max_overlap_ratio {
-            st.max_overlap_ratio = ratio;
-            st.worst = i;
-        }
-        if want {
-            st.contacts += 1;
-            st.elastic += elastic_energy(overlap, s.f_s, pc.k_n, pc.k_s);
+        // Disc i's data, loaded once per row.
+        let (x_i, v_i, r_i) = (inp.position[disc], inp.velocity[disc], inp.radius[disc]);
+        let (w_r_i, m_i, mat_i) = (inp.omega[disc] * r_i, inp.mass[disc], inp.material[disc]);
+        let js = &inp.j[row.clone()];
+        let ss = &mut states[row.start - p0..row.end - p0];
+        for (&j, s) in js.iter().zip(ss.iter_mut()) {
+            let j = j as usize;
+            let r_j = inp.radius[j];
+            let d = inp.position[j] - x_i;
+            let dist2 = d.length_squared();
+            let touch = r_i + r_j;
+            if dist2 >= touch * touch {
+                *s = ContactState::default(); // separated: history dropped
+                continue;
+            }
+            let dist = dist2.sqrt();
+            let e = d * (1.0 / dist); // (P3), from i to j
+            let t = tangent(e); // (P4)
+            let overlap = touch - dist;
+            let dv = v_i - inp.velocity[j];
+            let v_n = dv.dot(e); // (P6)
+            let v_s = dv.dot(t) - (w_r_i + inp.omega[j] * r_j); // (P7)
+            let pc = inp.table.pair(mat_i as usize, inp.material[j] as usize);
+            let beta = if pc.zeta_factor == 0.0 {
+                pc.beta
+            } else {
+                let m_j = inp.mass[j];
+                pc.beta_for(m_i * m_j / (m_i + m_j))
+            };
+            let c = ContactCoeffs {
+                k_n: pc.k_n,
+                k_s: pc.k_s,
+                c_n: beta * pc.k_n,
+                c_s: beta * pc.k_s,
+                friction: pc.friction,
+                cohesion: pc.cohesion,
+            };
+            let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut s.f_n);
+            s.force = -f.normal * e - f.tangential * t;
+            s.f_t = f.tangential;
+            // Overlap beyond the diagnosis limit, or every overlap when a summary is wanted.
+            let r_min = r_i.min(r_j);
+            if want || overlap > inp.overlap_limit * r_min {
+                let ratio = overlap / r_min;
+                if ratio > st.max_overlap_ratio {
+                    st.max_overlap_ratio = ratio;
+                    st.worst = disc;
+                }
+            }
+            if want {
+                st.contacts += 1;
+                st.elastic += elastic_energy(overlap, s.f_s, pc.k_n, pc.k_s);
+            }
         }
     }
     st

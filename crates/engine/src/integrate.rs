@@ -53,38 +53,43 @@ pub(crate) fn integrate_chunk(
     want: bool,
 ) -> ChunkStats {
     let mut st = ChunkStats::default();
-    for k in 0..x.len() {
-        let i = i0 + k;
-        let r = inp.radius[i];
-        let m = inp.mass[i];
+    let n = x.len();
+    let radius = &inp.radius[i0..i0 + n];
+    let mass = &inp.mass[i0..i0 + n];
+    let inv_mass = &inp.inv_mass[i0..i0 + n];
+    let inv_inertia = &inp.inv_inertia[i0..i0 + n];
+    let x_build = &inp.x_build[i0..i0 + n];
+    let pair_first = &inp.pair_first[i0..i0 + n + 1];
+    let rev_first = &inp.rev_first[i0..i0 + n + 1];
+    let wall_first = &inp.wall_first[i0..i0 + n + 1];
+    for k in 0..n {
+        let m = mass[k];
         // ΣF: gravity, then contacts as first disc, as second disc, then walls; fixed order.
         let mut f = inp.gravity * m;
         let mut torque = 0.0;
-        for p in inp.pair_first[i] as usize..inp.pair_first[i + 1] as usize {
-            let s = &inp.pair_state[p];
+        for s in &inp.pair_state[pair_first[k] as usize..pair_first[k + 1] as usize] {
             f += s.force;
             torque += s.f_t;
         }
-        for q in inp.rev_first[i] as usize..inp.rev_first[i + 1] as usize {
-            let s = &inp.pair_state[inp.rev_pair[q] as usize];
+        for &q in &inp.rev_pair[rev_first[k] as usize..rev_first[k + 1] as usize] {
+            let s = &inp.pair_state[q as usize];
             f -= s.force;
             torque += s.f_t;
         }
-        for p in inp.wall_first[i] as usize..inp.wall_first[i + 1] as usize {
-            let s = &inp.wall_state[p];
+        for s in &inp.wall_state[wall_first[k] as usize..wall_first[k + 1] as usize] {
             f += s.force;
             torque += s.f_t;
         }
-        torque *= r; // ΣM = Σ (F_s + D_s) R (P15)
+        torque *= radius[k]; // ΣM = Σ (F_s + D_s) R (P15)
         let v_old = v[k];
         let w_old = omega[k];
-        let v_new = v_old * inp.keep + f * (inp.kick * inp.inv_mass[i]); // (P18, P33)
-        let w_new = w_old * inp.keep + torque * (inp.kick * inp.inv_inertia[i]); // (P19, P34)
+        let v_new = v_old * inp.keep + f * (inp.kick * inv_mass[k]); // (P18, P33)
+        let w_new = w_old * inp.keep + torque * (inp.kick * inv_inertia[k]); // (P19, P34)
         if want {
             let v_mid = 0.5 * (v_old + v_new); // (P28)
             let w_mid = 0.5 * (w_old + w_new);
             st.kinetic += 0.5 * m * v_mid.length_squared();
-            st.rotational += 0.5 * w_mid * w_mid / inp.inv_inertia[i];
+            st.rotational += 0.5 * w_mid * w_mid / inv_inertia[k];
             st.potential -= m * inp.gravity.dot(x[k]);
         }
         let x_new = x[k] + v_new * inp.dt; // (P20)
@@ -92,8 +97,10 @@ pub(crate) fn integrate_chunk(
         omega[k] = w_new;
         x[k] = x_new;
         theta[k] += w_new * inp.dt;
-        st.max_disp2 = st.max_disp2.max((x_new - inp.x_build[i]).length_squared());
-        st.finite_check += x_new.x + x_new.y + v_new.x + v_new.y + w_new;
+        let disp2 = (x_new - x_build[k]).length_squared();
+        st.max_disp2 = st.max_disp2.max(disp2);
+        // NaN or ∞ in x (hence in v) or ω makes this sum non-finite.
+        st.finite_check += disp2 + w_new;
     }
     st
 }

@@ -345,10 +345,14 @@ impl World {
             self.reorder_by_cell(skin);
         }
         let p = &self.particles;
-        if !self
-            .builder
-            .build_pairs(method, &p.position, &p.radius, skin, &mut self.pairs)
-        {
+        if !self.builder.build_pairs(
+            method,
+            &p.position,
+            &p.radius,
+            skin,
+            &mut self.pairs,
+            self.pool.as_ref(),
+        ) {
             return Err(self.non_finite_diagnosis());
         }
         self.builder.build_walls(
@@ -402,6 +406,7 @@ impl World {
             material: &p.material,
             table: &self.materials,
             law,
+            overlap_limit: self.params.max_overlap_ratio,
         };
         let states = &mut self.pairs.state;
         let stats = &mut self.pair_stats;

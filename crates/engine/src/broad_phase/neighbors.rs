@@ -5,6 +5,7 @@ use super::{CellGrid, CellLayout, LinkedCellList};
 use crate::contact::geometry::distance_squared_to_segment;
 use crate::contact::store::{ContactState, PairList, WallContactList};
 use crate::math::Vec2;
+use rayon::prelude::*;
 
 /// Scratch space of the broad phase, kept between builds so that steady state allocates nothing.
 #[derive(Debug, Clone, Default)]
@@ -13,7 +14,6 @@ pub struct NeighborBuilder {
     pub layout: Option<CellLayout>,
     grid: CellGrid,
     linked: LinkedCellList,
-    row: Vec<u32>,
     next_pairs: PairList,
     next_walls: WallContactList,
 }
@@ -27,6 +27,76 @@ pub enum CellMethod {
     Grid,
 }
 
+/// Discs per task of a parallel build.
+const BUILD_CHUNK: usize = 4096;
+
+/// The candidate rows of a block of consecutive discs.
+struct RowBlock {
+    lengths: Vec<u32>,
+    j: Vec<u32>,
+    state: Vec<ContactState>,
+}
+
+/// What building one block of rows reads.
+struct RowContext<'a> {
+    method: CellMethod,
+    layout: &'a CellLayout,
+    grid: &'a CellGrid,
+    linked: &'a LinkedCellList,
+    positions: &'a [Vec2],
+    radius: &'a [f64],
+    skin: f64,
+    old: &'a PairList,
+}
+
+impl RowContext<'_> {
+    /// Rows of discs `range`: partners j > i within R_i + R_j + skin, sorted, with the history
+    /// of the old list merged in (both rows sorted by j).
+    fn rows(&self, range: std::ops::Range<usize>) -> RowBlock {
+        let (positions, radius, skin, old) = (self.positions, self.radius, self.skin, self.old);
+        let mut block = RowBlock {
+            lengths: Vec::with_capacity(range.len()),
+            j: Vec::with_capacity(range.len() * 4),
+            state: Vec::with_capacity(range.len() * 4),
+        };
+        let mut row: Vec<u32> = Vec::with_capacity(32);
+        let old_rows = old.discs();
+        for i in range {
+            let (p_i, r_i) = (positions[i], radius[i]);
+            row.clear();
+            let mut visit = |j: usize| {
+                if j > i {
+                    let cut = r_i + radius[j] + skin;
+                    if (positions[j] - p_i).length_squared() <= cut * cut {
+                        row.push(j as u32);
+                    }
+                }
+            };
+            match self.method {
+                CellMethod::Grid => self.grid.for_each_near(self.layout, p_i, &mut visit),
+                CellMethod::LinkedList => self.linked.for_each_near(self.layout, p_i, &mut visit),
+            }
+            row.sort_unstable();
+            let old_row = if i < old_rows { old.row(i) } else { 0..0 };
+            let mut q = old_row.start;
+            for &j in &row {
+                while q < old_row.end && old.j[q] < j {
+                    q += 1;
+                }
+                let hit = q < old_row.end && old.j[q] == j;
+                block.j.push(j);
+                block.state.push(if hit {
+                    old.state[q].history()
+                } else {
+                    ContactState::default()
+                });
+            }
+            block.lengths.push(row.len() as u32);
+        }
+        block
+    }
+}
+
 impl NeighborBuilder {
     /// Rebuilds `pairs` with every pair closer than R_i + R_j + `skin`. Returns `false` (and
     /// leaves `pairs` alone) if a position is not finite.
@@ -38,6 +108,7 @@ impl NeighborBuilder {
         radius: &[f64],
         skin: f64,
         pairs: &mut PairList,
+        pool: Option<&rayon::ThreadPool>,
     ) -> bool {
         let r_max = radius.iter().copied().fold(0.0, f64::max);
         let min_cell = (2.0 * r_max + skin).max(f64::MIN_POSITIVE);
@@ -49,45 +120,42 @@ impl NeighborBuilder {
             CellMethod::Grid => self.grid.build(&layout, positions),
             CellMethod::LinkedList => self.linked.build(&layout, positions),
         }
+        let n = positions.len();
+        let ctx = RowContext {
+            method,
+            layout: &layout,
+            grid: &self.grid,
+            linked: &self.linked,
+            positions,
+            radius,
+            skin,
+            old: pairs,
+        };
+        let n_chunks = n.div_ceil(BUILD_CHUNK);
+        let parts: Vec<RowBlock> = match pool {
+            Some(pool) if n_chunks > 1 => pool.install(|| {
+                (0..n_chunks)
+                    .into_par_iter()
+                    .map(|k| ctx.rows(k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n)))
+                    .collect()
+            }),
+            _ => (0..n_chunks)
+                .map(|k| ctx.rows(k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n)))
+                .collect(),
+        };
+        // Concatenate the blocks in disc order: the same list whatever the thread count.
         let next = &mut self.next_pairs;
         next.first.clear();
         next.first.push(0);
         next.j.clear();
         next.state.clear();
-        let old_rows = pairs.discs();
-        for i in 0..positions.len() {
-            let (p_i, r_i) = (positions[i], radius[i]);
-            let row = &mut self.row;
-            row.clear();
-            let mut visit = |j: usize| {
-                if j > i {
-                    let cut = r_i + radius[j] + skin;
-                    if (positions[j] - p_i).length_squared() <= cut * cut {
-                        row.push(j as u32);
-                    }
-                }
-            };
-            match method {
-                CellMethod::Grid => self.grid.for_each_near(&layout, p_i, &mut visit),
-                CellMethod::LinkedList => self.linked.for_each_near(&layout, p_i, &mut visit),
+        for part in &parts {
+            for &len in &part.lengths {
+                let last = *next.first.last().unwrap_or(&0);
+                next.first.push(last + len);
             }
-            row.sort_unstable();
-            // Merge with the old row: both sorted by j.
-            let old = if i < old_rows { pairs.row(i) } else { 0..0 };
-            let mut q = old.start;
-            for &j in row.iter() {
-                while q < old.end && pairs.j[q] < j {
-                    q += 1;
-                }
-                let hit = q < old.end && pairs.j[q] == j;
-                next.j.push(j);
-                next.state.push(if hit {
-                    pairs.state[q].history()
-                } else {
-                    ContactState::default()
-                });
-            }
-            next.first.push(next.j.len() as u32);
+            next.j.extend_from_slice(&part.j);
+            next.state.extend_from_slice(&part.state);
         }
         std::mem::swap(pairs, next);
         pairs.build_reverse();

@@ -1,0 +1,270 @@
+//! # dem2d-bench
+//!
+//! The standard benchmark cases of issue 4, built in code so that dem2d and LAMMPS
+//! (`bench/lammps/*.in`) run the same discs: the paper's contact law with k_n = 1e5 N/m,
+//! k_s = 1.5e5 N/m, β = 2e-5 s (c_n = 2, c_s = 3 N·s/m), tan φ = 0.45 between discs and 0.17 on
+//! walls, α = 0.1 1/s, Δt = 1.6e-5 s, g = 9.8 m/s²; monodisperse discs d = 8 mm, ρ = 2650 kg/m³,
+//! sphere mass (m = 7.1042e-4 kg) with disc inertia ½mr² (LAMMPS `fix nve/sphere disc`).
+//!
+//! - `dense`: a touching hexagonal lattice at rest on the floor between two side walls;
+//! - `settling`: the same lattice with spacing 1.1 d and a seeded jitter of ±0.04 d, falling
+//!   into a bed;
+//! - `flowing`: the dense block against the left wall of a box four times as wide, collapsing.
+
+use dem2d_engine::*;
+use std::time::Instant;
+
+/// Disc diameter d (m).
+pub const DIAMETER: f64 = 0.008;
+
+/// A benchmark case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Case {
+    /// Touching hexagonal lattice at rest under gravity.
+    Dense,
+    /// Loose jittered lattice settling into a bed.
+    Settling,
+    /// Collapsing column flowing along the floor.
+    Flowing,
+}
+
+impl std::str::FromStr for Case {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "dense" => Ok(Case::Dense),
+            "settling" => Ok(Case::Settling),
+            "flowing" => Ok(Case::Flowing),
+            _ => Err(format!(
+                "unknown case '{s}': allowed are dense, settling, flowing"
+            )),
+        }
+    }
+}
+
+impl Case {
+    /// The case's name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Case::Dense => "dense",
+            Case::Settling => "settling",
+            Case::Flowing => "flowing",
+        }
+    }
+}
+
+/// Lattice size (discs per row, rows) for a requested disc count: the issue's table for 1e4,
+/// 1e5 and 1e6, a near-square lattice otherwise.
+pub fn lattice_size(particles: usize) -> (usize, usize) {
+    match particles {
+        10_000 => (100, 100),
+        100_000 => (400, 250),
+        1_000_000 => (1000, 1000),
+        n => {
+            let nx = (n as f64).sqrt().ceil().max(1.0) as usize;
+            (nx, n.div_ceil(nx))
+        }
+    }
+}
+
+/// The issue's step count for a case and size.
+pub fn default_steps(case: Case, particles: usize) -> u64 {
+    match (case, particles) {
+        (Case::Settling, n) if n <= 10_000 => 20_000,
+        (Case::Settling, n) if n <= 100_000 => 2_000,
+        (_, n) if n <= 10_000 => 10_000,
+        (_, n) if n <= 100_000 => 1_000,
+        (_, n) if n <= 1_000_000 => 200,
+        _ => 20,
+    }
+}
+
+/// The benchmark's materials: discs (index 0) and walls (index 1).
+pub fn materials() -> MaterialTable {
+    let disc = Material {
+        name: "glass".into(),
+        density: 2650.0,
+        k_n: 1e5,
+        k_s: 1.5e5,
+        friction: 0.45,
+        cohesion: 0.0,
+        damping: Damping::Beta(2e-5),
+    };
+    let wall = Material {
+        name: "wall".into(),
+        friction: 0.17,
+        ..disc.clone()
+    };
+    MaterialTable::new(vec![disc, wall]).expect("benchmark materials are valid")
+}
+
+/// Builds the world of `case` with about `particles` discs on `threads` threads.
+pub fn build(
+    case: Case,
+    particles: usize,
+    threads: usize,
+    seed: u64,
+) -> Result<World, EngineError> {
+    let (nx, nrows) = lattice_size(particles);
+    let d = DIAMETER;
+    let r = 0.5 * d;
+    let s = if case == Case::Settling { 1.1 * d } else { d };
+    let params = Params {
+        dt: 1.6e-5,
+        gravity: Vec2::new(0.0, -9.8),
+        global_damping: 0.1,
+        mass_model: MassModel::SphereMassDiscInertia,
+        threads,
+        seed,
+        ..Params::default()
+    };
+    let mut world = World::new(params, materials())?;
+    let x_right = match case {
+        Case::Flowing => 4.0 * (nx as f64 + 0.5) * s,
+        _ => (nx as f64 + 0.5) * s,
+    };
+    let height = (nrows as f64 + 4.0) * s;
+    world.add_wall(Wall::fixed(
+        "floor",
+        Vec2::new(0.0, 0.0),
+        Vec2::new(x_right, 0.0),
+        1,
+    ))?;
+    world.add_wall(Wall::fixed(
+        "left",
+        Vec2::new(0.0, 0.0),
+        Vec2::new(0.0, height),
+        1,
+    ))?;
+    world.add_wall(Wall::fixed(
+        "right",
+        Vec2::new(x_right, 0.0),
+        Vec2::new(x_right, height),
+        1,
+    ))?;
+    let mut rng = Rng::seed_from_u64(seed);
+    let row_height = s * 3f64.sqrt() / 2.0;
+    for j in 0..nrows {
+        for i in 0..nx {
+            let mut p = Vec2::new(
+                0.5 * s + i as f64 * s + if j % 2 == 1 { 0.5 * s } else { 0.0 },
+                0.5 * s + j as f64 * row_height,
+            );
+            if case == Case::Settling {
+                p += Vec2::new(
+                    rng.range(-0.04 * d, 0.04 * d),
+                    rng.range(-0.04 * d, 0.04 * d),
+                );
+            }
+            world.add_disc(DiscInit::at_rest(p, r, 0))?;
+        }
+    }
+    Ok(world)
+}
+
+/// What a benchmark run measured.
+#[derive(Debug, Clone)]
+pub struct BenchReport {
+    /// Case name.
+    pub case: &'static str,
+    /// Discs.
+    pub particles: usize,
+    /// Threads.
+    pub threads: usize,
+    /// Steps timed.
+    pub steps: u64,
+    /// Wall time of the timed steps (s).
+    pub seconds: f64,
+    /// Particle-steps per second, all threads.
+    pub particle_steps_per_second: f64,
+    /// Translational kinetic energy at the end (J).
+    pub kinetic_energy: f64,
+    /// Disc–disc contacts at the end.
+    pub contacts: usize,
+    /// Disc–wall contacts at the end.
+    pub wall_contacts: usize,
+    /// Largest x of a disc centre at the end (m): the runout of the flowing case.
+    pub runout: f64,
+    /// Neighbour-list builds during the run.
+    pub builds: u64,
+    /// Peak resident memory of the process (bytes), if the OS reports it.
+    pub peak_rss: Option<u64>,
+}
+
+/// Runs `steps` steps (the issue's count if `None`) of `case` and times them. Set-up is not
+/// timed.
+pub fn run(
+    case: Case,
+    particles: usize,
+    threads: usize,
+    steps: Option<u64>,
+) -> Result<BenchReport, String> {
+    let mut world = build(case, particles, threads, 1).map_err(|e| e.to_string())?;
+    let steps = steps.unwrap_or_else(|| default_steps(case, particles));
+    let n = world.particles().len();
+    let start = Instant::now();
+    for _ in 1..steps {
+        world.step().map_err(|e| e.to_string())?;
+    }
+    let last = world.step_with_summary().map_err(|e| e.to_string())?;
+    let seconds = start.elapsed().as_secs_f64();
+    let runout = world
+        .particles()
+        .position
+        .iter()
+        .map(|p| p.x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    Ok(BenchReport {
+        case: case.name(),
+        particles: n,
+        threads,
+        steps,
+        seconds,
+        particle_steps_per_second: n as f64 * steps as f64 / seconds,
+        kinetic_energy: last.kinetic_energy,
+        contacts: last.contacts,
+        wall_contacts: last.wall_contacts,
+        runout,
+        builds: world.builds(),
+        peak_rss: peak_rss(),
+    })
+}
+
+/// Peak resident set size of this process (bytes), from /proc/self/status on Linux.
+pub fn peak_rss() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+impl std::fmt::Display for BenchReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}",
+            self.case, self.particles, self.steps, self.threads, self.seconds, self.builds
+        )?;
+        writeln!(f, "kinetic_energy: {:.6e}", self.kinetic_energy)?;
+        writeln!(f, "contacts: {}", self.contacts)?;
+        writeln!(f, "wall_contacts: {}", self.wall_contacts)?;
+        writeln!(f, "runout: {:.6e}", self.runout)?;
+        if let Some(b) = self.peak_rss {
+            writeln!(
+                f,
+                "peak_rss_bytes: {b}  bytes_per_disc: {:.1}",
+                b as f64 / self.particles as f64
+            )?;
+        }
+        writeln!(
+            f,
+            "particle-steps/s/core: {:.6e}",
+            self.particle_steps_per_second / self.threads as f64
+        )?;
+        write!(
+            f,
+            "particle-steps/s: {:.6e}",
+            self.particle_steps_per_second
+        )
+    }
+}
