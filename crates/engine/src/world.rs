@@ -22,6 +22,7 @@ use crate::params::Params;
 use crate::particles::{DiscInit, Particles};
 use crate::rng::Rng;
 use crate::sources::{is_free, random_centre, Sink, Source, SourceState};
+use crate::state::WorldState;
 use crate::summary::StepSummary;
 use crate::timestep::critical_time_step;
 use crate::walls::{Wall, Walls};
@@ -691,6 +692,116 @@ impl World {
                 self.needs_rebuild = true;
             }
         }
+    }
+
+    // ----- checkpoints ----------------------------------------------------------------------
+
+    /// Copies out the complete state (see [`crate::state`]).
+    pub fn to_state(&self) -> WorldState {
+        WorldState {
+            params: self.params.clone(),
+            materials: self.materials.materials().to_vec(),
+            particles: self.particles.clone(),
+            walls: self.walls.walls.clone(),
+            pairs: self.pairs.clone(),
+            wall_contacts: self.wall_contacts.clone(),
+            sources: self.sources.clone(),
+            source_state: self.source_state.clone(),
+            sinks: self.sinks.clone(),
+            step: self.step,
+            next_id: self.next_id,
+            x_build: self.x_build.clone(),
+            wall_p_build: self.wall_p_build.clone(),
+            max_disp2: self.max_disp2,
+            needs_rebuild: self.needs_rebuild,
+            builds: self.builds,
+        }
+    }
+
+    /// Restores a world from [`World::to_state`]; the thread count may differ. Fails if the
+    /// state is inconsistent (array lengths, indices).
+    pub fn from_state(s: WorldState) -> Result<Self, EngineError> {
+        let bad = |what: &str| EngineError::InvalidInput(format!("inconsistent state: {what}"));
+        let materials = MaterialTable::new(s.materials).map_err(EngineError::InvalidInput)?;
+        let mut world = World::new(s.params, materials)?;
+        let n = s.particles.len();
+        let p = &s.particles;
+        let lens = [
+            p.position.len(),
+            p.velocity.len(),
+            p.theta.len(),
+            p.omega.len(),
+            p.radius.len(),
+            p.mass.len(),
+            p.inv_mass.len(),
+            p.inv_inertia.len(),
+            p.material.len(),
+            s.x_build.len(),
+        ];
+        if lens.iter().any(|&l| l != n) {
+            return Err(bad("disc arrays of different lengths"));
+        }
+        if p.material
+            .iter()
+            .any(|&m| m as usize >= world.materials.len())
+        {
+            return Err(bad("disc material index out of range"));
+        }
+        // Discs inserted after the last step have no rows yet (the next step rebuilds).
+        let rows_ok =
+            |first: &[u32]| first.len() == n + 1 || (s.needs_rebuild && first.len() <= n + 1);
+        let pairs_ok = rows_ok(&s.pairs.first)
+            && s.pairs.j.len() == s.pairs.state.len()
+            && s.pairs.first.windows(2).all(|w| w[0] <= w[1])
+            && s.pairs
+                .first
+                .last()
+                .is_some_and(|&l| l as usize == s.pairs.j.len())
+            && s.pairs.j.iter().all(|&j| (j as usize) < n);
+        let walls_ok = rows_ok(&s.wall_contacts.first)
+            && s.wall_contacts.wall.len() == s.wall_contacts.state.len()
+            && s.wall_contacts.disc.len() == s.wall_contacts.state.len()
+            && s.wall_contacts.first.windows(2).all(|w| w[0] <= w[1])
+            && s.wall_contacts
+                .first
+                .last()
+                .is_some_and(|&l| l as usize == s.wall_contacts.wall.len())
+            && s.wall_contacts
+                .wall
+                .iter()
+                .all(|&w| (w as usize) < s.walls.len())
+            && s.wall_contacts.disc.iter().all(|&d| (d as usize) < n);
+        if !(pairs_ok || (n == 0 && s.pairs.j.is_empty())) {
+            return Err(bad("contact list"));
+        }
+        if !(walls_ok || (n == 0 && s.wall_contacts.wall.is_empty())) {
+            return Err(bad("wall contact list"));
+        }
+        if s.source_state.len() != s.sources.len() || s.wall_p_build.len() != s.walls.len() {
+            return Err(bad("sources or walls"));
+        }
+        for w in s.walls {
+            world.add_wall(w)?;
+        }
+        for src in &s.sources {
+            world.check_material(src.material, &format!("source '{}'", src.name))?;
+        }
+        world.particles = s.particles;
+        world.pairs = s.pairs;
+        world.pairs.build_reverse();
+        world.wall_contacts = s.wall_contacts;
+        world.sources = s.sources;
+        world.source_state = s.source_state;
+        world.sinks = s.sinks;
+        world.step = s.step;
+        world.next_id = s.next_id;
+        world.x_build = s.x_build;
+        world.wall_p_build = s.wall_p_build;
+        world.max_disp2 = s.max_disp2;
+        world.needs_rebuild = s.needs_rebuild;
+        world.builds = s.builds;
+        world.walls.move_to(world.time(), world.params.dt);
+        Ok(world)
     }
 
     // ----- reading the state --------------------------------------------------------------
