@@ -142,6 +142,7 @@ pub fn build(
         Vec2::new(x_right, height),
         1,
     ))?;
+    world.reserve_discs(nx * nrows);
     let mut rng = Rng::seed_from_u64(seed);
     let row_height = s * 3f64.sqrt() / 2.0;
     for j in 0..nrows {

@@ -57,6 +57,8 @@ pub(crate) struct PairInput<'a> {
     pub law: LawOptions,
     /// Overlap ratios above this are always recorded (the diagnosis limit).
     pub overlap_limit: f64,
+    /// The coefficients when they are the same for every pair (one material, damping by β).
+    pub uniform: Option<ContactCoeffs>,
 }
 
 /// Disc–disc law for the pairs `p0..p0 + states.len()` (P2–P15, P23–P25).
@@ -66,6 +68,21 @@ pub(crate) fn pair_chunk(
     states: &mut [ContactState],
     want: bool,
 ) -> ChunkStats {
+    // Two copies of the loop: with and without the summary's sums.
+    if want {
+        pair_rows::<true>(inp, p0, states)
+    } else {
+        pair_rows::<false>(inp, p0, states)
+    }
+}
+
+#[inline(always)]
+fn pair_rows<const WANT: bool>(
+    inp: &PairInput,
+    p0: usize,
+    states: &mut [ContactState],
+) -> ChunkStats {
+    let want = WANT;
     let mut st = ChunkStats::default();
     if states.is_empty() {
         return st;
@@ -106,19 +123,24 @@ pub(crate) fn pair_chunk(
             let v_n = dv.dot(e); // (P6)
             let v_s = dv.dot(t) - (w_r_i + inp.omega[j] * r_j); // (P7)
             let pc = inp.table.pair(mat_i as usize, inp.material[j] as usize);
-            let beta = if pc.zeta_factor == 0.0 {
-                pc.beta
-            } else {
-                let m_j = inp.mass[j];
-                pc.beta_for(m_i * m_j / (m_i + m_j))
-            };
-            let c = ContactCoeffs {
-                k_n: pc.k_n,
-                k_s: pc.k_s,
-                c_n: beta * pc.k_n,
-                c_s: beta * pc.k_s,
-                friction: pc.friction,
-                cohesion: pc.cohesion,
+            let c = match inp.uniform {
+                Some(c) => c,
+                None => {
+                    let beta = if pc.zeta_factor == 0.0 {
+                        pc.beta
+                    } else {
+                        let m_j = inp.mass[j];
+                        pc.beta_for(m_i * m_j / (m_i + m_j))
+                    };
+                    ContactCoeffs {
+                        k_n: pc.k_n,
+                        k_s: pc.k_s,
+                        c_n: beta * pc.k_n,
+                        c_s: beta * pc.k_s,
+                        friction: pc.friction,
+                        cohesion: pc.cohesion,
+                    }
+                }
             };
             let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut s.f_n);
             s.force = -f.normal * e - f.tangential * t;

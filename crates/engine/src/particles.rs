@@ -106,6 +106,20 @@ impl Particles {
         self.id.is_empty()
     }
 
+    /// Reserves room for `additional` more discs in every array (exactly, no doubling).
+    pub fn reserve_exact(&mut self, additional: usize) {
+        self.id.reserve_exact(additional);
+        self.position.reserve_exact(additional);
+        self.velocity.reserve_exact(additional);
+        self.theta.reserve_exact(additional);
+        self.omega.reserve_exact(additional);
+        self.radius.reserve_exact(additional);
+        self.mass.reserve_exact(additional);
+        self.inv_mass.reserve_exact(additional);
+        self.inv_inertia.reserve_exact(additional);
+        self.material.reserve_exact(additional);
+    }
+
     /// Appends a disc with precomputed mass and inertia.
     pub(crate) fn push(&mut self, id: u32, d: &DiscInit, mass: f64, inertia: f64) {
         self.id.push(id);

@@ -11,6 +11,7 @@
 
 use crate::broad_phase::neighbors::{CellMethod, NeighborBuilder};
 use crate::broad_phase::BroadPhase;
+use crate::contact::cundall_strack::ContactCoeffs;
 use crate::contact::store::{PairList, WallContactList};
 use crate::contact::LawOptions;
 use crate::error::{BlowUpKind, Diagnosis, EngineError};
@@ -29,9 +30,9 @@ use crate::walls::{Wall, Walls};
 use rayon::prelude::*;
 
 /// Discs per task of the integrator; fixed, so that sums do not depend on the thread count.
-const DISC_CHUNK: usize = 4096;
+const DISC_CHUNK: usize = 1024;
 /// Candidate pairs per task of the contact law.
-const PAIR_CHUNK: usize = 8192;
+const PAIR_CHUNK: usize = 2048;
 
 /// One chunk of the integrator's mutable arrays: index, positions, velocities, angles, spins.
 type DiscChunk<'a> = (
@@ -149,6 +150,13 @@ impl World {
             )));
         }
         Ok(())
+    }
+
+    /// Reserves memory for `additional` more discs, so that adding many discs one by one does
+    /// not over-allocate.
+    pub fn reserve_discs(&mut self, additional: usize) {
+        self.particles.reserve_exact(additional);
+        self.x_build.reserve_exact(additional);
     }
 
     /// Adds a disc; returns its id. Mass and inertia follow from the mass model.
@@ -394,6 +402,19 @@ impl World {
         self.wall_contacts.remap(&map, order.len());
     }
 
+    /// The disc–disc coefficients when every pair has the same: one material with β damping.
+    fn uniform_coeffs(&self) -> Option<ContactCoeffs> {
+        let pc = self.materials.pair(0, 0);
+        (self.materials.len() == 1 && pc.zeta_factor == 0.0).then(|| ContactCoeffs {
+            k_n: pc.k_n,
+            k_s: pc.k_s,
+            c_n: pc.beta * pc.k_n,
+            c_s: pc.beta * pc.k_s,
+            friction: pc.friction,
+            cohesion: pc.cohesion,
+        })
+    }
+
     fn compute_pair_forces(&mut self, law: LawOptions, want: bool) -> ChunkStats {
         let p = &self.particles;
         let inp = PairInput {
@@ -408,6 +429,7 @@ impl World {
             table: &self.materials,
             law,
             overlap_limit: self.params.max_overlap_ratio,
+            uniform: self.uniform_coeffs(),
         };
         let states = &mut self.pairs.state;
         let stats = &mut self.pair_stats;

@@ -1,0 +1,154 @@
+//! Test 10 of issue 2: determinism.
+//!
+//! 1. Two runs of the same set-up — a closed box with friction and damping, a source inserting
+//!    discs of random radii, a sink removing some — give bit-identical positions, velocities,
+//!    angles and spins after 4000 steps, and identical summaries every step. Any dependence on
+//!    addresses, hash-map order, uninitialised or stale scratch memory, or an unseeded generator
+//!    breaks it.
+//! 2. The same run with 1 and with 2 threads is bit-identical too: the engine splits the work in
+//!    fixed chunks (4096 discs, 8192 pairs) and sums per disc in a fixed order, so the thread
+//!    count cannot change any rounding. The test uses 12 000 discs (3 integrator chunks, several
+//!    pair chunks, the parallel neighbour build and the reordering of discs along the cells, which
+//!    starts above 4096 discs) for a few hundred steps.
+
+mod common;
+use common::*;
+use dem2d_engine::*;
+
+fn inlet_run() -> (StateBits, Vec<StepSummary>, u64, u64) {
+    let params = Params {
+        dt: 1.6e-5,
+        gravity: Vec2::new(0.0, -9.81),
+        global_damping: 0.1,
+        no_tension: true,
+        broad_phase: BroadPhase::VerletCells { skin: None },
+        seed: 42,
+        ..Params::default()
+    };
+    let mut world = World::new(params, table(0.1, 0.45, 0.0)).unwrap();
+    add_box(&mut world, 0.2, 0.2);
+    // A tilted guide plate across the middle.
+    world
+        .add_wall(Wall::fixed(
+            "guide",
+            Vec2::new(0.02, 0.12),
+            Vec2::new(0.14, 0.08),
+            0,
+        ))
+        .unwrap();
+    world
+        .add_source(Source {
+            name: "inlet".into(),
+            region: Aabb::from_corners(Vec2::new(0.01, 0.15), Vec2::new(0.12, 0.19)),
+            rate: 20_000.0,
+            initial: 40,
+            start: 0.0,
+            end: f64::INFINITY,
+            max_count: Some(400),
+            velocity: Vec2::new(1.0, -1.5),
+            omega: 0.0,
+            size: SizeDistribution::Uniform {
+                min: 0.6 * R,
+                max: 1.2 * R,
+            },
+            material: 0,
+            attempts: 20,
+            seed: 9,
+        })
+        .unwrap();
+    world.add_sink(Sink {
+        name: "corner".into(),
+        region: Aabb::from_corners(Vec2::new(0.16, 0.0), Vec2::new(0.2, 0.04)),
+        removed: 0,
+    });
+    let mut summaries = Vec::new();
+    for _ in 0..4000 {
+        summaries.push(world.step_with_summary().unwrap());
+    }
+    let inserted = world.sources().map(|(_, s)| s.inserted).sum();
+    let removed = world.sinks()[0].removed;
+    (state_bits(&world), summaries, inserted, removed)
+}
+
+#[test]
+fn two_runs_are_bit_identical() {
+    let a = inlet_run();
+    let b = inlet_run();
+    let contacts: usize = a.1.iter().map(|s| s.contacts + s.wall_contacts).sum();
+    println!(
+        "discs {} (inserted {}, removed {}), contact-steps {contacts}",
+        a.0.len(),
+        a.2,
+        a.3
+    );
+    assert!(a.2 >= 100, "the source should have inserted discs");
+    assert!(contacts > 1000, "the discs should collide");
+    assert_eq!(a.2, b.2);
+    assert_eq!(a.3, b.3);
+    assert!(a.1 == b.1, "summaries differ");
+    assert!(a.0 == b.0, "states differ");
+}
+
+fn big_run(threads: usize) -> (StateBits, Vec<StepSummary>) {
+    let (r_min, r_max) = (0.92 * R, R);
+    let dt = 0.1 * critical_time_step(disc_mass(r_min), K_N);
+    let params = Params {
+        dt,
+        gravity: Vec2::new(0.0, -9.81),
+        no_tension: true,
+        broad_phase: BroadPhase::VerletCells { skin: None },
+        threads,
+        reorder_interval: 2,
+        ..Params::default()
+    };
+    let mut world = World::new(params, table(0.3, 0.45, 0.0)).unwrap();
+    let (nx, ny) = (120, 100);
+    // Pitch 1.92 R_max, the mean diameter: about half the lattice neighbours start overlapping
+    // (by up to 4 % of R), so contacts exist from the first step.
+    let pitch = 1.92 * r_max;
+    add_box(
+        &mut world,
+        nx as f64 * pitch + r_max,
+        ny as f64 * pitch + 5.0 * r_max,
+    );
+    let mut rng = dem2d_engine::Rng::seed_from_u64(5);
+    // Inserted in a shuffled order (columns first, then rows), so the reordering along the cells
+    // changes the arrays.
+    for a in 0..nx {
+        for b in 0..ny {
+            let x = Vec2::new(r_max + a as f64 * pitch, r_max + b as f64 * pitch);
+            let v = Vec2::new(rng.range(-0.3, 0.3), rng.range(-0.3, 0.3));
+            world
+                .add_disc(DiscInit {
+                    omega: rng.range(-10.0, 10.0),
+                    ..disc(x, v, rng.range(r_min, r_max))
+                })
+                .unwrap();
+        }
+    }
+    let mut summaries = Vec::new();
+    for _ in 0..200 {
+        summaries.push(world.step_with_summary().unwrap());
+    }
+    assert!(world.pairs().len() > 2 * 8192, "several pair chunks");
+    let ids = &world.particles().id;
+    assert!(
+        ids.windows(2).any(|w| w[0] > w[1]),
+        "the discs should have been reordered along the cells"
+    );
+    (state_bits(&world), summaries)
+}
+
+#[test]
+fn one_and_two_threads_are_bit_identical() {
+    let serial = big_run(1);
+    let parallel = big_run(2);
+    let last = serial.1.last().unwrap();
+    println!(
+        "{} discs, {} contacts and {} wall contacts at the last step",
+        last.particles, last.contacts, last.wall_contacts
+    );
+    assert!(last.contacts > 10_000);
+    assert!(serial.1 == parallel.1, "summaries differ");
+    assert!(serial.0 == parallel.0, "states differ");
+}
