@@ -65,4 +65,6 @@ awk -v t="$t" -v p="$procs" -v s="$s" -v a="$atoms" -v c="$case_" -v n="$nx x $n
   printf "particle-steps/s: %.6g\n", r
   printf "particle-steps/s/core: %.6g\n", r / p
 }'
+# LAMMPS's own "% CPU use": well below 100 % means the ranks did not get their cores (shared machine)
+awk '/CPU use with/ {print "cpu_use_percent: " $1+0; exit}' "$log"
 grep '^RESULT ' "$log" | sed 's/^RESULT //' | { if [ "$case_" = flowing ]; then cat; else grep -v '^runout:'; fi; }

@@ -14,6 +14,11 @@ pub enum BlowUpKind {
     ThroughWall,
     /// A disc left the domain.
     OutsideDomain,
+    /// A disc moves more than half the smallest radius in one step (it can pass through a wall
+    /// or another disc unseen).
+    TooFast,
+    /// The total energy rose although nothing supplies energy (no source, no moving wall).
+    EnergyRising,
 }
 
 /// A diagnosis of a run that has become unphysical: where, when and the likely cause.
@@ -42,6 +47,16 @@ impl fmt::Display for Diagnosis {
             BlowUpKind::Overlap => format!("overlap of {:.3} of the radius", self.value),
             BlowUpKind::ThroughWall => "a disc's centre reached a wall".to_string(),
             BlowUpKind::OutsideDomain => "a disc left the domain".to_string(),
+            BlowUpKind::TooFast => {
+                format!(
+                    "a disc moves {:.3} of the smallest radius in one step",
+                    self.value
+                )
+            }
+            BlowUpKind::EnergyRising => format!(
+                "the total energy rose by {:.3e} J with no source of energy",
+                self.value
+            ),
         };
         write!(
             f,

@@ -7,7 +7,7 @@
 
 use crate::contact::cundall_strack::{contact_force, elastic_energy, ContactCoeffs, LawOptions};
 use crate::contact::geometry::{closest_point_on_segment, tangent};
-use crate::contact::store::ContactState;
+use crate::contact::store::{side_of, ContactState};
 use crate::material::MaterialTable;
 use crate::math::Vec2;
 
@@ -23,6 +23,9 @@ pub(crate) struct ChunkStats {
     pub rotational: f64,
     pub potential: f64,
     pub max_disp2: f64,
+    pub max_speed2: f64,
+    /// A disc (index) whose centre crossed a wall (index).
+    pub crossed: Option<(usize, usize)>,
     pub finite_check: f64,
 }
 
@@ -38,6 +41,8 @@ impl ChunkStats {
         self.rotational += o.rotational;
         self.potential += o.potential;
         self.max_disp2 = self.max_disp2.max(o.max_disp2);
+        self.max_speed2 = self.max_speed2.max(o.max_speed2);
+        self.crossed = self.crossed.or(o.crossed);
         self.finite_check += o.finite_check;
         self
     }
@@ -166,6 +171,7 @@ fn pair_rows<const WANT: bool>(
 /// What the wall kernel reads.
 pub(crate) struct WallInput<'a> {
     pub disc: &'a [u32],
+    pub side: &'a [i8],
     pub wall: &'a [u16],
     pub position: &'a [Vec2],
     pub velocity: &'a [Vec2],
@@ -194,11 +200,24 @@ pub(crate) fn wall_contacts(
         let w = inp.wall[p] as usize;
         let r = inp.radius[i];
         let x = inp.position[i];
-        let d = closest_point_on_segment(x, inp.wall_p[w], inp.wall_q[w]) - x;
+        let (a, b) = (inp.wall_p[w], inp.wall_q[w]);
+        let d = closest_point_on_segment(x, a, b) - x;
         let dist2 = d.length_squared();
         if dist2 >= r * r {
             *s = ContactState::default();
             continue;
+        }
+        // The centre changed sides of the wall within the segment: the disc passed through.
+        let side = side_of(x, a, b);
+        let along = (x - a).dot(b - a);
+        if st.crossed.is_none()
+            && inp.side[p] != 0
+            && side != 0
+            && side != inp.side[p]
+            && along > 0.0
+            && along < (b - a).length_squared()
+        {
+            st.crossed = Some((i, w));
         }
         let dist = dist2.sqrt();
         let overlap = r - dist;

@@ -27,6 +27,7 @@
 
 pub mod broad_phase;
 pub mod contact;
+pub mod diagnose;
 pub mod error;
 mod forces;
 pub mod integrate;
@@ -44,6 +45,7 @@ pub mod world;
 
 pub use broad_phase::BroadPhase;
 pub use contact::{LawOptions, NormalForceMode};
+pub use diagnose::EnergyWatch;
 pub use error::{BlowUpKind, Diagnosis, EngineError};
 pub use material::{Damping, Material, MaterialTable, PairCoeffs};
 pub use math::{Aabb, Vec2};

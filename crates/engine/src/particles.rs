@@ -181,6 +181,11 @@ impl Particles {
         self.radius.iter().copied().fold(0.0, f64::max)
     }
 
+    /// Smallest radius (m), +∞ when empty.
+    pub fn min_radius(&self) -> f64 {
+        self.radius.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+
     /// Smallest mass (kg), +∞ when empty.
     pub fn min_mass(&self) -> f64 {
         self.mass.iter().copied().fold(f64::INFINITY, f64::min)

@@ -92,6 +92,8 @@ pub struct World {
     pool: Option<rayon::ThreadPool>,
     pair_stats: Vec<ChunkStats>,
     disc_stats: Vec<ChunkStats>,
+    /// Smallest radius present (m), for the too-fast check.
+    r_min: f64,
 }
 
 impl World {
@@ -137,6 +139,7 @@ impl World {
             pool,
             pair_stats: Vec::new(),
             disc_stats: Vec::new(),
+            r_min: f64::INFINITY,
         })
     }
 
@@ -181,6 +184,7 @@ impl World {
         })?;
         self.particles.push(id, &d, m, inertia);
         self.x_build.push(d.position);
+        self.r_min = self.r_min.min(d.radius);
         self.needs_rebuild = true;
         self.dt_checked = false;
         Ok(id)
@@ -459,6 +463,7 @@ impl World {
         let p = &self.particles;
         let inp = WallInput {
             disc: &self.wall_contacts.disc,
+            side: &self.wall_contacts.side,
             wall: &self.wall_contacts.wall,
             position: &p.position,
             velocity: &p.velocity,
@@ -609,6 +614,58 @@ impl World {
                 ),
             })));
         }
+        if let Some((i, w)) = walls.crossed {
+            let p = &self.particles;
+            let ratio = self
+                .critical_time_step()
+                .map_or(f64::NAN, |c| self.params.dt / c);
+            return Err(EngineError::BlowUp(Box::new(Diagnosis {
+                kind: BlowUpKind::ThroughWall,
+                step: self.step,
+                time: self.time(),
+                disc_ids: vec![p.id[i]],
+                positions: vec![p.position[i]],
+                value: f64::NAN,
+                advice: format!(
+                    "disc {} crossed wall '{}'. Likely causes: the wall is too soft for the load or \
+                     the impact speed (raise its k_n), or Δt is too large (Δt = {:.3e} s is {ratio:.3} \
+                     of Δt_critical; try a safety factor of 0.1)",
+                    p.id[i], self.walls.walls[w].name, self.params.dt
+                ),
+            })));
+        }
+        let r_min = self.r_min;
+        let step_len = discs.max_speed2.sqrt() * self.params.dt;
+        if step_len > 0.5 * r_min {
+            let p = &self.particles;
+            let i = (0..p.len())
+                .max_by(|&a, &b| {
+                    let (va, vb) = (
+                        p.velocity[a].length_squared(),
+                        p.velocity[b].length_squared(),
+                    );
+                    va.total_cmp(&vb)
+                })
+                .unwrap_or(0);
+            let ratio = self
+                .critical_time_step()
+                .map_or(f64::NAN, |c| self.params.dt / c);
+            return Err(EngineError::BlowUp(Box::new(Diagnosis {
+                kind: BlowUpKind::TooFast,
+                step: self.step,
+                time: self.time(),
+                disc_ids: vec![p.id[i]],
+                positions: vec![p.position[i]],
+                value: step_len / r_min,
+                advice: format!(
+                    "speed {:.3e} m/s × Δt = {:.3e} m per step; a disc may tunnel through a wall or a \
+                     disc. Reduce Δt (now {ratio:.3} of Δt_critical; try a safety factor of 0.1) or \
+                     check the velocities of sources and walls",
+                    p.velocity[i].length(),
+                    step_len
+                ),
+            })));
+        }
         if let Some(domain) = self.params.domain {
             if let Some(i) = self
                 .particles
@@ -711,6 +768,7 @@ impl World {
                 self.next_id = self.next_id.wrapping_add(1);
                 self.particles.push(id, &d, m, inertia);
                 self.x_build.push(d.position);
+                self.r_min = self.r_min.min(d.radius);
                 self.needs_rebuild = true;
             }
         }
@@ -808,6 +866,7 @@ impl World {
         for src in &s.sources {
             world.check_material(src.material, &format!("source '{}'", src.name))?;
         }
+        world.r_min = s.particles.min_radius();
         world.particles = s.particles;
         world.pairs = s.pairs;
         world.pairs.build_reverse();
@@ -894,24 +953,23 @@ impl World {
     /// last step (computed at the positions one step earlier).
     pub fn for_each_contact(&self, mut f: impl FnMut(ContactView)) {
         let p = &self.particles;
-        if self.pairs.discs() == p.len() {
-            for i in 0..p.len() {
-                for k in self.pairs.row(i) {
-                    let j = self.pairs.j[k] as usize;
-                    let d = p.position[j] - p.position[i];
-                    let dist = d.length();
-                    let overlap = p.radius[i] + p.radius[j] - dist;
-                    if overlap > 0.0 && dist > 0.0 {
-                        let e = d / dist;
-                        f(ContactView {
-                            a: i,
-                            b: Partner::Disc(j),
-                            normal: e,
-                            point: p.position[i] + e * p.radius[i],
-                            overlap,
-                            force: self.pairs.state[k].force,
-                        });
-                    }
+        // Discs inserted since the last step have no rows yet: they touch nothing.
+        for i in 0..self.pairs.discs().min(p.len()) {
+            for k in self.pairs.row(i) {
+                let j = self.pairs.j[k] as usize;
+                let d = p.position[j] - p.position[i];
+                let dist = d.length();
+                let overlap = p.radius[i] + p.radius[j] - dist;
+                if overlap > 0.0 && dist > 0.0 {
+                    let e = d / dist;
+                    f(ContactView {
+                        a: i,
+                        b: Partner::Disc(j),
+                        normal: e,
+                        point: p.position[i] + e * p.radius[i],
+                        overlap,
+                        force: self.pairs.state[k].force,
+                    });
                 }
             }
         }

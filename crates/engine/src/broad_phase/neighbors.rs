@@ -3,7 +3,7 @@
 
 use super::{CellGrid, CellLayout, LinkedCellList};
 use crate::contact::geometry::distance_squared_to_segment;
-use crate::contact::store::{ContactState, PairList, WallContactList};
+use crate::contact::store::{side_of, ContactState, PairList, WallContactList};
 use crate::math::Vec2;
 use rayon::prelude::*;
 
@@ -192,6 +192,7 @@ impl NeighborBuilder {
         next.wall.clear();
         next.disc.clear();
         next.state.clear();
+        next.side.clear();
         let old_rows = walls.first.len().saturating_sub(1);
         for i in 0..positions.len() {
             let old = if i < old_rows { walls.row(i) } else { 0..0 };
@@ -212,6 +213,12 @@ impl NeighborBuilder {
                     walls.state[q].history()
                 } else {
                     ContactState::default()
+                });
+                let w = w as usize;
+                next.side.push(if hit && walls.side[q] != 0 {
+                    walls.side[q]
+                } else {
+                    side_of(positions[i], wall_p[w], wall_q[w])
                 });
             }
             next.first.push(next.wall.len() as u32);

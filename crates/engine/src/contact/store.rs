@@ -136,6 +136,17 @@ pub struct WallContactList {
     pub disc: Vec<u32>,
     /// History and last force (on the disc) of each candidate.
     pub state: Vec<ContactState>,
+    /// Side of the wall's line (sign of (Q − P) × (x − P)) the disc's centre was on when the
+    /// candidate appeared; a change while the centre is within the segment means the disc
+    /// passed through the wall.
+    pub side: Vec<i8>,
+}
+
+/// The side of the line P→Q that `x` is on: +1 left, −1 right, 0 on it.
+#[inline(always)]
+pub fn side_of(x: Vec2, p: Vec2, q: Vec2) -> i8 {
+    let c = (q - p).perp_dot(x - p);
+    (c > 0.0) as i8 - (c < 0.0) as i8
 }
 
 impl WallContactList {
@@ -157,7 +168,7 @@ impl WallContactList {
 
     /// Renumbers discs as [`PairList::remap`] does.
     pub(crate) fn remap(&mut self, map: &[u32], n_new: usize) {
-        let mut entries: Vec<(u32, u16, ContactState)> = Vec::with_capacity(self.wall.len());
+        let mut entries: Vec<(u32, u16, ContactState, i8)> = Vec::with_capacity(self.wall.len());
         for (i, &new) in map
             .iter()
             .enumerate()
@@ -165,7 +176,7 @@ impl WallContactList {
         {
             if new != u32::MAX {
                 for p in self.row(i) {
-                    entries.push((new, self.wall[p], self.state[p].history()));
+                    entries.push((new, self.wall[p], self.state[p].history(), self.side[p]));
                 }
             }
         }
@@ -175,11 +186,13 @@ impl WallContactList {
         self.wall.clear();
         self.disc.clear();
         self.state.clear();
-        for &(a, w, s) in &entries {
+        self.side.clear();
+        for &(a, w, s, side) in &entries {
             self.first[a as usize + 1] += 1;
             self.wall.push(w);
             self.disc.push(a);
             self.state.push(s);
+            self.side.push(side);
         }
         for k in 0..n_new {
             self.first[k + 1] += self.first[k];

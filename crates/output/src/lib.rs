@@ -1,0 +1,45 @@
+//! # dem2d-output
+//!
+//! The files of a dem2d run, in one directory (names in [`names`]):
+//! - `run.toml`: the fully resolved scenario, under a comment naming the dem2d version;
+//! - `timeseries.csv`: one row per recorded step (columns in [`csv`]);
+//! - `particles_NNNNNN.vtu`: particle snapshots, VTK XML unstructured grids with binary
+//!   appended data (raw, UInt64 headers; fields in [`vtu`]), and `particles.pvd`, their
+//!   collection, so that ParaView opens the run as one time series;
+//! - `walls.vtp`: the walls as VTK XML poly-data lines (and, when a wall moves,
+//!   `walls_NNNNNN.vtp` with `walls.pvd`);
+//! - `energy.png`, `particles.png`: plots of the time series ([`plots`]).
+//!
+//! Every file but the CSV is written to a temporary name and renamed, and the pvd is rewritten
+//! after each snapshot, so a run that stops at any point leaves valid files. All quantities
+//! are SI (m, s, kg, N, J, rad).
+//!
+//! The readers ([`read_snapshot`], [`read_pvd`], [`read_walls`], [`read_timeseries`]) read
+//! these files back, for tests and for `dem2d render`.
+
+#![warn(missing_docs)]
+
+pub mod atomic;
+pub mod csv;
+pub mod error;
+pub mod glyphs;
+pub mod plots;
+pub mod pngio;
+pub mod pvd;
+pub mod read;
+pub mod run;
+pub mod vtp;
+pub mod vtu;
+
+mod num;
+mod vtk;
+mod xml;
+
+pub use csv::read_timeseries;
+pub use dem2d_engine::Vec2;
+pub use error::OutputError;
+pub use plots::write_plots;
+pub use pvd::read_pvd;
+pub use read::{read_snapshot, read_walls, read_walls_at, Snapshot};
+pub use run::{names, RunOutput};
+pub use vtp::WallSegment;

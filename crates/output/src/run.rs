@@ -1,0 +1,228 @@
+//! [`RunOutput`]: the files of one run in one directory, written as the run goes.
+
+use crate::atomic::write_atomic;
+use crate::csv::{sanitize_names, CsvWriter};
+use crate::error::OutputError;
+use crate::plots::{write_series_plots, Series};
+use crate::pvd::write_pvd;
+use crate::vtp::{vtp_bytes, WallSegment};
+use crate::vtu::{vtu_bytes, SnapshotData};
+use dem2d_engine::{Partner, StepSummary, World};
+use std::path::{Path, PathBuf};
+
+/// File names inside a run directory, for scripts and for `dem2d render`.
+pub mod names {
+    /// The resolved scenario.
+    pub const RUN_TOML: &str = "run.toml";
+    /// The time series.
+    pub const TIMESERIES: &str = "timeseries.csv";
+    /// The collection of particle snapshots.
+    pub const PARTICLES_PVD: &str = "particles.pvd";
+    /// The walls at t = 0.
+    pub const WALLS_VTP: &str = "walls.vtp";
+    /// The collection of wall snapshots (only when a wall moves).
+    pub const WALLS_PVD: &str = "walls.pvd";
+    /// The energy plot.
+    pub const ENERGY_PNG: &str = "energy.png";
+    /// The disc-count plot.
+    pub const PARTICLES_PNG: &str = "particles.png";
+
+    /// The particle snapshot number `k`: `particles_NNNNNN.vtu`.
+    pub fn particles_vtu(k: usize) -> String {
+        format!("particles_{k:06}.vtu")
+    }
+
+    /// The wall snapshot number `k`: `walls_NNNNNN.vtp`.
+    pub fn walls_vtp(k: usize) -> String {
+        format!("walls_{k:06}.vtp")
+    }
+}
+
+/// The walls of `world` in their current positions, with the force of the last step.
+pub fn wall_segments(world: &World) -> Vec<WallSegment> {
+    let w = world.walls();
+    (0..w.len())
+        .map(|k| WallSegment {
+            name: w.walls[k].name.clone(),
+            p: w.p[k],
+            q: w.q[k],
+            force: w.force[k],
+        })
+        .collect()
+}
+
+/// Per disc, the sum of the magnitudes of its contact forces (N) over disc–disc and disc–wall
+/// contacts, from [`World::for_each_contact`].
+pub fn contact_force_sums(world: &World) -> Vec<f64> {
+    let n = world.particles().len();
+    let mut sum = vec![0.0; n];
+    world.for_each_contact(|c| {
+        let f = c.force.length();
+        if let Some(s) = sum.get_mut(c.a) {
+            *s += f;
+        }
+        if let Partner::Disc(j) = c.b {
+            if let Some(s) = sum.get_mut(j) {
+                *s += f;
+            }
+        }
+    });
+    sum
+}
+
+/// The output files of one run, in one directory.
+///
+/// ```no_run
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// # let mut world: dem2d_engine::World = unimplemented!();
+/// use dem2d_output::RunOutput;
+/// let mut out = RunOutput::create("out".as_ref(), &world, "[time]\nend = 1.0\n")?;
+/// for _ in 0..10 {
+///     let summary = world.step_with_summary()?;
+///     out.record(&world, &summary)?;
+/// }
+/// out.finish()?;
+/// # Ok(()) }
+/// ```
+#[derive(Debug)]
+pub struct RunOutput {
+    dir: PathBuf,
+    csv: CsvWriter,
+    snapshots: Vec<(f64, String)>,
+    wall_snapshots: Vec<(f64, String)>,
+    walls_move: bool,
+    series: Series,
+}
+
+impl RunOutput {
+    /// Creates `dir` (and its parents), writes `run.toml` (`resolved_toml` under a header
+    /// comment naming the dem2d version) and `walls.vtp` (the walls at their initial
+    /// positions), and opens `timeseries.csv` with its header row. Snapshot files
+    /// (`particles_*.vtu`, `walls_*.vtp`) left in `dir` by an earlier run are removed.
+    pub fn create(dir: &Path, world: &World, resolved_toml: &str) -> Result<Self, OutputError> {
+        std::fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))?;
+        remove_old_snapshots(dir)?;
+        let header = format!(
+            "# dem2d {} — the fully resolved scenario of this run (defaults filled in).\n\
+             # Run it again with: dem2d run {}\n\n",
+            env!("CARGO_PKG_VERSION"),
+            names::RUN_TOML
+        );
+        write_atomic(
+            &dir.join(names::RUN_TOML),
+            format!("{header}{resolved_toml}").as_bytes(),
+        )?;
+        let walls = wall_segments(world);
+        write_atomic(
+            &dir.join(names::WALLS_VTP),
+            &vtp_bytes(&walls, world.time()),
+        )?;
+        let wall_names: Vec<&str> = walls.iter().map(|w| w.name.as_str()).collect();
+        let csv = CsvWriter::create(&dir.join(names::TIMESERIES), &sanitize_names(&wall_names))?;
+        write_pvd(&dir.join(names::PARTICLES_PVD), &[])?;
+        let walls_move = world.walls().any_moving();
+        if walls_move {
+            write_pvd(&dir.join(names::WALLS_PVD), &[])?;
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            csv,
+            snapshots: Vec::new(),
+            wall_snapshots: Vec::new(),
+            walls_move,
+            series: Series::default(),
+        })
+    }
+
+    /// The run directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Number of particle snapshots written so far.
+    pub fn snapshot_count(&self) -> usize {
+        self.snapshots.len()
+    }
+
+    /// Records a time-series row and a particle snapshot: see [`Self::record_row`] and
+    /// [`Self::record_snapshot`].
+    pub fn record(&mut self, world: &World, summary: &StepSummary) -> Result<(), OutputError> {
+        self.record_row(world, summary)?;
+        self.record_snapshot(world, summary)
+    }
+
+    /// Appends one row to `timeseries.csv` (flushed): the counts and energies of `summary`
+    /// (the state at `summary.time`) and the force on each wall during the last step
+    /// (`world.walls().force`).
+    pub fn record_row(&mut self, world: &World, summary: &StepSummary) -> Result<(), OutputError> {
+        self.csv.row(summary, &world.walls().force)?;
+        self.series.push(summary);
+        Ok(())
+    }
+
+    /// Writes the particle snapshot `particles_NNNNNN.vtu` (NNNNNN counts snapshots from 0) of
+    /// the discs of `world`, stamped with `TIME = summary.time` and `CYCLE = summary.step`,
+    /// and rewrites `particles.pvd`; when a wall moves, also `walls_NNNNNN.vtp` and
+    /// `walls.pvd`.
+    ///
+    /// After `World::step_with_summary` the discs are one step past `summary.time` (positions
+    /// x^{N+1}, velocities v^{N+½}): the snapshot is labelled with the summary's time so that it
+    /// lines up with the time-series row, one Δt early.
+    pub fn record_snapshot(
+        &mut self,
+        world: &World,
+        summary: &StepSummary,
+    ) -> Result<(), OutputError> {
+        let k = self.snapshots.len();
+        let p = world.particles();
+        let cf = contact_force_sums(world);
+        let data = SnapshotData {
+            time: summary.time,
+            step: summary.step,
+            id: &p.id,
+            position: &p.position,
+            velocity: &p.velocity,
+            radius: &p.radius,
+            omega: &p.omega,
+            material: &p.material,
+            contact_force: &cf,
+        };
+        let name = names::particles_vtu(k);
+        write_atomic(&self.dir.join(&name), &vtu_bytes(&data))?;
+        self.snapshots.push((summary.time, name));
+        write_pvd(&self.dir.join(names::PARTICLES_PVD), &self.snapshots)?;
+        if self.walls_move {
+            let name = names::walls_vtp(k);
+            write_atomic(
+                &self.dir.join(&name),
+                &vtp_bytes(&wall_segments(world), summary.time),
+            )?;
+            self.wall_snapshots.push((summary.time, name));
+            write_pvd(&self.dir.join(names::WALLS_PVD), &self.wall_snapshots)?;
+        }
+        Ok(())
+    }
+
+    /// Flushes the time series and writes `energy.png` and `particles.png`.
+    pub fn finish(mut self) -> Result<(), OutputError> {
+        self.csv.flush()?;
+        write_series_plots(&self.dir, &self.series)
+    }
+}
+
+/// Removes `particles_*.vtu` and `walls_*.vtp` files (our names only) from `dir`.
+fn remove_old_snapshots(dir: &Path) -> Result<(), OutputError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| OutputError::io(dir, e))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let ours = |prefix: &str, ext: &str| {
+            name.strip_prefix(prefix)
+                .and_then(|r| r.strip_suffix(ext))
+                .is_some_and(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit()))
+        };
+        if ours("particles_", ".vtu") || ours("walls_", ".vtp") {
+            std::fs::remove_file(entry.path()).map_err(|e| OutputError::io(entry.path(), e))?;
+        }
+    }
+    Ok(())
+}
