@@ -409,7 +409,7 @@ impl World {
     /// The disc–disc coefficients when every pair has the same: one material with β damping.
     fn uniform_coeffs(&self) -> Option<ContactCoeffs> {
         let pc = self.materials.pair(0, 0);
-        (self.materials.len() == 1 && pc.zeta_factor == 0.0).then(|| ContactCoeffs {
+        (self.materials.len() == 1 && pc.zeta_factor == 0.0).then_some(ContactCoeffs {
             k_n: pc.k_n,
             k_s: pc.k_s,
             c_n: pc.beta * pc.k_n,

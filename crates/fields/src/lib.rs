@@ -40,7 +40,7 @@ pub use fields::{Axis, Fields, Profile, TimeAverage};
 pub use grid::Grid;
 pub use input::{contacts_of_world, CgContact, CgInput, CgPartner, Snapshot};
 pub use kernel::{Kernel, PreparedKernel};
-pub use run::{run_on_snapshots, FieldsRecorder, RunConfig, RunSummary};
+pub use run::{run_on_snapshots, run_on_snapshots_with, FieldsRecorder, RunConfig, RunSummary};
 pub use vti::{profile_csv, vti_bytes, write_profile_csv, write_vti, Encoding, PvdSeries};
 
 /// Errors of coarse-graining and its writers.

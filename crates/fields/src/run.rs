@@ -9,7 +9,7 @@
 //! - `profile_y.csv`: the profile of the average over every sample of the run.
 
 use crate::coarse::{CgConfig, Coarse};
-use crate::fields::{Axis, TimeAverage};
+use crate::fields::{Axis, Fields, TimeAverage};
 use crate::input::{CgInput, Snapshot};
 use crate::vti::{join, write_profile_csv, write_vti, Encoding, PvdSeries};
 use crate::CgError;
@@ -102,6 +102,17 @@ impl FieldsRecorder {
 
     /// Coarse-grains one sample.
     pub fn add(&mut self, input: &CgInput) -> Result<(), CgError> {
+        self.add_with(input, &mut |_, _| {})
+    }
+
+    /// As [`FieldsRecorder::add`], and when the sample completes a window calls
+    /// `on_frame(k, &frame)` with the frame's number k (from 0) and its time-averaged fields,
+    /// after the frame's files are written (for pictures of the frames, say).
+    pub fn add_with(
+        &mut self,
+        input: &CgInput,
+        on_frame: &mut dyn FnMut(usize, &Fields),
+    ) -> Result<(), CgError> {
         let f = Coarse::from_input(input, &self.cfg.cg)?;
         self.window.add(&f)?;
         if self.cfg.profile.is_some() {
@@ -109,7 +120,7 @@ impl FieldsRecorder {
         }
         self.summary.samples += 1;
         if self.window.len() >= self.cfg.window {
-            self.flush()?;
+            self.flush(on_frame)?;
         }
         Ok(())
     }
@@ -119,7 +130,7 @@ impl FieldsRecorder {
         self.add(&Snapshot::from_world(world).input())
     }
 
-    fn flush(&mut self) -> Result<(), CgError> {
+    fn flush(&mut self, on_frame: &mut dyn FnMut(usize, &Fields)) -> Result<(), CgError> {
         let Some(f) = self.window.mean() else {
             return Ok(());
         };
@@ -138,12 +149,22 @@ impl FieldsRecorder {
             self.summary.files.push(path);
         }
         self.summary.frames += 1;
+        on_frame(k, &f);
         Ok(())
     }
 
     /// Writes the last, possibly partial, window, the `.pvd` and the run-averaged profile.
-    pub fn finish(mut self) -> Result<RunSummary, CgError> {
-        self.flush()?;
+    pub fn finish(self) -> Result<RunSummary, CgError> {
+        self.finish_with(&mut |_, _| {})
+    }
+
+    /// As [`FieldsRecorder::finish`], calling `on_frame` for the last window's frame (see
+    /// [`FieldsRecorder::add_with`]).
+    pub fn finish_with(
+        mut self,
+        on_frame: &mut dyn FnMut(usize, &Fields),
+    ) -> Result<RunSummary, CgError> {
+        self.flush(on_frame)?;
         if self.cfg.write_vti && !self.pvd.is_empty() {
             let path = join(&self.dir, &format!("{}.pvd", self.cfg.prefix));
             self.pvd.write(&path)?;
@@ -180,10 +201,27 @@ where
     I: IntoIterator<Item = Result<Snapshot, E>>,
     E: Into<Box<dyn std::error::Error + Send + Sync>>,
 {
+    run_on_snapshots_with(snapshots, cfg, out_dir, |_, _| {})
+}
+
+/// As [`run_on_snapshots`], calling `on_frame(k, &frame)` with each frame's number k (from 0)
+/// and its time-averaged fields once the frame's files are written (see
+/// [`FieldsRecorder::add_with`]).
+pub fn run_on_snapshots_with<I, E, F>(
+    snapshots: I,
+    cfg: &RunConfig,
+    out_dir: &Path,
+    mut on_frame: F,
+) -> Result<RunSummary, CgError>
+where
+    I: IntoIterator<Item = Result<Snapshot, E>>,
+    E: Into<Box<dyn std::error::Error + Send + Sync>>,
+    F: FnMut(usize, &Fields),
+{
     let mut rec = FieldsRecorder::new(cfg.clone(), out_dir)?;
     for s in snapshots {
         let s = s.map_err(|e| CgError::Snapshot(e.into()))?;
-        rec.add(&s.input())?;
+        rec.add_with(&s.input(), &mut on_frame)?;
     }
-    rec.finish()
+    rec.finish_with(&mut on_frame)
 }

@@ -6,6 +6,9 @@
 //! - `particles_NNNNNN.vtu`: particle snapshots, VTK XML unstructured grids with binary
 //!   appended data (raw, UInt64 headers; fields in [`vtu`]), and `particles.pvd`, their
 //!   collection, so that ParaView opens the run as one time series;
+//! - `contacts_NNNNNN.vtp`: with each particle snapshot, its touching contacts as VTK XML
+//!   poly-data lines (disc ids, wall index, force, normal force, overlap; see [`contacts`]),
+//!   and `contacts.pvd`, their collection;
 //! - `walls.vtp`: the walls as VTK XML poly-data lines (and, when a wall moves,
 //!   `walls_NNNNNN.vtp` with `walls.pvd`);
 //! - `energy.png`, `particles.png`: plots of the time series ([`plots`]).
@@ -14,12 +17,14 @@
 //! after each snapshot, so a run that stops at any point leaves valid files. All quantities
 //! are SI (m, s, kg, N, J, rad).
 //!
-//! The readers ([`read_snapshot`], [`read_pvd`], [`read_walls`], [`read_timeseries`]) read
-//! these files back, for tests and for `dem2d render`.
+//! The readers ([`read_snapshot`], [`read_contacts`], [`read_snapshot_with_contacts`],
+//! [`read_pvd`], [`read_walls`], [`read_timeseries`]) read these files back, for tests,
+//! `dem2d render` and `dem2d fields`.
 
 #![warn(missing_docs)]
 
 pub mod atomic;
+pub mod contacts;
 pub mod csv;
 pub mod error;
 pub mod glyphs;
@@ -35,11 +40,15 @@ mod num;
 mod vtk;
 mod xml;
 
+pub use contacts::{contact_records, ContactRecord};
 pub use csv::read_timeseries;
 pub use dem2d_engine::Vec2;
 pub use error::OutputError;
 pub use plots::write_plots;
 pub use pvd::read_pvd;
-pub use read::{read_snapshot, read_walls, read_walls_at, Snapshot};
+pub use read::{
+    contacts_path_for, read_contacts, read_contacts_at, read_snapshot, read_snapshot_with_contacts,
+    read_walls, read_walls_at, Snapshot,
+};
 pub use run::{names, RunOutput};
 pub use vtp::WallSegment;

@@ -1,6 +1,7 @@
 //! Readers for the files this crate writes: particle snapshots (`.vtu`), walls (`.vtp`) and the
 //! generic appended-data layout under them. Used by the tests and by `dem2d render`.
 
+use crate::contacts::ContactRecord;
 use crate::error::OutputError;
 use crate::vtp::WallSegment;
 use crate::xml::tags;
@@ -26,6 +27,8 @@ pub struct Snapshot {
     pub material: Vec<u16>,
     /// Sum of the contact-force magnitudes on each disc (N).
     pub contact_force: Vec<f64>,
+    /// Masses (kg); empty when read from a file written before masses were saved.
+    pub mass: Vec<f64>,
 }
 
 impl Snapshot {
@@ -211,6 +214,21 @@ impl VtkFile {
             .collect())
     }
 
+    /// An Int64 array.
+    fn i64s(&self, section: &str, name: &str) -> Result<Vec<i64>, OutputError> {
+        let a = self.find(section, name)?;
+        if a.ty != "Int64" || a.comps != 1 || a.bytes.len() % 8 != 0 {
+            return Err(OutputError::format(
+                &self.path,
+                format!("array '{name}': expected Int64 × 1"),
+            ));
+        }
+        Ok(a.bytes
+            .chunks_exact(8)
+            .map(|c| i64::from_le_bytes(c.try_into().unwrap()))
+            .collect())
+    }
+
     fn time(&self) -> Result<f64, OutputError> {
         self.f64s("FieldData", "TIME", 1)?
             .first()
@@ -239,6 +257,11 @@ pub fn read_snapshot(path: &Path) -> Result<Snapshot, OutputError> {
             .map(|x| x as u16)
             .collect(),
         contact_force: f.f64s("PointData", "contact_force", 1)?,
+        mass: if f.find("PointData", "mass").is_ok() {
+            f.f64s("PointData", "mass", 1)?
+        } else {
+            Vec::new()
+        },
     };
     let n = s.id.len();
     let lens = [
@@ -249,10 +272,13 @@ pub fn read_snapshot(path: &Path) -> Result<Snapshot, OutputError> {
         s.material.len(),
         s.contact_force.len(),
     ];
-    if lens.iter().any(|&l| l != n) {
+    if lens.iter().any(|&l| l != n) || !(s.mass.is_empty() || s.mass.len() == n) {
         return Err(OutputError::format(
             path,
-            format!("arrays of different lengths: {n} ids, others {lens:?}"),
+            format!(
+                "arrays of different lengths: {n} ids, others {lens:?}, {} masses",
+                s.mass.len()
+            ),
         ));
     }
     Ok(s)
@@ -294,4 +320,95 @@ pub fn read_walls_at(path: &Path) -> Result<(f64, Vec<WallSegment>), OutputError
 /// Reads the walls of a `.vtp` file written by this crate.
 pub fn read_walls(path: &Path) -> Result<Vec<WallSegment>, OutputError> {
     read_walls_at(path).map(|(_, w)| w)
+}
+
+/// Reads the contacts of a `contacts_NNNNNN.vtp` file written by [`crate::RunOutput::record`];
+/// also returns its `TIME` (s).
+pub fn read_contacts_at(path: &Path) -> Result<(f64, Vec<ContactRecord>), OutputError> {
+    let f = VtkFile::read(path)?;
+    let bad = |m: String| OutputError::format(path, m);
+    let pts = f.vec2s("Points", "")?;
+    let i = f.i64s("CellData", "i")?;
+    let n = i.len();
+    let j = f.i64s("CellData", "j")?;
+    let wall = f.i64s("CellData", "wall")?;
+    let force = f.vec2s("CellData", "force")?;
+    let normal_force = f.f64s("CellData", "normal_force", 1)?;
+    let overlap = f.f64s("CellData", "overlap", 1)?;
+    let lens = [
+        j.len(),
+        wall.len(),
+        force.len(),
+        normal_force.len(),
+        overlap.len(),
+    ];
+    if pts.len() != 2 * n || lens.iter().any(|&l| l != n) {
+        return Err(bad(format!(
+            "{n} contacts but {} points and cell arrays of lengths {lens:?}",
+            pts.len()
+        )));
+    }
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        let id = |v: i64, what: &str| {
+            u32::try_from(v).map_err(|_| bad(format!("contact {k}: {what} = {v} is not a disc id")))
+        };
+        let (j, wall) = match (j[k], wall[k]) {
+            (jj, -1) => (Some(id(jj, "j")?), None),
+            (-1, w) if w >= 0 => (None, Some(w as usize)),
+            (jj, w) => {
+                return Err(bad(format!(
+                    "contact {k}: j = {jj}, wall = {w}: exactly one must be −1"
+                )))
+            }
+        };
+        out.push(ContactRecord {
+            i: id(i[k], "i")?,
+            j,
+            wall,
+            a_point: pts[2 * k],
+            b_point: pts[2 * k + 1],
+            force: force[k],
+            normal_force: normal_force[k],
+            overlap: overlap[k],
+        });
+    }
+    Ok((f.time()?, out))
+}
+
+/// Reads the contacts of a `contacts_NNNNNN.vtp` file written by [`crate::RunOutput::record`].
+pub fn read_contacts(path: &Path) -> Result<Vec<ContactRecord>, OutputError> {
+    read_contacts_at(path).map(|(_, c)| c)
+}
+
+/// The contacts file that goes with the particle snapshot `vtu`: `particles_NNNNNN.vtu` →
+/// `contacts_NNNNNN.vtp` in the same directory; `None` if the name is not of that form.
+pub fn contacts_path_for(vtu: &Path) -> Option<std::path::PathBuf> {
+    let name = vtu.file_name()?.to_str()?;
+    let digits = name.strip_prefix("particles_")?.strip_suffix(".vtu")?;
+    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    Some(vtu.with_file_name(format!("contacts_{digits}.vtp")))
+}
+
+/// Reads the particle snapshot `vtu` and its contacts (the `contacts_NNNNNN.vtp` beside it,
+/// see [`contacts_path_for`]). The contacts are `None` when that file does not exist (a run
+/// written before contacts were saved); a contacts file with another `TIME` than the snapshot
+/// is an error.
+pub fn read_snapshot_with_contacts(
+    vtu: &Path,
+) -> Result<(Snapshot, Option<Vec<ContactRecord>>), OutputError> {
+    let snap = read_snapshot(vtu)?;
+    let Some(path) = contacts_path_for(vtu).filter(|p| p.exists()) else {
+        return Ok((snap, None));
+    };
+    let (t, contacts) = read_contacts_at(&path)?;
+    if t.to_bits() != snap.time.to_bits() {
+        return Err(OutputError::format(
+            &path,
+            format!("TIME = {t} s but the particle snapshot has {} s", snap.time),
+        ));
+    }
+    Ok((snap, Some(contacts)))
 }

@@ -1,6 +1,7 @@
 //! [`RunOutput`]: the files of one run in one directory, written as the run goes.
 
 use crate::atomic::write_atomic;
+use crate::contacts::{contact_records, contacts_vtp_bytes};
 use crate::csv::{sanitize_names, CsvWriter};
 use crate::error::OutputError;
 use crate::plots::{write_series_plots, Series};
@@ -26,10 +27,17 @@ pub mod names {
     pub const ENERGY_PNG: &str = "energy.png";
     /// The disc-count plot.
     pub const PARTICLES_PNG: &str = "particles.png";
+    /// The collection of contact snapshots.
+    pub const CONTACTS_PVD: &str = "contacts.pvd";
 
     /// The particle snapshot number `k`: `particles_NNNNNN.vtu`.
     pub fn particles_vtu(k: usize) -> String {
         format!("particles_{k:06}.vtu")
+    }
+
+    /// The contacts of particle snapshot number `k`: `contacts_NNNNNN.vtp`.
+    pub fn contacts_vtp(k: usize) -> String {
+        format!("contacts_{k:06}.vtp")
     }
 
     /// The wall snapshot number `k`: `walls_NNNNNN.vtp`.
@@ -89,6 +97,7 @@ pub struct RunOutput {
     dir: PathBuf,
     csv: CsvWriter,
     snapshots: Vec<(f64, String)>,
+    contact_snapshots: Vec<(f64, String)>,
     wall_snapshots: Vec<(f64, String)>,
     walls_move: bool,
     series: Series,
@@ -98,7 +107,7 @@ impl RunOutput {
     /// Creates `dir` (and its parents), writes `run.toml` (`resolved_toml` under a header
     /// comment naming the dem2d version) and `walls.vtp` (the walls at their initial
     /// positions), and opens `timeseries.csv` with its header row. Snapshot files
-    /// (`particles_*.vtu`, `walls_*.vtp`) left in `dir` by an earlier run are removed.
+    /// (`particles_*.vtu`, `contacts_*.vtp`, `walls_*.vtp`) left in `dir` by an earlier run are removed.
     pub fn create(dir: &Path, world: &World, resolved_toml: &str) -> Result<Self, OutputError> {
         std::fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))?;
         remove_old_snapshots(dir)?;
@@ -120,6 +129,7 @@ impl RunOutput {
         let wall_names: Vec<&str> = walls.iter().map(|w| w.name.as_str()).collect();
         let csv = CsvWriter::create(&dir.join(names::TIMESERIES), &sanitize_names(&wall_names))?;
         write_pvd(&dir.join(names::PARTICLES_PVD), &[])?;
+        write_pvd(&dir.join(names::CONTACTS_PVD), &[])?;
         let walls_move = world.walls().any_moving();
         if walls_move {
             write_pvd(&dir.join(names::WALLS_PVD), &[])?;
@@ -128,6 +138,7 @@ impl RunOutput {
             dir: dir.to_path_buf(),
             csv,
             snapshots: Vec::new(),
+            contact_snapshots: Vec::new(),
             wall_snapshots: Vec::new(),
             walls_move,
             series: Series::default(),
@@ -162,7 +173,9 @@ impl RunOutput {
 
     /// Writes the particle snapshot `particles_NNNNNN.vtu` (NNNNNN counts snapshots from 0) of
     /// the discs of `world`, stamped with `TIME = summary.time` and `CYCLE = summary.step`,
-    /// and rewrites `particles.pvd`; when a wall moves, also `walls_NNNNNN.vtp` and
+    /// and its contacts `contacts_NNNNNN.vtp` (every touching contact of
+    /// [`World::for_each_contact`], see [`crate::contacts`]), and rewrites `particles.pvd` and
+    /// `contacts.pvd`; when a wall moves, also `walls_NNNNNN.vtp` and
     /// `walls.pvd`.
     ///
     /// After `World::step_with_summary` the discs are one step past `summary.time` (positions
@@ -186,7 +199,17 @@ impl RunOutput {
             omega: &p.omega,
             material: &p.material,
             contact_force: &cf,
+            mass: &p.mass,
         };
+        // The contacts first: a reader that sees the particle snapshot in the pvd finds its
+        // contacts file complete.
+        let name = names::contacts_vtp(k);
+        write_atomic(
+            &self.dir.join(&name),
+            &contacts_vtp_bytes(&contact_records(world), summary.time, summary.step),
+        )?;
+        self.contact_snapshots.push((summary.time, name));
+        write_pvd(&self.dir.join(names::CONTACTS_PVD), &self.contact_snapshots)?;
         let name = names::particles_vtu(k);
         write_atomic(&self.dir.join(&name), &vtu_bytes(&data))?;
         self.snapshots.push((summary.time, name));
@@ -210,7 +233,7 @@ impl RunOutput {
     }
 }
 
-/// Removes `particles_*.vtu` and `walls_*.vtp` files (our names only) from `dir`.
+/// Removes `particles_*.vtu`, `contacts_*.vtp` and `walls_*.vtp` files (our names only) from `dir`.
 fn remove_old_snapshots(dir: &Path) -> Result<(), OutputError> {
     let entries = std::fs::read_dir(dir).map_err(|e| OutputError::io(dir, e))?;
     for entry in entries.flatten() {
@@ -220,7 +243,7 @@ fn remove_old_snapshots(dir: &Path) -> Result<(), OutputError> {
                 .and_then(|r| r.strip_suffix(ext))
                 .is_some_and(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit()))
         };
-        if ours("particles_", ".vtu") || ours("walls_", ".vtp") {
+        if ours("particles_", ".vtu") || ours("contacts_", ".vtp") || ours("walls_", ".vtp") {
             std::fs::remove_file(entry.path()).map_err(|e| OutputError::io(entry.path(), e))?;
         }
     }

@@ -2,8 +2,9 @@
 //! appended data (raw, UInt64 headers).
 //!
 //! Points: the disc centres (m), z = 0. Point data: `radius` (m), `velocity` (m/s, 3
-//! components, z = 0), `angular_velocity` (rad/s), `material` (index), `id`, `speed` (m/s) and
-//! `contact_force` (N, the sum of the magnitudes of the contact forces on the disc). Field
+//! components, z = 0), `angular_velocity` (rad/s), `material` (index), `id`, `speed` (m/s),
+//! `contact_force` (N, the sum of the magnitudes of the contact forces on the disc) and `mass`
+//! (kg, as the engine's mass model gives it; needed to coarse-grain the snapshot). Field
 //! data: `TIME` (s) and `CYCLE` (step index).
 
 use crate::vtk::{f64_bytes, i64_bytes, vec3_bytes, Appended, VtkType};
@@ -33,6 +34,8 @@ pub struct SnapshotData<'a> {
     pub material: &'a [u16],
     /// Sum of contact-force magnitudes on each disc (N).
     pub contact_force: &'a [f64],
+    /// Masses (kg).
+    pub mass: &'a [f64],
 }
 
 /// The bytes of a `.vtu` file holding `s`.
@@ -68,7 +71,7 @@ pub fn vtu_bytes(s: &SnapshotData<'_>) -> Vec<u8> {
     h.push_str(&a.array(VtkType::UInt8, "types", 1, &vec![VTK_VERTEX; n]));
     h.push_str("\n</Cells>\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n");
     let speed: Vec<f64> = s.velocity.iter().map(|v| v.length()).collect();
-    let arrays: [(VtkType, &str, usize, Vec<u8>); 7] = [
+    let arrays: [(VtkType, &str, usize, Vec<u8>); 8] = [
         (
             VtkType::Float64,
             "radius",
@@ -100,6 +103,12 @@ pub fn vtu_bytes(s: &SnapshotData<'_>) -> Vec<u8> {
             "contact_force",
             1,
             f64_bytes(s.contact_force.iter().copied()),
+        ),
+        (
+            VtkType::Float64,
+            "mass",
+            1,
+            f64_bytes(s.mass.iter().copied()),
         ),
     ];
     for (ty, name, comps, bytes) in arrays {

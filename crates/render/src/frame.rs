@@ -52,7 +52,7 @@ fn paint(rgb: [u8; 3]) -> Paint<'static> {
 }
 
 /// Formats a value of the colour bar.
-fn fmt_value(v: f64) -> String {
+pub fn fmt_value(v: f64) -> String {
     let a = v.abs();
     if a == 0.0 {
         "0".into()
@@ -109,10 +109,17 @@ pub fn draw_frame(
             pm.stroke_path(&path, &paint(dark), &stroke, Transform::identity(), None);
         }
     }
-    // walls
-    let s = style.text_scale();
+    draw_walls(&mut pm, view, walls, style.text_scale());
+    let time = format!("t = {:.*} s", style.time_decimals, snap.time);
+    let count = format!("{} discs", snap.len());
+    draw_strip(&mut pm, style, &[&time, &count]);
+    pm
+}
+
+/// Draws `walls` as round-capped lines of width 2 × `text_scale` px in the ink colour.
+pub fn draw_walls(pm: &mut Pixmap, view: &View, walls: &[WallSegment], text_scale: u32) {
     let stroke = Stroke {
-        width: 2.0 * s as f32,
+        width: 2.0 * text_scale as f32,
         line_cap: LineCap::Round,
         ..Stroke::default()
     };
@@ -126,12 +133,12 @@ pub fn draw_frame(
             pm.stroke_path(&path, &paint(INK), &stroke, Transform::identity(), None);
         }
     }
-    draw_strip(&mut pm, style, snap);
-    pm
 }
 
-/// The strip under the scene: time and disc count on the left, the colour bar on the right.
-fn draw_strip(pm: &mut Pixmap, style: &FrameStyle, snap: &Snapshot) {
+/// The strip under the scene of a `style.size()` pixmap: up to two `lines` of text on the left
+/// (a frame's time and disc count), the colour bar with the style's title and range on the
+/// right.
+pub fn draw_strip(pm: &mut Pixmap, style: &FrameStyle, lines: &[&str]) {
     let s = style.text_scale();
     let (w, _) = style.size();
     let pad = (4 * s) as i32;
@@ -141,10 +148,16 @@ fn draw_strip(pm: &mut Pixmap, style: &FrameStyle, snap: &Snapshot) {
         pm.fill_rect(line, &paint([200, 200, 200]), Transform::identity(), None);
     }
     let y0 = top + pad;
-    let time = format!("t = {:.*} s", style.time_decimals, snap.time);
-    stamp(pm, pad, y0 + pad, &time, s, INK);
-    let count = format!("{} discs", snap.len());
-    stamp(pm, pad, y0 + 2 * pad + text_h, &count, s, INK);
+    for (k, line) in lines.iter().take(2).enumerate() {
+        stamp(
+            pm,
+            pad,
+            y0 + (k as i32 + 1) * pad + k as i32 * text_h,
+            line,
+            s,
+            INK,
+        );
+    }
     // colour bar
     let bar_x0 = (w as i32 / 2).max(pad);
     let bar_x1 = w as i32 - 2 * pad;

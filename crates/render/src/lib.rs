@@ -56,13 +56,17 @@ pub fn color_values(snap: &Snapshot, mode: ColorBy) -> Vec<f64> {
 }
 
 /// The walls of a run: fixed (one set) or moving (one set per wall snapshot, with times).
-enum RunWalls {
+#[derive(Debug, Clone)]
+pub enum RunWalls {
+    /// `walls.vtp`: the walls never move (empty when the run has no walls file).
     Fixed(Vec<WallSegment>),
+    /// `walls.pvd`: the wall snapshots (time (s), file).
     Moving(Vec<(f64, PathBuf)>),
 }
 
 impl RunWalls {
-    fn read(dir: &Path) -> Result<Self, RenderError> {
+    /// The walls of the run in `dir`: `walls.pvd` when it lists snapshots, else `walls.vtp`.
+    pub fn read(dir: &Path) -> Result<Self, RenderError> {
         let pvd = dir.join(names::WALLS_PVD);
         if pvd.exists() {
             let list = read_pvd(&pvd)?;
@@ -79,7 +83,7 @@ impl RunWalls {
     }
 
     /// The walls at the wall snapshot nearest to `t` (s).
-    fn at(&self, t: f64) -> Result<Vec<WallSegment>, RenderError> {
+    pub fn at(&self, t: f64) -> Result<Vec<WallSegment>, RenderError> {
         match self {
             RunWalls::Fixed(w) => Ok(w.clone()),
             RunWalls::Moving(list) => {
@@ -94,7 +98,7 @@ impl RunWalls {
 }
 
 /// Grows the box (`lo`, `hi`) to hold `walls`.
-fn grow_walls(lo: &mut Vec2, hi: &mut Vec2, walls: &[WallSegment]) {
+pub fn grow_walls(lo: &mut Vec2, hi: &mut Vec2, walls: &[WallSegment]) {
     for w in walls {
         for p in [w.p, w.q] {
             *lo = lo.min(p);
@@ -119,8 +123,9 @@ fn scale_top(mut values: Vec<f64>, mode: ColorBy) -> f64 {
     }
 }
 
-/// Decimals for time stamps: enough to tell the selected snapshots apart (1 to 6).
-fn time_decimals(times: &[f64]) -> usize {
+/// Decimals for time stamps of frames at the sorted `times` (s): enough to tell them apart
+/// (1 to 6; 3 for a single frame).
+pub fn time_decimals(times: &[f64]) -> usize {
     let mut d = f64::INFINITY;
     for w in times.windows(2) {
         let g = (w[1] - w[0]).abs();

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# bench/compare.sh [quick|full] — dem2d against LAMMPS on the issue-4 cases, side by side in one
+# run on this machine. Builds dem2d (release), installs LAMMPS if missing, runs every case with
+# 1 and 2 threads (dem2d) and 1 and 2 MPI ranks (LAMMPS, both pair styles), and prints:
+#   - a markdown table of particle-steps/s per core and the ratios dem2d / LAMMPS (the faster
+#     LAMMPS pair style), and dem2d's 2-thread speed-up;
+#   - the physics cross-check: contacts and kinetic energy after the settling, runout of the
+#     collapse (flowing), for both codes.
+# quick: reduced step counts (a few minutes); full (default): the issue's step counts.
+# Raw output goes to $OUT (default bench/results/compare_<date>.txt).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/.." && pwd)"
+mode="${1:-full}"
+mkdir -p "$here/results"
+out="${OUT:-$here/results/compare_$(date +%Y%m%d_%H%M%S).txt}"
+: > "$out"
+(cd "$root" && cargo build --release -p dem2d-cli --quiet)
+dem2d="$root/target/release/dem2d"
+command -v lmp >/dev/null 2>&1 || bash "$here/lammps/install.sh"
+
+if [ "$mode" = quick ]; then
+  runs=("dense 10000 2000" "dense 100000 300" "dense 1000000 50" "settling 10000 20000" "settling 100000 500" "flowing 10000 2000" "flowing 100000 300")
+else
+  runs=("dense 10000 10000" "dense 100000 1000" "dense 1000000 200" "settling 10000 20000" "settling 100000 2000" "flowing 10000 10000" "flowing 100000 1000" "flowing 1000000 200")
+fi
+
+{
+  echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+  echo "dem2d: $(cd "$root" && git rev-parse --short HEAD 2>/dev/null || echo unknown)  lammps: $(lmp -h 2>/dev/null | grep -m1 'LAMMPS (' | xargs)"
+} | tee -a "$out"
+for r in "${runs[@]}"; do
+  set -- $r
+  for t in 1 2; do
+    res="$("$dem2d" bench --case "$1" --particles "$2" --threads "$t" --steps "$3" | tr '\n' ' ')"
+    echo "code=dem2d case=$1 n=$2 threads=$t steps=$3 $res" | tee -a "$out"
+    for pair in hooke granular; do
+      res="$("$here/lammps/run_lammps.sh" "$1" "$2" "$t" "$3" "$pair" | tr '\n' ' ')"
+      echo "code=lammps-$pair case=$1 n=$2 threads=$t steps=$3 $res" | tee -a "$out"
+    done
+  done
+done
+python3 "$here/table.py" "$out" | tee "${out%.txt}.md"

@@ -1,0 +1,114 @@
+//! Command-line arguments (clap derive).
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// dem2d: a 2D soft-disc DEM simulator (Cundall–Strack contacts, Choi & Sah).
+///
+/// Exit codes: 0 success; 1 the run stopped on a physics check (blow-up); 2 bad input
+/// (scenario file, --set, flags); 3 output could not be written.
+#[derive(Debug, Parser)]
+#[command(name = "dem2d", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scenario, writing its outputs (timeseries.csv, .vtu/.pvd snapshots, plots, run.toml).
+    Run(RunArgs),
+    /// Validate a scenario and print what the run will use (discs, masses, Δt, damping, cells).
+    Check(CheckArgs),
+    /// Turn a run's output folder into PNG frames and an animated GIF (MP4 with ffmpeg).
+    Render(RenderArgs),
+    /// Time a standard benchmark case (dense, settling, flowing).
+    Bench(BenchArgs),
+}
+
+/// `dem2d run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML; keys in docs/scenario.md).
+    pub scenario: PathBuf,
+    /// Output folder (default: the scenario's output.dir, else out/<scenario name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override a key, e.g. --set time.end=2 --set materials[0].k_n=2e5 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// No progress bar or progress lines.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// `dem2d check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Override a key, as for `run` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// Disc colouring of `dem2d render`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColorBy {
+    /// Speed |v|.
+    Speed,
+    /// Disc id.
+    Id,
+    /// Sum of contact force magnitudes.
+    Force,
+}
+
+/// `dem2d render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// A run's output folder.
+    pub dir: PathBuf,
+    /// Disc colouring.
+    #[arg(long, value_enum, default_value_t = ColorBy::Speed)]
+    pub color: ColorBy,
+    /// Render every N-th snapshot (ignored with --times).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub every: u32,
+    /// Render only the snapshots nearest to these times (s), e.g. --times 3.3,10.6,19.3,30.
+    #[arg(long, value_delimiter = ',')]
+    pub times: Option<Vec<f64>>,
+    /// Also write montage.png, the rendered frames side by side.
+    #[arg(long)]
+    pub montage: bool,
+    /// Frame width (px).
+    #[arg(long, default_value_t = 800)]
+    pub width: u32,
+    /// Frames per second of the GIF and MP4.
+    #[arg(long, default_value_t = 10)]
+    pub fps: u32,
+    /// Write the animated GIF (with neither --gif nor --mp4: both, MP4 only if ffmpeg is found).
+    #[arg(long)]
+    pub gif: bool,
+    /// Write the MP4 (needs ffmpeg on the PATH).
+    #[arg(long)]
+    pub mp4: bool,
+}
+
+/// `dem2d bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Case: dense, settling or flowing.
+    #[arg(long, default_value = "dense")]
+    pub case: String,
+    /// Number of discs.
+    #[arg(long, default_value_t = 10_000)]
+    pub particles: usize,
+    /// Worker threads (0: all cores).
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
+    /// Steps to time (default: the case's standard count).
+    #[arg(long)]
+    pub steps: Option<u64>,
+}

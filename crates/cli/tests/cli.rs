@@ -1,0 +1,330 @@
+//! Runs the built `dem2d` binary: smoke run, check, --set, bad input, and both examples of the
+//! paper for a short simulated time.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn dem2d(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dem2d"))
+        .args(args)
+        .output()
+        .expect("run dem2d")
+}
+
+fn scenario(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "stdout:\n{}\nstderr:\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// The time-series rows as (header, rows of numbers).
+fn series(dir: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let t = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let mut lines = t.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+fn col(header: &[String], name: &str) -> usize {
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
+}
+
+fn last_snapshot(dir: &Path) -> dem2d_output::Snapshot {
+    let mut vtus: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "vtu"))
+        .collect();
+    vtus.sort();
+    dem2d_output::read_snapshot(vtus.last().unwrap()).unwrap()
+}
+
+#[test]
+fn smoke_run_writes_every_output() {
+    let out = tempfile::tempdir().unwrap();
+    let o = dem2d(&[
+        "run",
+        &scenario("smoke.toml"),
+        "--out",
+        out.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    // Not a terminal: plain progress lines, ending with the summary.
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("done: t = 0.2000 s"),
+        "{}",
+        text(&o)
+    );
+    for f in [
+        "run.toml",
+        "timeseries.csv",
+        "particles.pvd",
+        "walls.vtp",
+        "energy.png",
+        "particles.png",
+    ] {
+        assert!(out.path().join(f).is_file(), "{f} missing");
+    }
+    let (h, rows) = series(out.path());
+    for c in [
+        "time",
+        "particles",
+        "contacts",
+        "kinetic_energy",
+        "rotational_energy",
+        "elastic_energy",
+        "max_overlap_ratio",
+    ] {
+        col(&h, c);
+    }
+    // Rows at 0, 0.02, …, 0.2 s.
+    assert_eq!(rows.len(), 11);
+    let t = col(&h, "time");
+    assert_eq!(rows[0][t], 0.0);
+    assert!((rows[10][t] - 0.2).abs() < 2e-5);
+    // 60 lattice discs + 2 initial + 50/s × 0.2 s from the source (the 12th is due at 0.2 s,
+    // the last row is within Δt/2 of it).
+    let n = col(&h, "particles");
+    assert!(
+        (71..=72).contains(&(rows[10][n] as usize)),
+        "{}",
+        rows[10][n]
+    );
+    let snap = last_snapshot(out.path());
+    assert!((71..=73).contains(&snap.id.len()));
+    // run.toml runs again to the same result.
+    let again = tempfile::tempdir().unwrap();
+    let o = dem2d(&[
+        "run",
+        out.path().join("run.toml").to_str().unwrap(),
+        "--out",
+        again.path().to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(o.stderr.is_empty(), "--quiet printed: {}", text(&o));
+    assert_eq!(
+        std::fs::read_to_string(out.path().join("timeseries.csv")).unwrap(),
+        std::fs::read_to_string(again.path().join("timeseries.csv")).unwrap()
+    );
+}
+
+#[test]
+fn check_prints_what_the_run_uses() {
+    let o = dem2d(&["check", &scenario("collapse.toml")]);
+    assert!(o.status.success(), "{}", text(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    for want in [
+        "initial discs               1692",
+        "1.9635e-3 to 1.9635e-3",
+        "1.600000e-5",
+        "Δt_critical (s)             2.288228e-4",
+        "Δt / Δt_critical            0.0699",
+        "ζ = 0.1000, e = 0.7292",
+        "cell size (m)               1.1000e-2",
+    ] {
+        assert!(s.contains(want), "missing {want:?} in\n{s}");
+    }
+}
+
+#[test]
+fn set_overrides_and_refuses() {
+    let o = dem2d(&[
+        "check",
+        &scenario("smoke.toml"),
+        "--set",
+        "time.end=2",
+        "--set",
+        "materials[0].k_n=2e5",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("to t = 2 s"),
+        "{}",
+        text(&o)
+    );
+    let o = dem2d(&["check", &scenario("smoke.toml"), "--set", "time.dt=1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("`time.dt`") && e.contains("Δt_critical"), "{e}");
+    let o = dem2d(&["run", &scenario("smoke.toml"), "--set", "time.ned=1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("did you mean `end`"),
+        "{}",
+        text(&o)
+    );
+}
+
+#[test]
+fn bad_input_exits_2() {
+    let bad =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenario/tests/bad/negative_radius.toml");
+    let o = dem2d(&["run", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("negative_radius.toml:19:1: `discs[0].radius`"),
+        "{e}"
+    );
+    assert_eq!(
+        dem2d(&["check", "/no/such/file.toml"]).status.code(),
+        Some(2)
+    );
+    assert_eq!(dem2d(&["run"]).status.code(), Some(2));
+    assert_eq!(dem2d(&["frobnicate"]).status.code(), Some(2));
+    assert_eq!(dem2d(&["--version"]).status.code(), Some(0));
+}
+
+#[test]
+fn blow_up_exits_1() {
+    // Soft springs under a fast impact: the overlap limit stops the run.
+    let out = tempfile::tempdir().unwrap();
+    let o = dem2d(&[
+        "run",
+        &scenario("smoke.toml"),
+        "--out",
+        out.path().to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "materials[0].k_n=1",
+        "--set",
+        "materials[0].k_s=1",
+        "--set",
+        "time.dt=1e-4",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("run stopped"),
+        "{}",
+        text(&o)
+    );
+    // What was written up to the stop is readable.
+    assert!(!series(out.path()).1.is_empty());
+}
+
+#[test]
+fn collapse_runs_briefly() {
+    // 1 s: the drop, the tower's failure and the pile settling on the floor.
+    let out = tempfile::tempdir().unwrap();
+    let o = dem2d(&[
+        "run",
+        &scenario("collapse.toml"),
+        "--out",
+        out.path().to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "time.end=1",
+        "--set",
+        "output.interval=0.05",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (h, rows) = series(out.path());
+    assert_eq!(rows.len(), 21);
+    let (n, ke, total, ov) = (
+        col(&h, "particles"),
+        col(&h, "kinetic_energy"),
+        col(&h, "total_energy"),
+        col(&h, "max_overlap_ratio"),
+    );
+    // No energy is created: the total (kinetic + rotational + elastic + potential) never
+    // rises above its start, the potential energy of the tower, m g Σ y ≈ 14.5 J.
+    let e0 = rows[0][total];
+    assert!((e0 - 14.497).abs() < 0.01, "{e0}");
+    for r in &rows {
+        assert_eq!(r[n] as usize, 1692);
+        assert!(
+            r[total] <= e0 * (1.0 + 1e-4),
+            "total energy {} > {e0}",
+            r[total]
+        );
+        assert!(r[ke] >= 0.0 && r[ke] < e0, "kinetic {}", r[ke]);
+        assert!(r[ov] < 0.1, "overlap ratio {}", r[ov]);
+    }
+    // At 1 s the discs lie on the floor, which carries their weight.
+    let m = 2500.0 * std::f64::consts::PI * 0.005f64.powi(2) * 0.01;
+    let w = 1692.0 * m * 9.8;
+    let fy = col(&h, "force_y_box_bottom");
+    let last = rows.last().unwrap();
+    assert!(
+        (-last[fy] - w).abs() < 0.2 * w,
+        "floor force {} vs weight {w}",
+        last[fy]
+    );
+    assert!(last[ke] < 0.01 * e0);
+    let snap = last_snapshot(out.path());
+    assert_eq!(snap.id.len(), 1692);
+    for (p, r) in snap.position.iter().zip(&snap.radius) {
+        assert!(
+            p.x - r > -0.5 - 1e-3
+                && p.x + r < 0.5 + 1e-3
+                && p.y - r > -1e-3
+                && p.y + r < 1.0 + 1e-3,
+            "{p:?}"
+        );
+    }
+}
+
+#[test]
+fn cascade_inflow_follows_29_plus_29t() {
+    let out = tempfile::tempdir().unwrap();
+    let o = dem2d(&[
+        "run",
+        &scenario("cascade.toml"),
+        "--out",
+        out.path().to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "time.end=1",
+        "--set",
+        "output.interval=0.25",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (h, rows) = series(out.path());
+    let (t, n, ke) = (
+        col(&h, "time"),
+        col(&h, "particles"),
+        col(&h, "kinetic_energy"),
+    );
+    assert_eq!(rows.len(), 5);
+    for r in &rows[1..] {
+        let want = 29.0 + 29.0 * r[t];
+        assert!(
+            (r[n] - want).abs() <= 3.0,
+            "t = {}: {} discs, want {want}",
+            r[t],
+            r[n]
+        );
+        // Bounded by what the inflow brings: each disc enters with ½ m (1 m/s)² and a potential
+        // energy m g y below the inlet's top, y ≤ 1.74 m.
+        let m = 2500.0 * std::f64::consts::PI * 0.005f64.powi(2) * 0.01;
+        assert!(r[ke] < r[n] * m * (0.5 + 9.8 * 1.74), "kinetic {}", r[ke]);
+        assert!(
+            r[col(&h, "total_energy")] <= r[n] * m * (0.5 + 9.8 * 1.74),
+            "total"
+        );
+    }
+    let snap = last_snapshot(out.path());
+    for (p, r) in snap.position.iter().zip(&snap.radius) {
+        assert!(
+            p.x - r > -1e-3 && p.x + r < 1.0 + 1e-3 && p.y - r > -1e-3 && p.y + r < 1.8 + 1e-3,
+            "{p:?}"
+        );
+    }
+}

@@ -1,0 +1,58 @@
+//! The validated [`Scenario`] → an engine [`World`], and the resolved scenario as TOML.
+
+use crate::error::ScenarioError;
+use crate::validate::Scenario;
+use dem2d_engine::{EngineError, MaterialTable, World};
+
+/// Builds the world: materials, walls, initial discs, sources and sinks, and checks Δt against
+/// Δt_critical once more, as the engine sees it.
+pub fn build_world(s: &Scenario) -> Result<World, ScenarioError> {
+    let engine = |key: &str, e: EngineError| {
+        let allowed = match &e {
+            EngineError::TimeStepTooLarge { critical, .. } => {
+                format!("Δt ≤ Δt_critical = {critical:.6e} s")
+            }
+            _ => String::new(),
+        };
+        s.error(key, e.to_string(), &allowed)
+    };
+    let table = MaterialTable::new(s.materials.clone())
+        .map_err(|e| s.error("materials", e, "valid materials"))?;
+    let mut world = World::new(s.params.clone(), table).map_err(|e| engine("contact", e))?;
+    for (i, w) in s.walls.iter().enumerate() {
+        world
+            .add_wall(w.clone())
+            .map_err(|e| engine(&format!("walls[{i}]"), e))?;
+    }
+    for (k, d) in s.discs.iter().enumerate() {
+        world
+            .add_disc(*d)
+            .map_err(|e| engine(&s.disc_origin[k], e))?;
+    }
+    for (i, src) in s.sources.iter().enumerate() {
+        world
+            .add_source(src.clone())
+            .map_err(|e| engine(&format!("sources[{i}]"), e))?;
+    }
+    for sink in &s.sinks {
+        world.add_sink(sink.clone());
+    }
+    world.check_time_step().map_err(|e| engine("time.dt", e))?;
+    Ok(world)
+}
+
+/// The scenario with every default filled in, as TOML (for `run.toml`), after a comment
+/// naming the source file and how Δt was chosen. Reading it back gives the same run.
+pub fn resolved_toml(s: &Scenario) -> String {
+    let body = toml::to_string(&s.resolved)
+        .unwrap_or_else(|e| format!("# the resolved scenario could not be written: {e}\n"));
+    let mut head = format!("# Resolved from `{}`: every default filled in.\n", s.file());
+    if let (Some(f), Some(c)) = (s.safety_factor, s.dt_critical) {
+        head.push_str(&format!(
+            "# Δt = {:.6e} s = {f:.4} × Δt_critical ({c:.6e} s).\n",
+            s.params.dt
+        ));
+    }
+    head.push('\n');
+    head + &body
+}

@@ -1,0 +1,371 @@
+//! The raw scenario file, as written: every section and key, with serde. Unknown keys are
+//! refused (`deny_unknown_fields`); values are checked later, in [`crate::validate`].
+//! `Option` fields are the ones with a default; [`crate::validate`] fills them in, and the
+//! filled-in file is what `run.toml` shows. Units are SI throughout.
+
+use serde::{Deserialize, Serialize};
+
+/// A point or vector `[x, y]` (m, m/s, m/s² … as the key says).
+pub type Pair = [f64; 2];
+
+/// A rectangle given by two opposite corners `[[x0, y0], [x1, y1]]` (m), in any order.
+pub type Region = [Pair; 2];
+
+/// The whole file.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Seed of every random choice of the run (fills, jitter, sources). Default 0.
+    pub seed: Option<u64>,
+    /// Optional box outside which a disc stops the run.
+    pub domain: Option<DomainFile>,
+    /// The contact model, mass model, gravity, broad phase.
+    pub contact: Option<ContactFile>,
+    /// End time, time step, threads.
+    pub time: Option<TimeFile>,
+    /// Snapshots and time series.
+    pub output: Option<OutputFile>,
+    /// Materials, referred to by name.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub materials: Vec<MaterialFile>,
+    /// Straight walls (segments).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub walls: Vec<WallFile>,
+    /// Rectangular boxes of four walls.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub boxes: Vec<BoxFile>,
+    /// Single discs.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub discs: Vec<DiscFile>,
+    /// Blocks of discs on a square or hexagonal lattice.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub lattices: Vec<LatticeFile>,
+    /// Random non-overlapping fills of a rectangle.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fills: Vec<FillFile>,
+    /// Inlets inserting discs during the run.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sources: Vec<SourceFile>,
+    /// Regions removing the discs that enter them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sinks: Vec<SinkFile>,
+}
+
+/// `[domain]`: the run stops when a disc centre leaves this box.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainFile {
+    /// Lower-left corner (m).
+    pub min: Pair,
+    /// Upper-right corner (m).
+    pub max: Pair,
+}
+
+/// `[[materials]]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialFile {
+    /// Name, used by walls and discs.
+    pub name: String,
+    /// Density ρ (kg/m³).
+    pub density: f64,
+    /// Normal stiffness k_n (N/m).
+    pub k_n: f64,
+    /// Tangential stiffness k_s (N/m). Default: k_n.
+    pub k_s: Option<f64>,
+    /// Friction coefficient tan φ_μ. Default 0.5.
+    pub friction: Option<f64>,
+    /// Cohesion c (N). Default 0.
+    pub cohesion: Option<f64>,
+    /// Damping ratio ζ of the contact dashpot (fraction of critical). Default 0.1 unless
+    /// `beta` is given.
+    pub damping_ratio: Option<f64>,
+    /// β (s): c_n = β k_n, c_s = β k_s (P25). Excludes `damping_ratio`.
+    pub beta: Option<f64>,
+}
+
+/// Normal-force mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalForceFile {
+    /// F_n = k_n δ.
+    Overlap,
+    /// The paper's increments (P10, P13).
+    Incremental,
+}
+
+/// Mass model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MassModelFile {
+    /// m = ρπR²t, I = ½mR².
+    Disc,
+    /// m = 4/3 πR³ρ, I = 2/5 mR².
+    Sphere,
+    /// Sphere mass, disc inertia.
+    SphereDiscInertia,
+}
+
+/// Broad phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BroadPhaseFile {
+    /// Cell grid with a Verlet skin.
+    Verlet,
+    /// The paper's linked list, rebuilt every step.
+    LinkedList,
+}
+
+/// `[contact]`: contact law, mass model, gravity, global damping, broad phase.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactFile {
+    /// `"overlap"` (default) or `"incremental"`.
+    pub normal_force: Option<NormalForceFile>,
+    /// Clamp the normal force at ≥ 0. Default true.
+    pub no_tension: Option<bool>,
+    /// `"disc"` (default), `"sphere"` or `"sphere-disc-inertia"`.
+    pub mass_model: Option<MassModelFile>,
+    /// Disc thickness t (m) of the disc mass model. Default: 2 × the largest radius.
+    pub thickness: Option<f64>,
+    /// Global damping α (1/s). Default 0.
+    pub global_damping: Option<f64>,
+    /// Gravity (m/s²). Default [0, −9.81].
+    pub gravity: Option<Pair>,
+    /// `"verlet"` (default) or `"linked-list"`.
+    pub broad_phase: Option<BroadPhaseFile>,
+    /// Verlet skin (m). Default 0.2 × the largest radius.
+    pub skin: Option<f64>,
+    /// The run stops when an overlap exceeds this fraction of the smaller radius. Default 0.5.
+    pub max_overlap_ratio: Option<f64>,
+}
+
+/// `[time]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeFile {
+    /// End of the run (s). Required.
+    pub end: Option<f64>,
+    /// Time step Δt (s). Excludes `safety_factor`.
+    pub dt: Option<f64>,
+    /// Δt = safety_factor × Δt_critical. Default 0.1 when `dt` is not given.
+    pub safety_factor: Option<f64>,
+    /// Worker threads (0: all cores). Default 1.
+    pub threads: Option<usize>,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputFile {
+    /// Simulated time between snapshots and time-series rows (s). Default time.end / 100.
+    pub interval: Option<f64>,
+    /// Write VTK snapshots. Default true.
+    pub vtu: Option<bool>,
+    /// Write the time series. Default true.
+    pub csv: Option<bool>,
+    /// Write PNG plots. Default true.
+    pub plots: Option<bool>,
+    /// Output folder. Default `out/<scenario file stem>`.
+    pub dir: Option<String>,
+}
+
+/// A wall's prescribed motion (a rigid translation).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum MotionFile {
+    /// `{ constant = [vx, vy] }` (m/s).
+    Constant(Pair),
+    /// `{ piecewise = [[t, vx, vy], ...] }`: from t (s) on, velocity (vx, vy) (m/s).
+    Piecewise(Vec<[f64; 3]>),
+    /// `{ periodic = { amplitude = [ax, ay], frequency = f, phase = φ } }`:
+    /// d(t) = A (sin(2πft + φ) − sin φ).
+    Periodic {
+        /// Amplitude (m).
+        amplitude: Pair,
+        /// Frequency (Hz).
+        frequency: f64,
+        /// Phase (rad). Default 0.
+        phase: Option<f64>,
+    },
+}
+
+/// `[[walls]]`: a segment from p to q.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallFile {
+    /// Name in the outputs. Default `wall<index>`.
+    pub name: Option<String>,
+    /// Start point (m).
+    pub p: Pair,
+    /// End point (m).
+    pub q: Pair,
+    /// Material name.
+    pub material: String,
+    /// Constant velocity (m/s); excludes `motion`.
+    pub velocity: Option<Pair>,
+    /// Prescribed motion; excludes `velocity`.
+    pub motion: Option<MotionFile>,
+}
+
+/// `[[boxes]]`: four walls `<name>_bottom`, `_right`, `_top`, `_left`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxFile {
+    /// Prefix of the four wall names. Default `box` (then `box<index>` after the first).
+    pub name: Option<String>,
+    /// Lower-left inner corner (m).
+    pub min: Pair,
+    /// Upper-right inner corner (m).
+    pub max: Pair,
+    /// Material name.
+    pub material: String,
+}
+
+/// A distribution of radii (m).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum SizeFile {
+    /// `{ fixed = R }`.
+    Fixed(f64),
+    /// `{ uniform = { min, max } }`.
+    Uniform {
+        /// Smallest radius (m).
+        min: f64,
+        /// Largest radius (m).
+        max: f64,
+    },
+    /// `{ normal = { mean, std_dev, min, max } }`, truncated to [min, max].
+    Normal {
+        /// Mean (m).
+        mean: f64,
+        /// Standard deviation (m).
+        std_dev: f64,
+        /// Smallest radius (m).
+        min: f64,
+        /// Largest radius (m).
+        max: f64,
+    },
+    /// `{ choice = [[R, weight], ...] }`.
+    Choice(Vec<Pair>),
+}
+
+/// `[[discs]]`: one disc.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiscFile {
+    /// Centre (m).
+    pub position: Pair,
+    /// Velocity (m/s). Default [0, 0].
+    pub velocity: Option<Pair>,
+    /// Angular velocity, counter-clockwise (rad/s). Default 0.
+    pub omega: Option<f64>,
+    /// Radius (m).
+    pub radius: f64,
+    /// Material name.
+    pub material: String,
+}
+
+/// Lattice kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LatticeKind {
+    /// Rows and columns `spacing` apart.
+    Square,
+    /// Rows √3/2 × spacing apart, odd rows shifted by spacing/2.
+    Hex,
+}
+
+/// `[[lattices]]`: a block of nx × ny discs.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LatticeFile {
+    /// `"square"` or `"hex"`.
+    pub kind: LatticeKind,
+    /// Centre of the lower-left disc (m).
+    pub origin: Pair,
+    /// Discs per row.
+    pub nx: u32,
+    /// Rows.
+    pub ny: u32,
+    /// Centre distance of neighbours (m). Default 2 × radius.
+    pub spacing: Option<f64>,
+    /// Radius (m).
+    pub radius: f64,
+    /// Material name.
+    pub material: String,
+    /// Each centre moves by a uniform random amount in [−jitter, jitter] per axis (m). Default 0.
+    pub jitter: Option<f64>,
+    /// Velocity of every disc (m/s). Default [0, 0].
+    pub velocity: Option<Pair>,
+    /// Seed of the jitter (combined with the file's seed). Default: the lattice's index.
+    pub seed: Option<u64>,
+}
+
+/// `[[fills]]`: random non-overlapping discs in a rectangle.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FillFile {
+    /// The rectangle; each disc lies wholly inside (m).
+    pub region: Region,
+    /// Radius (m); excludes `size`.
+    pub radius: Option<f64>,
+    /// Size distribution; excludes `radius`.
+    pub size: Option<SizeFile>,
+    /// Number of discs; excludes `fraction`.
+    pub count: Option<u64>,
+    /// Area fraction of the rectangle to cover; excludes `count`.
+    pub fraction: Option<f64>,
+    /// Material name.
+    pub material: String,
+    /// Velocity of every disc (m/s). Default [0, 0].
+    pub velocity: Option<Pair>,
+    /// Seed (combined with the file's seed). Default: the fill's index.
+    pub seed: Option<u64>,
+    /// Random placements tried per disc before giving up. Default 1000.
+    pub attempts: Option<u32>,
+}
+
+/// `[[sources]]`: an inlet.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SourceFile {
+    /// Name. Default `source<index>`.
+    pub name: Option<String>,
+    /// Where disc centres are placed; each disc lies wholly inside (m).
+    pub region: Region,
+    /// Discs per second (1/s).
+    pub rate: f64,
+    /// Discs inserted at once at `start`. Default 0.
+    pub initial: Option<u32>,
+    /// Start time (s). Default 0.
+    pub start: Option<f64>,
+    /// End time (s). Default inf.
+    pub end: Option<f64>,
+    /// Stop after this many discs. Default: no limit.
+    pub max_count: Option<u64>,
+    /// Velocity of inserted discs (m/s). Default [0, 0].
+    pub velocity: Option<Pair>,
+    /// Angular velocity of inserted discs (rad/s). Default 0.
+    pub omega: Option<f64>,
+    /// Radius (m); excludes `size`.
+    pub radius: Option<f64>,
+    /// Size distribution; excludes `radius`.
+    pub size: Option<SizeFile>,
+    /// Material name.
+    pub material: String,
+    /// Random placements tried per disc and step. Default 20.
+    pub attempts: Option<u32>,
+    /// Seed (combined with the file's seed). Default: the source's index.
+    pub seed: Option<u64>,
+}
+
+/// `[[sinks]]`: discs whose centre enters `region` are removed.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinkFile {
+    /// Name. Default `sink<index>`.
+    pub name: Option<String>,
+    /// The rectangle (m).
+    pub region: Region,
+}

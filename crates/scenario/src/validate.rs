@@ -1,0 +1,1266 @@
+//! Validation: the raw [`ScenarioFile`] → a [`Scenario`] with every default filled in, the
+//! initial discs generated (lattices, random fills), and every value checked before the run:
+//! radii, masses and stiffnesses > 0, material names, Δt ≤ Δt_critical, initial discs neither
+//! overlapping (beyond 1e-3 of the smaller radius) nor crossing a wall nor outside the walls,
+//! walls not degenerate.
+
+use crate::error::ScenarioError;
+use crate::load::{did_you_mean, Context};
+use crate::schema::*;
+use dem2d_engine::contact::geometry::distance_squared_to_segment;
+use dem2d_engine::{
+    critical_time_step, Aabb, BroadPhase, Damping, DiscInit, EngineError, MassModel, Material,
+    MaterialTable, NormalForceMode, Params, Rng, Sink, SizeDistribution, Source, Vec2, Wall,
+    WallMotion,
+};
+use std::collections::HashMap;
+
+/// Overlap allowed between initial discs, and between an initial disc and a wall, as a
+/// fraction of the smaller radius.
+pub const OVERLAP_TOLERANCE: f64 = 1e-3;
+
+/// Most discs a scenario may create before the run (lattices and fills together).
+pub const MAX_INITIAL_DISCS: u64 = 20_000_000;
+
+/// Default [`Source::attempts`].
+pub const DEFAULT_SOURCE_ATTEMPTS: u32 = 20;
+
+/// Default placements tried per disc of a fill.
+pub const DEFAULT_FILL_ATTEMPTS: u32 = 1000;
+
+/// Output settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputSettings {
+    /// Simulated time between snapshots and time-series rows (s).
+    pub interval: f64,
+    /// Write VTK snapshots.
+    pub vtu: bool,
+    /// Write the time series CSV.
+    pub csv: bool,
+    /// Write PNG plots.
+    pub plots: bool,
+    /// Output folder, as given (relative to the working directory).
+    pub dir: String,
+}
+
+/// A validated scenario: what [`crate::build_world`] turns into a [`dem2d_engine::World`].
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Engine parameters (Δt resolved).
+    pub params: Params,
+    /// Materials, in file order.
+    pub materials: Vec<Material>,
+    /// Walls, boxes expanded (boxes after the `[[walls]]`).
+    pub walls: Vec<Wall>,
+    /// Initial discs: `[[discs]]`, then `[[lattices]]`, then `[[fills]]`.
+    pub discs: Vec<DiscInit>,
+    /// Which entry of the file made each initial disc, e.g. `lattices[0]`.
+    pub disc_origin: Vec<String>,
+    /// Sources.
+    pub sources: Vec<Source>,
+    /// Sinks.
+    pub sinks: Vec<Sink>,
+    /// End of the run (s).
+    pub end_time: f64,
+    /// Δt_critical = 2√(m_min/k_max) (s) over the initial discs and what sources insert;
+    /// `None` when there are neither.
+    pub dt_critical: Option<f64>,
+    /// The safety factor Δt / Δt_critical, as given or as implied.
+    pub safety_factor: Option<f64>,
+    /// Outputs.
+    pub output: OutputSettings,
+    /// The file with every default filled in (what `run.toml` holds).
+    pub resolved: ScenarioFile,
+    pub(crate) ctx: Context,
+}
+
+impl Scenario {
+    /// Number of time steps to reach `end_time`.
+    pub fn steps(&self) -> u64 {
+        let n = (self.end_time / self.params.dt - 1e-9).ceil();
+        if n.is_finite() && n > 0.0 {
+            n as u64
+        } else {
+            0
+        }
+    }
+
+    /// The scenario file's name as given.
+    pub fn file(&self) -> &str {
+        &self.ctx.file
+    }
+
+    /// The wall names, in engine order.
+    pub fn wall_names(&self) -> Vec<String> {
+        self.walls.iter().map(|w| w.name.clone()).collect()
+    }
+
+    /// Mass (kg) of a disc of radius `r` (m) and material index `m` under the mass model.
+    pub fn mass_of(&self, r: f64, m: usize) -> f64 {
+        self.params
+            .mass_model
+            .mass_inertia(r, self.materials[m].density)
+            .0
+    }
+
+    pub(crate) fn error(&self, key: &str, problem: String, allowed: &str) -> ScenarioError {
+        self.ctx.error(key, problem, allowed)
+    }
+}
+
+fn finite(v: f64) -> bool {
+    v.is_finite()
+}
+
+fn vec(p: Pair) -> Vec2 {
+    Vec2::new(p[0], p[1])
+}
+
+struct V<'a> {
+    ctx: &'a Context,
+    names: Vec<String>,
+}
+
+impl V<'_> {
+    fn err(&self, key: &str, problem: String, allowed: &str) -> ScenarioError {
+        self.ctx.error(key, problem, allowed)
+    }
+
+    fn positive(&self, key: &str, v: f64, unit: &str) -> Result<f64, ScenarioError> {
+        if finite(v) && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(
+                key,
+                format!("{v} {unit} is not > 0"),
+                &format!("a finite number > 0 ({unit})"),
+            ))
+        }
+    }
+
+    fn non_negative(&self, key: &str, v: f64, unit: &str) -> Result<f64, ScenarioError> {
+        if finite(v) && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(
+                key,
+                format!("{v} {unit} is negative or not finite"),
+                &format!("a finite number ≥ 0 ({unit})"),
+            ))
+        }
+    }
+
+    fn pair(&self, key: &str, p: Pair) -> Result<Vec2, ScenarioError> {
+        if finite(p[0]) && finite(p[1]) {
+            Ok(vec(p))
+        } else {
+            Err(self.err(
+                key,
+                format!("[{}, {}] is not finite", p[0], p[1]),
+                "two finite numbers [x, y]",
+            ))
+        }
+    }
+
+    fn region(&self, key: &str, r: Region) -> Result<Aabb, ScenarioError> {
+        let a = self.pair(key, r[0])?;
+        let b = self.pair(key, r[1])?;
+        let bx = Aabb::from_corners(a, b);
+        let s = bx.size();
+        if s.x > 0.0 && s.y > 0.0 {
+            Ok(bx)
+        } else {
+            Err(self.err(
+                key,
+                format!(
+                    "the rectangle [[{}, {}], [{}, {}]] has no area",
+                    a.x, a.y, b.x, b.y
+                ),
+                "two opposite corners [[x0, y0], [x1, y1]] with x0 ≠ x1 and y0 ≠ y1 (m)",
+            ))
+        }
+    }
+
+    fn material(&self, key: &str, name: &str) -> Result<usize, ScenarioError> {
+        self.names.iter().position(|n| n == name).ok_or_else(|| {
+            let known: Vec<&str> = self.names.iter().map(String::as_str).collect();
+            self.err(
+                key,
+                format!("unknown material `{name}`{}", did_you_mean(name, &known)),
+                &format!(
+                    "the name of a [[materials]] entry: {}",
+                    known
+                        .iter()
+                        .map(|k| format!("`{k}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })
+    }
+
+    fn size(
+        &self,
+        key: &str,
+        radius: Option<f64>,
+        size: &Option<SizeFile>,
+    ) -> Result<(SizeDistribution, SizeFile), ScenarioError> {
+        let file = match (radius, size) {
+            (Some(_), Some(_)) => {
+                return Err(self.err(
+                    &format!("{key}.size"),
+                    "both `radius` and `size` are given".into(),
+                    "one of them: `radius = R` or `size = { uniform = { min, max } }` …",
+                ))
+            }
+            (None, None) => {
+                return Err(self.err(
+                    &format!("{key}.radius"),
+                    "neither `radius` nor `size` is given".into(),
+                    "`radius = R` (m) or a size distribution `size = { fixed = R }`, \
+                     `{ uniform = { min, max } }`, `{ normal = { mean, std_dev, min, max } }`, \
+                     `{ choice = [[R, weight], ...] }`",
+                ))
+            }
+            (Some(r), None) => {
+                self.positive(&format!("{key}.radius"), r, "m")?;
+                SizeFile::Fixed(r)
+            }
+            (None, Some(s)) => s.clone(),
+        };
+        let dist = match &file {
+            SizeFile::Fixed(r) => SizeDistribution::Fixed(*r),
+            SizeFile::Uniform { min, max } => SizeDistribution::Uniform {
+                min: *min,
+                max: *max,
+            },
+            SizeFile::Normal {
+                mean,
+                std_dev,
+                min,
+                max,
+            } => SizeDistribution::Normal {
+                mean: *mean,
+                std_dev: *std_dev,
+                min: *min,
+                max: *max,
+            },
+            SizeFile::Choice(c) => {
+                SizeDistribution::Choice(c.iter().map(|p| (p[0], p[1])).collect())
+            }
+        };
+        dist.validate().map_err(|e| {
+            self.err(
+                &format!("{key}.size"),
+                e,
+                "radii finite and > 0 (m), min ≤ max, std_dev ≥ 0, weights > 0",
+            )
+        })?;
+        Ok((dist, file))
+    }
+}
+
+/// Uniform hash grid of disc indices, for overlap checks and random fills.
+struct Grid {
+    cell: f64,
+    cells: HashMap<(i64, i64), Vec<u32>>,
+}
+
+impl Grid {
+    fn new(cell: f64) -> Self {
+        Self {
+            cell: if cell.is_finite() && cell > 0.0 {
+                cell
+            } else {
+                1.0
+            },
+            cells: HashMap::new(),
+        }
+    }
+    fn key(&self, p: Vec2) -> (i64, i64) {
+        (
+            (p.x / self.cell).floor() as i64,
+            (p.y / self.cell).floor() as i64,
+        )
+    }
+    fn insert(&mut self, i: usize, p: Vec2) {
+        let k = self.key(p);
+        self.cells.entry(k).or_default().push(i as u32);
+    }
+    fn near(&self, p: Vec2, mut f: impl FnMut(usize) -> bool) -> bool {
+        let (cx, cy) = self.key(p);
+        for dy in -1..=1i64 {
+            for dx in -1..=1i64 {
+                let k = (cx.saturating_add(dx), cy.saturating_add(dy));
+                if let Some(v) = self.cells.get(&k) {
+                    for &i in v {
+                        if !f(i as usize) {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+        true
+    }
+}
+
+fn mix_seed(file_seed: u64, own: u64, salt: u64) -> u64 {
+    file_seed ^ own.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ salt.wrapping_mul(0xBF58_476D_1CE4_E5B9)
+}
+
+/// Checks `raw` and fills in its defaults.
+pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioError> {
+    let mut v = V {
+        ctx: &ctx,
+        names: Vec::new(),
+    };
+    let mut res = raw.clone();
+    let seed = raw.seed.unwrap_or(0);
+    res.seed = Some(seed);
+
+    // ----- materials -----
+    if raw.materials.is_empty() {
+        return Err(v.err(
+            "materials",
+            "no material is defined".into(),
+            "at least one [[materials]] table with name, density, k_n",
+        ));
+    }
+    let mut materials = Vec::new();
+    for (i, m) in raw.materials.iter().enumerate() {
+        let key = |k: &str| format!("materials[{i}].{k}");
+        if m.name.trim().is_empty() {
+            return Err(v.err(&key("name"), "the name is empty".into(), "a non-empty name"));
+        }
+        if v.names.contains(&m.name) {
+            return Err(v.err(
+                &key("name"),
+                format!("material `{}` is defined twice", m.name),
+                "a name not used by another material",
+            ));
+        }
+        v.names.push(m.name.clone());
+        let density = v.positive(&key("density"), m.density, "kg/m³")?;
+        let k_n = v.positive(&key("k_n"), m.k_n, "N/m")?;
+        let k_s = v.positive(&key("k_s"), m.k_s.unwrap_or(k_n), "N/m")?;
+        let friction = v.non_negative(&key("friction"), m.friction.unwrap_or(0.5), "")?;
+        let cohesion = v.non_negative(&key("cohesion"), m.cohesion.unwrap_or(0.0), "N")?;
+        let damping = match (m.damping_ratio, m.beta) {
+            (Some(_), Some(_)) => {
+                return Err(v.err(
+                    &key("beta"),
+                    "both `damping_ratio` and `beta` are given".into(),
+                    "one of them: `damping_ratio` ζ in [0, 1) or `beta` β ≥ 0 (s)",
+                ))
+            }
+            (None, Some(b)) => Damping::Beta(v.non_negative(&key("beta"), b, "s")?),
+            (z, None) => {
+                let z = z.unwrap_or(0.1);
+                if !(finite(z) && (0.0..1.0).contains(&z)) {
+                    return Err(v.err(
+                        &key("damping_ratio"),
+                        format!("ζ = {z} is outside [0, 1)"),
+                        "0 ≤ ζ < 1 (1 is critical damping)",
+                    ));
+                }
+                Damping::Ratio(z)
+            }
+        };
+        let mat = Material {
+            name: m.name.clone(),
+            density,
+            k_n,
+            k_s,
+            friction,
+            cohesion,
+            damping,
+        };
+        mat.validate()
+            .map_err(|e| v.err(&format!("materials[{i}]"), e, ""))?;
+        let r = &mut res.materials[i];
+        r.k_s = Some(k_s);
+        r.friction = Some(friction);
+        r.cohesion = Some(cohesion);
+        match damping {
+            Damping::Beta(b) => r.beta = Some(b),
+            Damping::Ratio(z) => r.damping_ratio = Some(z),
+        }
+        materials.push(mat);
+    }
+    let table = MaterialTable::new(materials.clone())
+        .map_err(|e| v.err("materials", e, "at most 65535 valid materials"))?;
+
+    // ----- contact (thickness and skin need the radii; see below) -----
+    let c = raw.contact.clone().unwrap_or_default();
+    let normal_force = c.normal_force.unwrap_or(NormalForceFile::Overlap);
+    let no_tension = c.no_tension.unwrap_or(true);
+    let mass_kind = c.mass_model.unwrap_or(MassModelFile::Disc);
+    let global_damping = v.non_negative(
+        "contact.global_damping",
+        c.global_damping.unwrap_or(0.0),
+        "1/s",
+    )?;
+    let gravity = v.pair("contact.gravity", c.gravity.unwrap_or([0.0, -9.81]))?;
+    let broad = c.broad_phase.unwrap_or(BroadPhaseFile::Verlet);
+    let max_overlap_ratio = v.positive(
+        "contact.max_overlap_ratio",
+        c.max_overlap_ratio.unwrap_or(0.5),
+        "",
+    )?;
+    if let Some(t) = c.thickness {
+        v.positive("contact.thickness", t, "m")?;
+        if mass_kind != MassModelFile::Disc {
+            return Err(v.err(
+                "contact.thickness",
+                "a thickness is only used by mass_model = \"disc\"".into(),
+                "remove `thickness`, or set mass_model = \"disc\"",
+            ));
+        }
+    }
+    if let Some(s) = c.skin {
+        v.non_negative("contact.skin", s, "m")?;
+        if broad == BroadPhaseFile::LinkedList {
+            return Err(v.err(
+                "contact.skin",
+                "the linked list has no skin".into(),
+                "remove `skin`, or set broad_phase = \"verlet\"",
+            ));
+        }
+    }
+
+    // ----- time -----
+    let t = raw.time.clone().unwrap_or_default();
+    let Some(end) = t.end else {
+        return Err(v.err(
+            "time.end",
+            "the end time is missing".into(),
+            "`[time]` with `end = T` (s), T > 0",
+        ));
+    };
+    let end_time = v.positive("time.end", end, "s")?;
+    if t.dt.is_some() && t.safety_factor.is_some() {
+        return Err(v.err(
+            "time.safety_factor",
+            "both `dt` and `safety_factor` are given".into(),
+            "one of them: `dt` (s) or `safety_factor` (Δt = factor × Δt_critical)",
+        ));
+    }
+    if let Some(dt) = t.dt {
+        v.positive("time.dt", dt, "s")?;
+    }
+    if let Some(f) = t.safety_factor {
+        if !(finite(f) && f > 0.0 && f <= 1.0) {
+            return Err(v.err(
+                "time.safety_factor",
+                format!("{f} is outside (0, 1]"),
+                "0 < factor ≤ 1; 0.1 to 0.2 is usual",
+            ));
+        }
+    }
+    let threads = t.threads.unwrap_or(1);
+    if threads > 1024 {
+        return Err(v.err(
+            "time.threads",
+            format!("{threads} threads"),
+            "0 (all cores) to 1024",
+        ));
+    }
+
+    // ----- walls and boxes -----
+    let mut walls: Vec<Wall> = Vec::new();
+    let mut wall_keys: Vec<String> = Vec::new();
+    for (i, w) in raw.walls.iter().enumerate() {
+        let key = |k: &str| format!("walls[{i}].{k}");
+        let p = v.pair(&key("p"), w.p)?;
+        let q = v.pair(&key("q"), w.q)?;
+        if (p - q).length() <= 1e-12 * (1.0 + p.length()) {
+            return Err(v.err(
+                &key("q"),
+                format!("the wall is degenerate: p = q = [{}, {}]", p.x, p.y),
+                "two distinct end points p ≠ q (m)",
+            ));
+        }
+        let material = v.material(&key("material"), &w.material)?;
+        let motion = match (&w.velocity, &w.motion) {
+            (Some(_), Some(_)) => {
+                return Err(v.err(
+                    &key("motion"),
+                    "both `velocity` and `motion` are given".into(),
+                    "one of them",
+                ))
+            }
+            (Some(vel), None) => {
+                let u = v.pair(&key("velocity"), *vel)?;
+                if u == Vec2::ZERO {
+                    WallMotion::Fixed
+                } else {
+                    WallMotion::Constant(u)
+                }
+            }
+            (None, None) => WallMotion::Fixed,
+            (None, Some(m)) => motion(&v, &key("motion"), m)?,
+        };
+        let name = w.name.clone().unwrap_or_else(|| format!("wall{i}"));
+        res.walls[i].name = Some(name.clone());
+        if w.velocity.is_none() && w.motion.is_none() {
+            res.walls[i].velocity = Some([0.0, 0.0]);
+        }
+        walls.push(Wall {
+            name,
+            p,
+            q,
+            material,
+            motion,
+        });
+        wall_keys.push(format!("walls[{i}]"));
+    }
+    for (i, b) in raw.boxes.iter().enumerate() {
+        let key = |k: &str| format!("boxes[{i}].{k}");
+        let lo = v.pair(&key("min"), b.min)?;
+        let hi = v.pair(&key("max"), b.max)?;
+        if !(hi.x > lo.x && hi.y > lo.y) {
+            return Err(v.err(
+                &key("max"),
+                format!(
+                    "max = [{}, {}] is not above and right of min = [{}, {}]",
+                    hi.x, hi.y, lo.x, lo.y
+                ),
+                "max.x > min.x and max.y > min.y (m)",
+            ));
+        }
+        let material = v.material(&key("material"), &b.material)?;
+        let name = b.name.clone().unwrap_or_else(|| {
+            if i == 0 {
+                "box".into()
+            } else {
+                format!("box{i}")
+            }
+        });
+        res.boxes[i].name = Some(name.clone());
+        let corners = [
+            ("bottom", lo, Vec2::new(hi.x, lo.y)),
+            ("right", Vec2::new(hi.x, lo.y), hi),
+            ("top", hi, Vec2::new(lo.x, hi.y)),
+            ("left", Vec2::new(lo.x, hi.y), lo),
+        ];
+        for (side, p, q) in corners {
+            walls.push(Wall::fixed(&format!("{name}_{side}"), p, q, material));
+            wall_keys.push(format!("boxes[{i}]"));
+        }
+    }
+    for (k, w) in walls.iter().enumerate() {
+        if let Some(j) = walls[..k].iter().position(|o| o.name == w.name) {
+            return Err(v.err(
+                &format!("{}.name", wall_keys[k]),
+                format!(
+                    "wall name `{}` is used twice (also by {})",
+                    w.name, wall_keys[j]
+                ),
+                "unique wall names (each wall's force is reported by name)",
+            ));
+        }
+    }
+
+    // ----- the radii of everything, for thickness, skin and grids -----
+    let mut r_max: f64 = 0.0;
+    for (i, d) in raw.discs.iter().enumerate() {
+        r_max = r_max.max(v.positive(&format!("discs[{i}].radius"), d.radius, "m")?);
+    }
+    for (i, l) in raw.lattices.iter().enumerate() {
+        r_max = r_max.max(v.positive(&format!("lattices[{i}].radius"), l.radius, "m")?);
+    }
+    let mut fill_sizes = Vec::new();
+    for (i, f) in raw.fills.iter().enumerate() {
+        let (dist, file) = v.size(&format!("fills[{i}]"), f.radius, &f.size)?;
+        r_max = r_max.max(dist.max_radius());
+        res.fills[i].radius = None;
+        res.fills[i].size = Some(file);
+        fill_sizes.push(dist);
+    }
+    let mut source_sizes = Vec::new();
+    for (i, s) in raw.sources.iter().enumerate() {
+        let (dist, file) = v.size(&format!("sources[{i}]"), s.radius, &s.size)?;
+        r_max = r_max.max(dist.max_radius());
+        res.sources[i].radius = None;
+        res.sources[i].size = Some(file);
+        source_sizes.push(dist);
+    }
+    let thickness = c
+        .thickness
+        .unwrap_or(if r_max > 0.0 { 2.0 * r_max } else { 0.01 });
+    let mass_model = match mass_kind {
+        MassModelFile::Disc => MassModel::Disc { thickness },
+        MassModelFile::Sphere => MassModel::Sphere,
+        MassModelFile::SphereDiscInertia => MassModel::SphereMassDiscInertia,
+    };
+    let broad_phase = match broad {
+        BroadPhaseFile::LinkedList => BroadPhase::LinkedList,
+        BroadPhaseFile::Verlet => BroadPhase::VerletCells {
+            skin: Some(c.skin.unwrap_or(0.2 * r_max)),
+        },
+    };
+    let domain = match &raw.domain {
+        None => None,
+        Some(d) => {
+            let lo = v.pair("domain.min", d.min)?;
+            let hi = v.pair("domain.max", d.max)?;
+            if !(hi.x > lo.x && hi.y > lo.y) {
+                return Err(v.err(
+                    "domain.max",
+                    "max is not above and right of min".into(),
+                    "max.x > min.x and max.y > min.y (m)",
+                ));
+            }
+            Some(Aabb { min: lo, max: hi })
+        }
+    };
+    // Discs must lie within this box: the domain if given, else the walls' bounding box when
+    // it has an area.
+    let bound = domain.or_else(|| {
+        let mut it = walls.iter().flat_map(|w| [w.p, w.q]);
+        let first = it.next()?;
+        let (lo, hi) = it.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+        let s = hi - lo;
+        (s.x > 0.0 && s.y > 0.0).then_some(Aabb { min: lo, max: hi })
+    });
+    let bound_name = if domain.is_some() {
+        "the domain"
+    } else {
+        "the walls' bounding box"
+    };
+
+    // ----- initial discs -----
+    let mut discs: Vec<DiscInit> = Vec::new();
+    let mut origin: Vec<String> = Vec::new();
+    for (i, d) in raw.discs.iter().enumerate() {
+        let key = |k: &str| format!("discs[{i}].{k}");
+        let position = v.pair(&key("position"), d.position)?;
+        let velocity = v.pair(&key("velocity"), d.velocity.unwrap_or([0.0, 0.0]))?;
+        let omega = d.omega.unwrap_or(0.0);
+        if !finite(omega) {
+            return Err(v.err(
+                &key("omega"),
+                format!("{omega} rad/s"),
+                "a finite number (rad/s)",
+            ));
+        }
+        let material = v.material(&key("material"), &d.material)?;
+        res.discs[i].velocity = Some([velocity.x, velocity.y]);
+        res.discs[i].omega = Some(omega);
+        discs.push(DiscInit {
+            position,
+            velocity,
+            omega,
+            radius: d.radius,
+            material,
+        });
+        origin.push(format!("discs[{i}]"));
+    }
+    let mut total: u64 = discs.len() as u64;
+    for (i, l) in raw.lattices.iter().enumerate() {
+        let key = |k: &str| format!("lattices[{i}].{k}");
+        let o = v.pair(&key("origin"), l.origin)?;
+        if l.nx == 0 || l.ny == 0 {
+            let k = if l.nx == 0 { "nx" } else { "ny" };
+            return Err(v.err(&key(k), "0 discs".into(), "a whole number ≥ 1"));
+        }
+        total += l.nx as u64 * l.ny as u64;
+        if total > MAX_INITIAL_DISCS {
+            return Err(v.err(
+                &key("nx"),
+                format!("{} × {} discs is too many", l.nx, l.ny),
+                &format!("at most {MAX_INITIAL_DISCS} initial discs in all"),
+            ));
+        }
+        let spacing = v.positive(&key("spacing"), l.spacing.unwrap_or(2.0 * l.radius), "m")?;
+        let jitter = v.non_negative(&key("jitter"), l.jitter.unwrap_or(0.0), "m")?;
+        let velocity = v.pair(&key("velocity"), l.velocity.unwrap_or([0.0, 0.0]))?;
+        let material = v.material(&key("material"), &l.material)?;
+        let lseed = l.seed.unwrap_or(i as u64);
+        let r = &mut res.lattices[i];
+        r.spacing = Some(spacing);
+        r.jitter = Some(jitter);
+        r.velocity = Some([velocity.x, velocity.y]);
+        r.seed = Some(lseed);
+        let mut rng = Rng::seed_from_u64(mix_seed(seed, lseed, 1 + i as u64));
+        let (row, shift) = match l.kind {
+            LatticeKind::Square => (spacing, 0.0),
+            LatticeKind::Hex => (spacing * 3f64.sqrt() / 2.0, spacing / 2.0),
+        };
+        for jy in 0..l.ny {
+            for ix in 0..l.nx {
+                let mut p = o + Vec2::new(
+                    ix as f64 * spacing + if jy % 2 == 1 { shift } else { 0.0 },
+                    jy as f64 * row,
+                );
+                if jitter > 0.0 {
+                    p += Vec2::new(rng.range(-jitter, jitter), rng.range(-jitter, jitter));
+                }
+                discs.push(DiscInit {
+                    position: p,
+                    velocity,
+                    omega: 0.0,
+                    radius: l.radius,
+                    material,
+                });
+                origin.push(format!("lattices[{i}]"));
+            }
+        }
+    }
+
+    // Overlaps among the discs so far, and with walls, and the bound.
+    let cell = 2.0 * r_max.max(f64::MIN_POSITIVE);
+    let mut grid = Grid::new(cell);
+    for k in 0..discs.len() {
+        check_disc(&v, &discs, &origin, &grid, k, &walls, bound, bound_name)?;
+        grid.insert(k, discs[k].position);
+    }
+
+    // Random fills: sequential placement avoiding every disc and wall so far.
+    for (i, f) in raw.fills.iter().enumerate() {
+        let key = |k: &str| format!("fills[{i}].{k}");
+        let region = v.region(&key("region"), f.region)?;
+        let material = v.material(&key("material"), &f.material)?;
+        let velocity = v.pair(&key("velocity"), f.velocity.unwrap_or([0.0, 0.0]))?;
+        let attempts = f.attempts.unwrap_or(DEFAULT_FILL_ATTEMPTS);
+        if attempts == 0 {
+            return Err(v.err(&key("attempts"), "0 attempts".into(), "a whole number ≥ 1"));
+        }
+        let fseed = f.seed.unwrap_or(i as u64);
+        let area = region.size().x * region.size().y;
+        let (count, target_area) = match (f.count, f.fraction) {
+            (Some(_), Some(_)) => {
+                return Err(v.err(
+                    &key("fraction"),
+                    "both `count` and `fraction` are given".into(),
+                    "one of them",
+                ))
+            }
+            (None, None) => {
+                return Err(v.err(
+                    &key("count"),
+                    "neither `count` nor `fraction` is given".into(),
+                    "`count = N` discs or `fraction = φ` of the area (0 < φ ≤ 0.8)",
+                ))
+            }
+            (Some(n), None) => {
+                if n == 0 || total + n > MAX_INITIAL_DISCS {
+                    return Err(v.err(
+                        &key("count"),
+                        format!("{n} discs"),
+                        &format!("1 to {} discs", MAX_INITIAL_DISCS - total),
+                    ));
+                }
+                (Some(n), f64::INFINITY)
+            }
+            (None, Some(phi)) => {
+                if !(finite(phi) && phi > 0.0 && phi <= 0.8) {
+                    return Err(v.err(
+                        &key("fraction"),
+                        format!("area fraction {phi}"),
+                        "0 < fraction ≤ 0.8 (random placement jams near 0.55)",
+                    ));
+                }
+                // At least this many discs are needed (every disc at the largest radius).
+                let r = fill_sizes[i].max_radius();
+                let least = phi * area / (std::f64::consts::PI * r * r);
+                if least.is_nan() || least > (MAX_INITIAL_DISCS - total) as f64 {
+                    return Err(v.err(
+                        &key("fraction"),
+                        format!("the fill needs at least {least:.3e} discs"),
+                        &format!("at most {MAX_INITIAL_DISCS} initial discs in all"),
+                    ));
+                }
+                (None, phi * area)
+            }
+        };
+        let r = &mut res.fills[i];
+        r.velocity = Some([velocity.x, velocity.y]);
+        r.seed = Some(fseed);
+        r.attempts = Some(attempts);
+        let dist = &fill_sizes[i];
+        if 2.0 * dist.max_radius() > region.size().x.min(region.size().y) {
+            return Err(v.err(
+                &key("region"),
+                format!(
+                    "a disc of radius {} m does not fit in the region",
+                    dist.max_radius()
+                ),
+                "a region at least one largest diameter wide and high",
+            ));
+        }
+        let mut rng = Rng::seed_from_u64(mix_seed(seed, fseed, 1000 + i as u64));
+        let mut placed: u64 = 0;
+        let mut covered = 0.0;
+        loop {
+            let done = match count {
+                Some(n) => placed >= n,
+                None => covered >= target_area,
+            };
+            if done {
+                break;
+            }
+            if total >= MAX_INITIAL_DISCS {
+                return Err(v.err(
+                    &key("fraction"),
+                    "the fill needs too many discs".into(),
+                    &format!("at most {MAX_INITIAL_DISCS} initial discs in all"),
+                ));
+            }
+            let radius = dist.sample(&mut rng);
+            let lo = region.min + Vec2::splat(radius);
+            let hi = region.max - Vec2::splat(radius);
+            let mut ok = None;
+            for _ in 0..attempts {
+                let p = Vec2::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y));
+                let clear_discs = grid.near(p, |j| {
+                    let s = discs[j].radius + radius;
+                    (discs[j].position - p).length_squared() >= s * s
+                });
+                let clear_walls = walls
+                    .iter()
+                    .all(|w| distance_squared_to_segment(p, w.p, w.q) >= radius * radius);
+                if clear_discs && clear_walls {
+                    ok = Some(p);
+                    break;
+                }
+            }
+            let Some(p) = ok else {
+                let what = match count {
+                    Some(n) => format!("placed only {placed} of {n} discs"),
+                    None => format!(
+                        "reached an area fraction of only {:.3} of {:.3}",
+                        covered / area,
+                        target_area / area
+                    ),
+                };
+                return Err(v.err(
+                    &key(if count.is_some() { "count" } else { "fraction" }),
+                    format!("{what}: no free place found in {attempts} random tries"),
+                    "fewer discs, a larger region, or more `attempts` (random placement jams \
+                     near an area fraction of 0.55)",
+                ));
+            };
+            let k = discs.len();
+            discs.push(DiscInit {
+                position: p,
+                velocity,
+                omega: 0.0,
+                radius,
+                material,
+            });
+            origin.push(format!("fills[{i}]"));
+            if let Some(b) = bound {
+                if !inside(b, p, radius) {
+                    return Err(v.err(
+                        &key("region"),
+                        format!("the region reaches outside {bound_name}"),
+                        "a region inside the walls (or the [domain])",
+                    ));
+                }
+            }
+            grid.insert(k, p);
+            placed += 1;
+            total += 1;
+            covered += std::f64::consts::PI * radius * radius;
+        }
+        if count.is_none() {
+            res.fills[i].fraction = Some(target_area / area);
+        }
+    }
+
+    // ----- sources and sinks -----
+    let mut sources = Vec::new();
+    for (i, s) in raw.sources.iter().enumerate() {
+        let key = |k: &str| format!("sources[{i}].{k}");
+        let region = v.region(&key("region"), s.region)?;
+        let rate = v.non_negative(&key("rate"), s.rate, "1/s")?;
+        let start = v.non_negative(&key("start"), s.start.unwrap_or(0.0), "s")?;
+        let end = s.end.unwrap_or(f64::INFINITY);
+        if end.is_nan() || end <= start {
+            return Err(v.err(
+                &key("end"),
+                format!("end = {end} s is not after start = {start} s"),
+                "end > start (s), or no `end` for a source that never stops",
+            ));
+        }
+        let velocity = v.pair(&key("velocity"), s.velocity.unwrap_or([0.0, 0.0]))?;
+        let omega = s.omega.unwrap_or(0.0);
+        if !finite(omega) {
+            return Err(v.err(
+                &key("omega"),
+                format!("{omega} rad/s"),
+                "a finite number (rad/s)",
+            ));
+        }
+        let material = v.material(&key("material"), &s.material)?;
+        let attempts = s.attempts.unwrap_or(DEFAULT_SOURCE_ATTEMPTS);
+        if attempts == 0 {
+            return Err(v.err(&key("attempts"), "0 attempts".into(), "a whole number ≥ 1"));
+        }
+        let size = source_sizes[i].clone();
+        if 2.0 * size.max_radius() > region.size().x.min(region.size().y) {
+            return Err(v.err(
+                &key("region"),
+                format!(
+                    "a disc of radius {} m does not fit in the region",
+                    size.max_radius()
+                ),
+                "a region at least one largest diameter wide and high",
+            ));
+        }
+        if let Some(b) = bound {
+            if !(inside(b, region.min, 0.0) && inside(b, region.max, 0.0)) {
+                return Err(v.err(
+                    &key("region"),
+                    format!("the region reaches outside {bound_name}"),
+                    "a region inside the walls (or the [domain])",
+                ));
+            }
+        }
+        let name = s.name.clone().unwrap_or_else(|| format!("source{i}"));
+        let sseed = s.seed.unwrap_or(i as u64);
+        let r = &mut res.sources[i];
+        r.name = Some(name.clone());
+        r.initial = Some(s.initial.unwrap_or(0));
+        r.start = Some(start);
+        r.end = Some(end);
+        r.velocity = Some([velocity.x, velocity.y]);
+        r.omega = Some(omega);
+        r.attempts = Some(attempts);
+        r.seed = Some(sseed);
+        sources.push(Source {
+            name,
+            region,
+            rate,
+            initial: s.initial.unwrap_or(0),
+            start,
+            end,
+            max_count: s.max_count,
+            velocity,
+            omega,
+            size,
+            material,
+            attempts,
+            seed: sseed,
+        });
+    }
+    let mut sinks = Vec::new();
+    for (i, s) in raw.sinks.iter().enumerate() {
+        let region = v.region(&format!("sinks[{i}].region"), s.region)?;
+        let name = s.name.clone().unwrap_or_else(|| format!("sink{i}"));
+        res.sinks[i].name = Some(name.clone());
+        sinks.push(Sink {
+            name,
+            region,
+            removed: 0,
+        });
+    }
+
+    // ----- masses and the time step -----
+    let mut m_min = f64::INFINITY;
+    for (k, d) in discs.iter().enumerate() {
+        let (m, inertia) = mass_model.mass_inertia(d.radius, materials[d.material].density);
+        if !(finite(m) && m > 0.0 && finite(inertia) && inertia > 0.0) {
+            return Err(v.err(
+                &format!("{}.radius", origin[k]),
+                format!(
+                    "the disc's mass {m} kg (radius {} m, density {} kg/m³) is not a finite number > 0",
+                    d.radius, materials[d.material].density
+                ),
+                "a radius and density giving a mass > 0",
+            ));
+        }
+        m_min = m_min.min(m);
+    }
+    for (i, s) in sources.iter().enumerate() {
+        let (m, _) = mass_model.mass_inertia(s.size.min_radius(), materials[s.material].density);
+        if !(finite(m) && m > 0.0) {
+            return Err(v.err(
+                &format!("sources[{i}].size"),
+                format!("the smallest disc's mass {m} kg is not a finite number > 0"),
+                "radii and density giving a mass > 0",
+            ));
+        }
+        m_min = m_min.min(m);
+    }
+    let k_max = table.max_stiffness();
+    let dt_critical = m_min.is_finite().then(|| critical_time_step(m_min, k_max));
+    let (dt, factor) = match (t.dt, t.safety_factor, dt_critical) {
+        (Some(dt), _, crit) => (dt, crit.map(|c| dt / c)),
+        (None, f, Some(crit)) => {
+            let f = f.unwrap_or(0.1);
+            (f * crit, Some(f))
+        }
+        (None, _, None) => return Err(v.err(
+            "time.dt",
+            "there are no discs and no sources, so Δt_critical is undefined and Δt must be given"
+                .into(),
+            "`dt = Δt` (s)",
+        )),
+    };
+    if let Some(crit) = dt_critical {
+        if dt > crit {
+            return Err(v.err(
+                "time.dt",
+                EngineError::TimeStepTooLarge { dt, critical: crit }.to_string(),
+                &format!("Δt ≤ Δt_critical = {crit:.6e} s"),
+            ));
+        }
+    }
+    if global_damping * dt >= 2.0 {
+        return Err(v.err(
+            "contact.global_damping",
+            format!("α = {global_damping} 1/s with Δt = {dt} s gives αΔt ≥ 2"),
+            "αΔt < 2 (P33)",
+        ));
+    }
+    res.time = Some(TimeFile {
+        end: Some(end_time),
+        dt: Some(dt),
+        safety_factor: None,
+        threads: Some(threads),
+    });
+    res.contact = Some(ContactFile {
+        normal_force: Some(normal_force),
+        no_tension: Some(no_tension),
+        mass_model: Some(mass_kind),
+        thickness: (mass_kind == MassModelFile::Disc).then_some(thickness),
+        global_damping: Some(global_damping),
+        gravity: Some([gravity.x, gravity.y]),
+        broad_phase: Some(broad),
+        skin: match broad_phase {
+            BroadPhase::VerletCells { skin } => skin,
+            BroadPhase::LinkedList => None,
+        },
+        max_overlap_ratio: Some(max_overlap_ratio),
+    });
+
+    // ----- output -----
+    let o = raw.output.clone().unwrap_or_default();
+    let interval = v.positive(
+        "output.interval",
+        o.interval.unwrap_or(end_time / 100.0),
+        "s",
+    )?;
+    let dir = o.dir.clone().unwrap_or_else(|| {
+        let stem = std::path::Path::new(&ctx.file)
+            .file_stem()
+            .map_or("run".to_string(), |s| s.to_string_lossy().into_owned());
+        format!("out/{stem}")
+    });
+    let output = OutputSettings {
+        interval,
+        vtu: o.vtu.unwrap_or(true),
+        csv: o.csv.unwrap_or(true),
+        plots: o.plots.unwrap_or(true),
+        dir: dir.clone(),
+    };
+    res.output = Some(OutputFile {
+        interval: Some(interval),
+        vtu: Some(output.vtu),
+        csv: Some(output.csv),
+        plots: Some(output.plots),
+        dir: Some(dir),
+    });
+
+    let params = Params {
+        dt,
+        gravity,
+        global_damping,
+        normal_force: match normal_force {
+            NormalForceFile::Overlap => NormalForceMode::Overlap,
+            NormalForceFile::Incremental => NormalForceMode::Incremental,
+        },
+        no_tension,
+        mass_model,
+        broad_phase,
+        threads,
+        seed,
+        max_overlap_ratio,
+        domain,
+        ..Params::default()
+    };
+    params
+        .validate()
+        .map_err(|e| v.err("contact", e, "see docs/scenario.md"))?;
+    drop(v);
+    Ok(Scenario {
+        params,
+        materials,
+        walls,
+        discs,
+        disc_origin: origin,
+        sources,
+        sinks,
+        end_time,
+        dt_critical,
+        safety_factor: factor,
+        output,
+        resolved: res,
+        ctx,
+    })
+}
+
+fn inside(b: Aabb, p: Vec2, r: f64) -> bool {
+    let m = r * (1.0 - OVERLAP_TOLERANCE);
+    let tol = 1e-9 * (b.size().x + b.size().y);
+    p.x - m >= b.min.x - tol
+        && p.x + m <= b.max.x + tol
+        && p.y - m >= b.min.y - tol
+        && p.y + m <= b.max.y + tol
+}
+
+#[allow(clippy::too_many_arguments)]
+fn check_disc(
+    v: &V<'_>,
+    discs: &[DiscInit],
+    origin: &[String],
+    grid: &Grid,
+    k: usize,
+    walls: &[Wall],
+    bound: Option<Aabb>,
+    bound_name: &str,
+) -> Result<(), ScenarioError> {
+    let d = &discs[k];
+    let key = match origin[k].as_str() {
+        o if o.starts_with("discs[") => format!("{o}.position"),
+        o if o.starts_with("lattices[") => format!("{o}.origin"),
+        o => o.to_string(),
+    };
+    let which = |j: usize| {
+        if origin[j].starts_with("discs[") {
+            origin[j].clone()
+        } else {
+            let first = origin.iter().position(|o| *o == origin[j]).unwrap_or(j);
+            format!("disc {} of {}", j - first, origin[j])
+        }
+    };
+    for w in walls {
+        let dist = distance_squared_to_segment(d.position, w.p, w.q).sqrt();
+        if dist < d.radius * (1.0 - OVERLAP_TOLERANCE) {
+            return Err(v.err(
+                &key,
+                format!(
+                    "{} at ({}, {}) with radius {} m crosses wall `{}` (centre {:.4e} m from it)",
+                    which(k),
+                    d.position.x,
+                    d.position.y,
+                    d.radius,
+                    w.name,
+                    dist
+                ),
+                &format!("discs at least (1 − {OVERLAP_TOLERANCE}) × radius from every wall"),
+            ));
+        }
+    }
+    if let Some(b) = bound {
+        if !inside(b, d.position, d.radius) {
+            return Err(v.err(
+                &key,
+                format!(
+                    "{} at ({}, {}) with radius {} m is outside {bound_name} [{}, {}] × [{}, {}]",
+                    which(k),
+                    d.position.x,
+                    d.position.y,
+                    d.radius,
+                    b.min.x,
+                    b.max.x,
+                    b.min.y,
+                    b.max.y
+                ),
+                "discs wholly inside the walls (or the [domain])",
+            ));
+        }
+    }
+    let mut clash = None;
+    grid.near(d.position, |j| {
+        let o = &discs[j];
+        let overlap = d.radius + o.radius - (d.position - o.position).length();
+        if overlap > OVERLAP_TOLERANCE * d.radius.min(o.radius) {
+            clash = Some((j, overlap));
+            false
+        } else {
+            true
+        }
+    });
+    if let Some((j, overlap)) = clash {
+        let o = &discs[j];
+        return Err(v.err(
+            &key,
+            format!(
+                "{} at ({}, {}) overlaps {} at ({}, {}) by {:.4e} m ({:.3} of the smaller radius)",
+                which(k),
+                d.position.x,
+                d.position.y,
+                which(j),
+                o.position.x,
+                o.position.y,
+                overlap,
+                overlap / d.radius.min(o.radius)
+            ),
+            &format!("initial overlaps up to {OVERLAP_TOLERANCE} of the smaller radius"),
+        ));
+    }
+    Ok(())
+}
+
+fn motion(v: &V<'_>, key: &str, m: &MotionFile) -> Result<WallMotion, ScenarioError> {
+    Ok(match m {
+        MotionFile::Constant(u) => WallMotion::Constant(v.pair(&format!("{key}.constant"), *u)?),
+        MotionFile::Piecewise(steps) => {
+            let k = format!("{key}.piecewise");
+            if steps.is_empty() {
+                return Err(v.err(
+                    &k,
+                    "no steps".into(),
+                    "[[t, vx, vy], ...] with t increasing",
+                ));
+            }
+            let mut out = Vec::new();
+            for (i, s) in steps.iter().enumerate() {
+                if !s.iter().all(|x| x.is_finite()) {
+                    return Err(v.err(
+                        &format!("{k}[{i}]"),
+                        "not finite".into(),
+                        "[t (s), vx (m/s), vy (m/s)], all finite",
+                    ));
+                }
+                if let Some(&(t0, _)) = out.last() {
+                    if s[0] <= t0 {
+                        return Err(v.err(
+                            &format!("{k}[{i}]"),
+                            format!("t = {} s does not come after {t0} s", s[0]),
+                            "start times strictly increasing",
+                        ));
+                    }
+                }
+                out.push((s[0], Vec2::new(s[1], s[2])));
+            }
+            WallMotion::Piecewise(out)
+        }
+        MotionFile::Periodic {
+            amplitude,
+            frequency,
+            phase,
+        } => {
+            let k = format!("{key}.periodic");
+            WallMotion::Periodic {
+                amplitude: v.pair(&format!("{k}.amplitude"), *amplitude)?,
+                frequency: v.non_negative(&format!("{k}.frequency"), *frequency, "Hz")?,
+                phase: {
+                    let p = phase.unwrap_or(0.0);
+                    if !p.is_finite() {
+                        return Err(v.err(
+                            &format!("{k}.phase"),
+                            format!("{p}"),
+                            "a finite angle (rad)",
+                        ));
+                    }
+                    p
+                },
+            }
+        }
+    })
+}
