@@ -67,17 +67,20 @@ pub(crate) struct PairInput<'a> {
 }
 
 /// Disc–disc law for the pairs `p0..p0 + states.len()` (P2–P15, P23–P25).
+///
+/// `f_n` holds the chunk's normal-force history in incremental mode and is empty otherwise.
 pub(crate) fn pair_chunk(
     inp: &PairInput,
     p0: usize,
     states: &mut [ContactState],
+    f_n: &mut [f64],
     want: bool,
 ) -> ChunkStats {
     // Two copies of the loop: with and without the summary's sums.
     if want {
-        pair_rows::<true>(inp, p0, states)
+        pair_rows::<true>(inp, p0, states, f_n)
     } else {
-        pair_rows::<false>(inp, p0, states)
+        pair_rows::<false>(inp, p0, states, f_n)
     }
 }
 
@@ -86,7 +89,9 @@ fn pair_rows<const WANT: bool>(
     inp: &PairInput,
     p0: usize,
     states: &mut [ContactState],
+    f_n: &mut [f64],
 ) -> ChunkStats {
+    let incremental = !f_n.is_empty();
     let want = WANT;
     let mut st = ChunkStats::default();
     if states.is_empty() {
@@ -109,8 +114,14 @@ fn pair_rows<const WANT: bool>(
         let (x_i, v_i, r_i) = (inp.position[disc], inp.velocity[disc], inp.radius[disc]);
         let (w_r_i, m_i, mat_i) = (inp.omega[disc] * r_i, inp.mass[disc], inp.material[disc]);
         let js = &inp.j[row.clone()];
-        let ss = &mut states[row.start - p0..row.end - p0];
-        for (&j, s) in js.iter().zip(ss.iter_mut()) {
+        let local = row.start - p0..row.end - p0;
+        let ss = &mut states[local.clone()];
+        let fns = if incremental {
+            &mut f_n[local]
+        } else {
+            &mut [][..]
+        };
+        for (k, (&j, s)) in js.iter().zip(ss.iter_mut()).enumerate() {
             let j = j as usize;
             let r_j = inp.radius[j];
             let d = inp.position[j] - x_i;
@@ -118,6 +129,9 @@ fn pair_rows<const WANT: bool>(
             let touch = r_i + r_j;
             if dist2 >= touch * touch {
                 *s = ContactState::default(); // separated: history dropped
+                if incremental {
+                    fns[k] = 0.0;
+                }
                 continue;
             }
             let dist = dist2.sqrt();
@@ -147,7 +161,11 @@ fn pair_rows<const WANT: bool>(
                     }
                 }
             };
-            let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut s.f_n);
+            let mut spring_n = if incremental { fns[k] } else { 0.0 };
+            let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut spring_n);
+            if incremental {
+                fns[k] = spring_n;
+            }
             s.force = -f.normal * e - f.tangential * t;
             s.f_t = f.tangential;
             // Overlap beyond the diagnosis limit, or every overlap when a summary is wanted.
@@ -192,8 +210,10 @@ pub(crate) struct WallInput<'a> {
 pub(crate) fn wall_contacts(
     inp: &WallInput,
     states: &mut [ContactState],
+    f_n: &mut [f64],
     want: bool,
 ) -> ChunkStats {
+    let incremental = !f_n.is_empty();
     let mut st = ChunkStats::default();
     for (p, s) in states.iter_mut().enumerate() {
         let i = inp.disc[p] as usize;
@@ -205,6 +225,9 @@ pub(crate) fn wall_contacts(
         let dist2 = d.length_squared();
         if dist2 >= r * r {
             *s = ContactState::default();
+            if incremental {
+                f_n[p] = 0.0;
+            }
             continue;
         }
         // The centre changed sides of the wall within the segment: the disc passed through.
@@ -248,7 +271,11 @@ pub(crate) fn wall_contacts(
             friction: pc.friction,
             cohesion: pc.cohesion,
         };
-        let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut s.f_n);
+        let mut spring_n = if incremental { f_n[p] } else { 0.0 };
+        let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut spring_n);
+        if incremental {
+            f_n[p] = spring_n;
+        }
         s.force = -f.normal * e - f.tangential * t;
         s.f_t = f.tangential;
         if want {

@@ -85,6 +85,12 @@ impl Params {
                 return Err(format!("skin {s} m must be ≥ 0"));
             }
         }
+        if self.threads > 1024 {
+            return Err(format!(
+                "threads = {} must be at most 1024 (0: all cores)",
+                self.threads
+            ));
+        }
         if self.max_overlap_ratio.is_nan() || self.max_overlap_ratio <= 0.0 {
             return Err(format!(
                 "max_overlap_ratio {} must be > 0",

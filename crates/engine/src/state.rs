@@ -108,21 +108,21 @@ impl World {
         }
         let pairs = self.pairs();
         for (k, &j) in pairs.j.iter().enumerate() {
-            let s = &pairs.state[k];
-            if s.f_s != 0.0 || s.f_n != 0.0 {
+            let f_n = pairs.f_n.get(k).copied().unwrap_or(0.0);
+            if pairs.state[k].f_s != 0.0 || f_n != 0.0 {
                 h.u64(j as u64);
-                h.f64(s.f_s);
-                h.f64(s.f_n);
+                h.f64(pairs.state[k].f_s);
+                h.f64(f_n);
             }
         }
         let wc = self.wall_contacts();
         for k in 0..wc.len() {
-            let s = &wc.state[k];
-            if s.f_s != 0.0 || s.f_n != 0.0 {
+            let f_n = wc.f_n.get(k).copied().unwrap_or(0.0);
+            if wc.state[k].f_s != 0.0 || f_n != 0.0 {
                 h.u64(wc.disc[k] as u64);
                 h.u64(wc.wall[k] as u64);
-                h.f64(s.f_s);
-                h.f64(s.f_n);
+                h.f64(wc.state[k].f_s);
+                h.f64(f_n);
             }
         }
         for (_, st) in self.sources() {

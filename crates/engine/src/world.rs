@@ -13,7 +13,7 @@ use crate::broad_phase::neighbors::{CellMethod, NeighborBuilder};
 use crate::broad_phase::BroadPhase;
 use crate::contact::cundall_strack::ContactCoeffs;
 use crate::contact::store::{PairList, WallContactList};
-use crate::contact::LawOptions;
+use crate::contact::{LawOptions, NormalForceMode};
 use crate::error::{BlowUpKind, Diagnosis, EngineError};
 use crate::forces::{pair_chunk, wall_contacts, ChunkStats, PairInput, WallInput};
 use crate::integrate::{integrate_chunk, IntegrateInput};
@@ -117,13 +117,20 @@ impl World {
         } else {
             None
         };
+        let incremental = params.normal_force == NormalForceMode::Incremental;
         Ok(Self {
             params,
             materials,
             particles: Particles::default(),
             walls: Walls::default(),
-            pairs: PairList::default(),
-            wall_contacts: WallContactList::default(),
+            pairs: PairList {
+                incremental,
+                ..PairList::default()
+            },
+            wall_contacts: WallContactList {
+                incremental,
+                ..WallContactList::default()
+            },
             builder: NeighborBuilder::default(),
             sources: Vec::new(),
             source_state: Vec::new(),
@@ -211,8 +218,7 @@ impl World {
         Ok(self.walls.len() - 1)
     }
 
-    /// Adds a source; returns its index.
-    pub fn add_source(&mut self, s: Source) -> Result<usize, EngineError> {
+    fn check_source(&self, s: &Source) -> Result<(), EngineError> {
         s.size
             .validate()
             .map_err(|e| EngineError::InvalidInput(format!("source '{}': {e}", s.name)))?;
@@ -223,6 +229,12 @@ impl World {
                 s.name
             )));
         }
+        Ok(())
+    }
+
+    /// Adds a source; returns its index.
+    pub fn add_source(&mut self, s: Source) -> Result<usize, EngineError> {
+        self.check_source(&s)?;
         let rng = Rng::seed_from_u64(
             self.params.seed
                 ^ s.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15)
@@ -436,24 +448,40 @@ impl World {
             uniform: self.uniform_coeffs(),
         };
         let states = &mut self.pairs.state;
+        let f_n = &mut self.pairs.f_n;
         let stats = &mut self.pair_stats;
         let n_chunks = states.len().div_ceil(PAIR_CHUNK);
-        match &self.pool {
-            Some(pool) if n_chunks > 1 => pool.install(|| {
+        let parallel = self.pool.as_ref().filter(|_| n_chunks > 1);
+        match (parallel, f_n.is_empty()) {
+            (Some(pool), true) => pool.install(|| {
                 states
                     .par_chunks_mut(PAIR_CHUNK)
                     .enumerate()
-                    .map(|(k, s)| pair_chunk(&inp, k * PAIR_CHUNK, s, want))
+                    .map(|(k, s)| pair_chunk(&inp, k * PAIR_CHUNK, s, &mut [], want))
                     .collect_into_vec(stats)
             }),
-            _ => {
+            (Some(pool), false) => pool.install(|| {
+                states
+                    .par_chunks_mut(PAIR_CHUNK)
+                    .zip(f_n.par_chunks_mut(PAIR_CHUNK))
+                    .enumerate()
+                    .map(|(k, (s, f))| pair_chunk(&inp, k * PAIR_CHUNK, s, f, want))
+                    .collect_into_vec(stats)
+            }),
+            (None, _) => {
+                // One call over all pairs: the kernel's sums then run in one sequence, so split
+                // them at the same chunk boundaries as the parallel path (determinism).
                 stats.clear();
-                stats.extend(
-                    states
-                        .chunks_mut(PAIR_CHUNK)
-                        .enumerate()
-                        .map(|(k, s)| pair_chunk(&inp, k * PAIR_CHUNK, s, want)),
-                );
+                let incremental = !f_n.is_empty();
+                for (k, s) in states.chunks_mut(PAIR_CHUNK).enumerate() {
+                    let range = k * PAIR_CHUNK..k * PAIR_CHUNK + s.len();
+                    let f = if incremental {
+                        &mut f_n[range]
+                    } else {
+                        &mut [][..]
+                    };
+                    stats.push(pair_chunk(&inp, k * PAIR_CHUNK, s, f, want));
+                }
             }
         }
         stats.iter().fold(ChunkStats::default(), |a, b| a.merge(b))
@@ -478,7 +506,12 @@ impl World {
             table: &self.materials,
             law,
         };
-        wall_contacts(&inp, &mut self.wall_contacts.state, want)
+        wall_contacts(
+            &inp,
+            &mut self.wall_contacts.state,
+            &mut self.wall_contacts.f_n,
+            want,
+        )
     }
 
     fn integrate(&mut self, want: bool) -> ChunkStats {
@@ -827,34 +860,37 @@ impl World {
         {
             return Err(bad("disc material index out of range"));
         }
-        // Discs inserted after the last step have no rows yet (the next step rebuilds).
+        // Discs inserted after the last step have no rows yet (the next step rebuilds); a world
+        // that never stepped has no rows at all.
         let rows_ok =
-            |first: &[u32]| first.len() == n + 1 || (s.needs_rebuild && first.len() <= n + 1);
+            |first: &[u32]| first.len() == n + 1 || (s.needs_rebuild && (first.len() <= n + 1));
+        let csr_ok = |first: &[u32], len: usize| {
+            first.windows(2).all(|w| w[0] <= w[1])
+                && first.first().is_none_or(|&f| f == 0)
+                && first.last().map_or(len == 0, |&l| l as usize == len)
+        };
+        let rows = s.pairs.first.len().saturating_sub(1);
         let pairs_ok = rows_ok(&s.pairs.first)
             && s.pairs.j.len() == s.pairs.state.len()
-            && s.pairs.first.windows(2).all(|w| w[0] <= w[1])
-            && s.pairs
-                .first
-                .last()
-                .is_some_and(|&l| l as usize == s.pairs.j.len())
-            && s.pairs.j.iter().all(|&j| (j as usize) < n);
+            && csr_ok(&s.pairs.first, s.pairs.j.len())
+            && s.pairs.j.iter().all(|&j| (j as usize) < rows);
+        let wall_rows = s.wall_contacts.first.len().saturating_sub(1);
         let walls_ok = rows_ok(&s.wall_contacts.first)
             && s.wall_contacts.wall.len() == s.wall_contacts.state.len()
             && s.wall_contacts.disc.len() == s.wall_contacts.state.len()
-            && s.wall_contacts.first.windows(2).all(|w| w[0] <= w[1])
-            && s.wall_contacts
-                .first
-                .last()
-                .is_some_and(|&l| l as usize == s.wall_contacts.wall.len())
+            && csr_ok(&s.wall_contacts.first, s.wall_contacts.wall.len())
             && s.wall_contacts
                 .wall
                 .iter()
                 .all(|&w| (w as usize) < s.walls.len())
-            && s.wall_contacts.disc.iter().all(|&d| (d as usize) < n);
-        if !(pairs_ok || (n == 0 && s.pairs.j.is_empty())) {
+            && s.wall_contacts
+                .disc
+                .iter()
+                .all(|&d| (d as usize) < wall_rows);
+        if !pairs_ok {
             return Err(bad("contact list"));
         }
-        if !(walls_ok || (n == 0 && s.wall_contacts.wall.is_empty())) {
+        if !walls_ok {
             return Err(bad("wall contact list"));
         }
         if s.source_state.len() != s.sources.len() || s.wall_p_build.len() != s.walls.len() {
@@ -864,13 +900,33 @@ impl World {
             world.add_wall(w)?;
         }
         for src in &s.sources {
-            world.check_material(src.material, &format!("source '{}'", src.name))?;
+            world.check_source(src)?;
         }
         world.r_min = s.particles.min_radius();
         world.particles = s.particles;
-        world.pairs = s.pairs;
+        let incremental = world.pairs.incremental;
+        let f_n_ok = |len: usize, f_n: &[f64]| {
+            if incremental {
+                f_n.len() == len
+            } else {
+                f_n.is_empty()
+            }
+        };
+        if !f_n_ok(s.pairs.j.len(), &s.pairs.f_n)
+            || !f_n_ok(s.wall_contacts.wall.len(), &s.wall_contacts.f_n)
+            || s.wall_contacts.side.len() != s.wall_contacts.wall.len()
+        {
+            return Err(bad("normal-force history or wall sides"));
+        }
+        world.pairs = PairList {
+            incremental,
+            ..s.pairs
+        };
         world.pairs.build_reverse();
-        world.wall_contacts = s.wall_contacts;
+        world.wall_contacts = WallContactList {
+            incremental,
+            ..s.wall_contacts
+        };
         world.sources = s.sources;
         world.source_state = s.source_state;
         world.sinks = s.sinks;

@@ -73,8 +73,9 @@ impl CellLayout {
         let max_cells = 4 * positions.len() + 64;
         let mut cell = min_cell;
         loop {
-            let nx = (size.x / cell).floor() as usize + 1;
-            let ny = (size.y / cell).floor() as usize + 1;
+            // `as usize` saturates for huge values; the sum must not overflow either.
+            let nx = ((size.x / cell).floor() as usize).saturating_add(1);
+            let ny = ((size.y / cell).floor() as usize).saturating_add(1);
             if nx.saturating_mul(ny) <= max_cells {
                 return Some(Self {
                     origin: lo,

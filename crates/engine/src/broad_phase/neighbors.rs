@@ -14,7 +14,6 @@ pub struct NeighborBuilder {
     pub layout: Option<CellLayout>,
     grid: CellGrid,
     linked: LinkedCellList,
-    next_pairs: PairList,
     next_walls: WallContactList,
 }
 
@@ -34,7 +33,10 @@ const BUILD_CHUNK: usize = 4096;
 struct RowBlock {
     lengths: Vec<u32>,
     j: Vec<u32>,
-    state: Vec<ContactState>,
+    /// Only the springs are carried (forces are outputs of the next step): 8 bytes a pair
+    /// instead of a whole `ContactState`, which keeps the build's peak memory low.
+    f_s: Vec<f64>,
+    f_n: Vec<f64>,
 }
 
 /// What building one block of rows reads.
@@ -47,6 +49,7 @@ struct RowContext<'a> {
     radius: &'a [f64],
     skin: f64,
     old: &'a PairList,
+    incremental: bool,
 }
 
 impl RowContext<'_> {
@@ -57,7 +60,8 @@ impl RowContext<'_> {
         let mut block = RowBlock {
             lengths: Vec::with_capacity(range.len()),
             j: Vec::with_capacity(range.len() * 4),
-            state: Vec::with_capacity(range.len() * 4),
+            f_s: Vec::with_capacity(range.len() * 4),
+            f_n: Vec::new(),
         };
         let mut row: Vec<u32> = Vec::with_capacity(32);
         let old_rows = old.discs();
@@ -85,11 +89,11 @@ impl RowContext<'_> {
                 }
                 let hit = q < old_row.end && old.j[q] == j;
                 block.j.push(j);
-                block.state.push(if hit {
-                    old.state[q].history()
-                } else {
-                    ContactState::default()
-                });
+                block.f_s.push(if hit { old.state[q].f_s } else { 0.0 });
+                if self.incremental {
+                    let keep = hit && old.incremental;
+                    block.f_n.push(if keep { old.f_n[q] } else { 0.0 });
+                }
             }
             block.lengths.push(row.len() as u32);
         }
@@ -130,6 +134,7 @@ impl NeighborBuilder {
             radius,
             skin,
             old: pairs,
+            incremental: pairs.incremental,
         };
         let n_chunks = n.div_ceil(BUILD_CHUNK);
         let parts: Vec<RowBlock> = match pool {
@@ -143,21 +148,34 @@ impl NeighborBuilder {
                 .map(|k| ctx.rows(k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n)))
                 .collect(),
         };
-        // Concatenate the blocks in disc order: the same list whatever the thread count.
-        let next = &mut self.next_pairs;
-        next.first.clear();
-        next.first.push(0);
-        next.j.clear();
-        next.state.clear();
-        for part in &parts {
-            for &len in &part.lengths {
-                let last = *next.first.last().unwrap_or(&0);
-                next.first.push(last + len);
-            }
-            next.j.extend_from_slice(&part.j);
-            next.state.extend_from_slice(&part.state);
+        // Concatenate the blocks in disc order (the same list whatever the thread count),
+        // freeing the old list first and each block once copied, so that the peak memory is
+        // about one list, not three.
+        let total: usize = parts.iter().map(|p| p.j.len()).sum();
+        let incremental = pairs.incremental;
+        *pairs = PairList {
+            incremental,
+            ..PairList::default()
+        };
+        pairs.first.reserve_exact(n + 1);
+        pairs.j.reserve_exact(total);
+        pairs.state.reserve_exact(total);
+        if incremental {
+            pairs.f_n.reserve_exact(total);
         }
-        std::mem::swap(pairs, next);
+        pairs.first.push(0);
+        for part in parts {
+            for &len in &part.lengths {
+                let last = *pairs.first.last().unwrap_or(&0);
+                pairs.first.push(last + len);
+            }
+            pairs.j.extend_from_slice(&part.j);
+            pairs.state.extend(part.f_s.iter().map(|&f_s| ContactState {
+                f_s,
+                ..ContactState::default()
+            }));
+            pairs.f_n.extend_from_slice(&part.f_n);
+        }
         pairs.build_reverse();
         true
     }
@@ -193,6 +211,8 @@ impl NeighborBuilder {
         next.disc.clear();
         next.state.clear();
         next.side.clear();
+        next.f_n.clear();
+        next.incremental = walls.incremental;
         let old_rows = walls.first.len().saturating_sub(1);
         for i in 0..positions.len() {
             let old = if i < old_rows { walls.row(i) } else { 0..0 };
@@ -214,6 +234,10 @@ impl NeighborBuilder {
                 } else {
                     ContactState::default()
                 });
+                if next.incremental {
+                    let keep = hit && walls.incremental;
+                    next.f_n.push(if keep { walls.f_n[q] } else { 0.0 });
+                }
                 let w = w as usize;
                 next.side.push(if hit && walls.side[q] != 0 {
                     walls.side[q]

@@ -17,8 +17,6 @@ use crate::math::Vec2;
 pub struct ContactState {
     /// Tangential spring force F_s along +t (N): the contact's history, 0 while not touching.
     pub f_s: f64,
-    /// Normal spring force (N): history of the incremental mode, unused otherwise.
-    pub f_n: f64,
     /// Force on the first body (the disc) during the last step (N); the other body gets −force.
     pub force: Vec2,
     /// F_s + D_s during the last step (N): torque R·(F_s + D_s) on each disc (P15).
@@ -31,7 +29,6 @@ impl ContactState {
     pub(crate) fn history(&self) -> Self {
         Self {
             f_s: self.f_s,
-            f_n: self.f_n,
             ..Self::default()
         }
     }
@@ -46,6 +43,11 @@ pub struct PairList {
     pub j: Vec<u32>,
     /// History and last force of each pair.
     pub state: Vec<ContactState>,
+    /// Normal spring force of each pair (N), the history of the incremental mode; empty unless
+    /// `incremental`.
+    pub f_n: Vec<f64>,
+    /// Whether the list keeps the normal-force history (incremental normal force).
+    pub incremental: bool,
     /// Reverse row offsets: entries where disc k is the second disc are
     /// `rev_pair[rev_first[k]..rev_first[k+1]]` (len = discs + 1).
     pub rev_first: Vec<u32>,
@@ -87,6 +89,7 @@ impl PairList {
             self.rev_first[k + 1] += self.rev_first[k];
         }
         self.rev_pair.clear();
+        self.rev_pair.shrink_to(self.j.len());
         self.rev_pair.resize(self.j.len(), 0);
         let mut fill: Vec<u32> = self.rev_first[..n].to_vec();
         for p in 0..self.j.len() {
@@ -99,12 +102,13 @@ impl PairList {
     /// Renumbers discs after a change of order or a removal: `map[old] = new` or `u32::MAX` for a
     /// removed disc; `n_new` discs remain. Pairs of removed discs are dropped; history is kept.
     pub(crate) fn remap(&mut self, map: &[u32], n_new: usize) {
-        let mut entries: Vec<(u32, u32, ContactState)> = Vec::with_capacity(self.j.len());
+        let mut entries: Vec<(u32, u32, ContactState, f64)> = Vec::with_capacity(self.j.len());
         for i in 0..self.discs() {
             for p in self.row(i) {
                 let (a, b) = (map[i], map[self.j[p] as usize]);
                 if a != u32::MAX && b != u32::MAX {
-                    entries.push((a.min(b), a.max(b), self.state[p].history()));
+                    let f_n = if self.incremental { self.f_n[p] } else { 0.0 };
+                    entries.push((a.min(b), a.max(b), self.state[p].history(), f_n));
                 }
             }
         }
@@ -113,10 +117,14 @@ impl PairList {
         self.first.resize(n_new + 1, 0);
         self.j.clear();
         self.state.clear();
-        for &(a, b, s) in &entries {
+        self.f_n.clear();
+        for &(a, b, s, f_n) in &entries {
             self.first[a as usize + 1] += 1;
             self.j.push(b);
             self.state.push(s);
+            if self.incremental {
+                self.f_n.push(f_n);
+            }
         }
         for k in 0..n_new {
             self.first[k + 1] += self.first[k];
@@ -136,6 +144,10 @@ pub struct WallContactList {
     pub disc: Vec<u32>,
     /// History and last force (on the disc) of each candidate.
     pub state: Vec<ContactState>,
+    /// Normal spring force (N), incremental mode only (else empty).
+    pub f_n: Vec<f64>,
+    /// Whether the list keeps the normal-force history.
+    pub incremental: bool,
     /// Side of the wall's line (sign of (Q − P) × (x − P)) the disc's centre was on when the
     /// candidate appeared; a change while the centre is within the segment means the disc
     /// passed through the wall.
@@ -168,7 +180,8 @@ impl WallContactList {
 
     /// Renumbers discs as [`PairList::remap`] does.
     pub(crate) fn remap(&mut self, map: &[u32], n_new: usize) {
-        let mut entries: Vec<(u32, u16, ContactState, i8)> = Vec::with_capacity(self.wall.len());
+        let mut entries: Vec<(u32, u16, ContactState, i8, f64)> =
+            Vec::with_capacity(self.wall.len());
         for (i, &new) in map
             .iter()
             .enumerate()
@@ -176,7 +189,14 @@ impl WallContactList {
         {
             if new != u32::MAX {
                 for p in self.row(i) {
-                    entries.push((new, self.wall[p], self.state[p].history(), self.side[p]));
+                    let f_n = if self.incremental { self.f_n[p] } else { 0.0 };
+                    entries.push((
+                        new,
+                        self.wall[p],
+                        self.state[p].history(),
+                        self.side[p],
+                        f_n,
+                    ));
                 }
             }
         }
@@ -187,12 +207,16 @@ impl WallContactList {
         self.disc.clear();
         self.state.clear();
         self.side.clear();
-        for &(a, w, s, side) in &entries {
+        self.f_n.clear();
+        for &(a, w, s, side, f_n) in &entries {
             self.first[a as usize + 1] += 1;
             self.wall.push(w);
             self.disc.push(a);
             self.state.push(s);
             self.side.push(side);
+            if self.incremental {
+                self.f_n.push(f_n);
+            }
         }
         for k in 0..n_new {
             self.first[k + 1] += self.first[k];
