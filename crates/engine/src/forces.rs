@@ -12,7 +12,7 @@ use crate::material::MaterialTable;
 use crate::math::Vec2;
 
 /// Sums over a chunk of work, combined in chunk order (deterministic).
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct ChunkStats {
     pub contacts: usize,
     pub elastic: f64,
@@ -24,9 +24,32 @@ pub(crate) struct ChunkStats {
     pub potential: f64,
     pub max_disp2: f64,
     pub max_speed2: f64,
+    /// Bounding box of the new positions (m).
+    pub lo: Vec2,
+    pub hi: Vec2,
     /// A disc (index) whose centre crossed a wall (index).
     pub crossed: Option<(usize, usize)>,
     pub finite_check: f64,
+}
+
+impl Default for ChunkStats {
+    fn default() -> Self {
+        Self {
+            contacts: 0,
+            elastic: 0.0,
+            max_overlap_ratio: 0.0,
+            worst: 0,
+            kinetic: 0.0,
+            rotational: 0.0,
+            potential: 0.0,
+            max_disp2: 0.0,
+            max_speed2: 0.0,
+            lo: Vec2::splat(f64::INFINITY),
+            hi: Vec2::splat(f64::NEG_INFINITY),
+            crossed: None,
+            finite_check: 0.0,
+        }
+    }
 }
 
 impl ChunkStats {
@@ -43,6 +66,8 @@ impl ChunkStats {
         self.max_disp2 = self.max_disp2.max(o.max_disp2);
         self.max_speed2 = self.max_speed2.max(o.max_speed2);
         self.crossed = self.crossed.or(o.crossed);
+        self.lo = self.lo.min(o.lo);
+        self.hi = self.hi.max(o.hi);
         self.finite_check += o.finite_check;
         self
     }
@@ -76,22 +101,24 @@ pub(crate) fn pair_chunk(
     f_n: &mut [f64],
     want: bool,
 ) -> ChunkStats {
-    // Two copies of the loop: with and without the summary's sums.
-    if want {
-        pair_rows::<true>(inp, p0, states, f_n)
-    } else {
-        pair_rows::<false>(inp, p0, states, f_n)
+    // Four copies of the loop: with and without the summary's sums, with and without the
+    // normal-force history; the branches are resolved at compile time.
+    match (want, f_n.is_empty()) {
+        (true, true) => pair_rows::<true, false>(inp, p0, states, f_n),
+        (true, false) => pair_rows::<true, true>(inp, p0, states, f_n),
+        (false, true) => pair_rows::<false, false>(inp, p0, states, f_n),
+        (false, false) => pair_rows::<false, true>(inp, p0, states, f_n),
     }
 }
 
 #[inline(always)]
-fn pair_rows<const WANT: bool>(
+fn pair_rows<const WANT: bool, const INCREMENTAL: bool>(
     inp: &PairInput,
     p0: usize,
     states: &mut [ContactState],
     f_n: &mut [f64],
 ) -> ChunkStats {
-    let incremental = !f_n.is_empty();
+    let incremental = INCREMENTAL;
     let want = WANT;
     let mut st = ChunkStats::default();
     if states.is_empty() {

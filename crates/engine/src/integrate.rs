@@ -100,6 +100,8 @@ pub(crate) fn integrate_chunk(
         let disp2 = (x_new - x_build[k]).length_squared();
         st.max_disp2 = st.max_disp2.max(disp2);
         st.max_speed2 = st.max_speed2.max(v_new.length_squared());
+        st.lo = st.lo.min(x_new);
+        st.hi = st.hi.max(x_new);
         // NaN or ∞ in x (hence in v) or ω makes this sum non-finite.
         st.finite_check += disp2 + w_new;
     }

@@ -699,7 +699,12 @@ impl World {
                 ),
             })));
         }
-        if let Some(domain) = self.params.domain {
+        let inside = |d: &crate::math::Aabb| d.contains(discs.lo) && d.contains(discs.hi);
+        let escaped = self
+            .params
+            .domain
+            .filter(|d| !self.particles.is_empty() && !inside(d));
+        if let Some(domain) = escaped {
             if let Some(i) = self
                 .particles
                 .position
