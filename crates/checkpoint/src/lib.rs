@@ -188,4 +188,3 @@ pub fn load_world(path: &Path, threads: usize) -> Result<World, CheckpointError>
         source,
     })
 }
-

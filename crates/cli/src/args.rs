@@ -6,7 +6,8 @@ use std::path::PathBuf;
 /// dem2d: a 2D soft-disc DEM simulator (Cundall–Strack contacts, Choi & Sah).
 ///
 /// Exit codes: 0 success; 1 the run stopped on a physics check (blow-up); 2 bad input
-/// (scenario file, --set, flags); 3 output could not be written.
+/// (scenario file, --set, flags); 3 output could not be written; 130 interrupted (Ctrl-C,
+/// SIGTERM) after writing a checkpoint.
 #[derive(Debug, Parser)]
 #[command(name = "dem2d", version, about, long_about = None)]
 pub struct Cli {
@@ -26,16 +27,23 @@ pub enum Command {
     Render(RenderArgs),
     /// Time a standard benchmark case (dense, settling, flowing).
     Bench(BenchArgs),
+    /// Coarse-grain a finished run into continuum fields (.vti, CSV profiles, PNG maps).
+    Fields(FieldsArgs),
 }
 
 /// `dem2d run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Scenario file (TOML; keys in docs/scenario.md).
-    pub scenario: PathBuf,
+    #[arg(required_unless_present = "resume")]
+    pub scenario: Option<PathBuf>,
     /// Output folder (default: the scenario's output.dir, else out/<scenario name>).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Continue the run in DIR from its newest checkpoint (DIR/checkpoints), with DIR/run.toml
+    /// as the scenario; only --set time.end=… may be given with it.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["scenario", "out"])]
+    pub resume: Option<PathBuf>,
     /// Override a key, e.g. --set time.end=2 --set materials[0].k_n=2e5 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -111,4 +119,38 @@ pub struct BenchArgs {
     /// Steps to time (default: the case's standard count).
     #[arg(long)]
     pub steps: Option<u64>,
+}
+
+/// `dem2d fields` (docs/fields.md, "Fields from a finished run").
+#[derive(Debug, Args)]
+pub struct FieldsArgs {
+    /// A finished run's output folder (holding particles.pvd and contacts_NNNNNN.vtp).
+    pub dir: PathBuf,
+    /// Kernel width w (m) [default: the mean disc diameter].
+    #[arg(long, allow_hyphen_values = true)]
+    pub width: Option<f64>,
+    /// Grid spacing (m) [default: w/2].
+    #[arg(long, allow_hyphen_values = true)]
+    pub spacing: Option<f64>,
+    /// Kernel: gaussian or lucy.
+    #[arg(long, default_value = "gaussian")]
+    pub kernel: String,
+    /// Snapshots averaged into one frame: a number ≥ 1, or `all`.
+    #[arg(long, default_value = "1")]
+    pub window: String,
+    /// Use every N-th snapshot (0, N, 2N, … of particles.pvd).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub every: u32,
+    /// Profiles along y (fields of y averaged along x), x, or none.
+    #[arg(long, default_value = "y")]
+    pub profile: String,
+    /// Output folder [default: DIR/fields].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Do not draw the pressure and velocity PNG maps.
+    #[arg(long)]
+    pub no_maps: bool,
+    /// Print only the summary line, not every frame and file.
+    #[arg(long, short)]
+    pub quiet: bool,
 }

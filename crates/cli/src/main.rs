@@ -3,7 +3,8 @@
 //! `main` parses the arguments (clap), dispatches to a subcommand in [`cmd`] and maps the
 //! outcome to an exit code a script can rely on ([`ExitCode`]):
 //! 0 success, 1 the run stopped on a physics check (blow-up), 2 bad input (scenario, flags),
-//! 3 the output could not be written or another failure at run time.
+//! 3 the output could not be written or another failure at run time, 130 interrupted
+//! (Ctrl-C, SIGTERM) after writing a checkpoint.
 
 mod args;
 mod cmd;
@@ -22,6 +23,9 @@ pub enum ExitCode {
     Input = 2,
     /// Output could not be written, or another failure while running.
     Runtime = 3,
+    /// The run was interrupted (SIGINT, SIGTERM, SIGHUP) and stopped cleanly after writing a
+    /// checkpoint; `dem2d run --resume DIR` continues it.
+    Interrupted = 130,
 }
 
 /// An error with the exit code it maps to.
@@ -62,6 +66,7 @@ fn main() -> std::process::ExitCode {
         args::Command::Check(a) => cmd::check::check(&a),
         args::Command::Render(a) => cmd::render::render(&a),
         args::Command::Bench(a) => cmd::bench::bench(&a),
+        args::Command::Fields(a) => cmd::fields::fields(&a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -69,6 +74,7 @@ fn main() -> std::process::ExitCode {
             let label = match f.code {
                 ExitCode::PhysicsStop => "run stopped",
                 ExitCode::Input => "input error",
+                ExitCode::Interrupted => "interrupted",
                 _ => "error",
             };
             eprintln!("dem2d: {label}: {:#}", f.error);

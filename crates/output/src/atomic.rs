@@ -14,6 +14,14 @@ fn temp_name(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.tmp"))
 }
 
+/// The file a temporary name stands for: `.NAME.tmp` → `NAME`; `None` for other names.
+pub(crate) fn temp_target(file_name: &str) -> Option<&str> {
+    file_name
+        .strip_prefix('.')?
+        .strip_suffix(".tmp")
+        .filter(|n| !n.is_empty())
+}
+
 /// Writes `bytes` to `path` atomically (temporary file, flush, rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let tmp = temp_name(path);
@@ -43,5 +51,7 @@ mod tests {
         assert_eq!(std::fs::read(&p).unwrap(), b"two");
         let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(names.len(), 1);
+        assert_eq!(temp_target(".a.txt.tmp"), Some("a.txt"));
+        assert_eq!(temp_target("a.txt"), None);
     }
 }

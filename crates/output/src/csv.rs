@@ -1,11 +1,17 @@
 //! The time series `timeseries.csv`: one header row, then one row per recorded step, flushed
 //! after each row so that a crash keeps every row written so far.
 //!
+//! The header is written atomically with the file; rows are appended (rewriting the file per
+//! row would cost O(rows²)). A kill or a full disk can therefore leave a partial last line: a
+//! line without its terminating newline is an interrupted write, and [`read_timeseries`] and
+//! [`CsvWriter::resume`] drop it.
+//!
 //! Columns: `time` (s), `step`, `particles`, `contacts`, `wall_contacts`, `kinetic_energy`,
 //! `rotational_energy`, `elastic_energy`, `potential_energy`, `total_energy` (J),
 //! `max_overlap_ratio` (dimensionless), then `force_x_<wall>`, `force_y_<wall>` (N) for each
 //! wall, the force the discs exert on it, wall names sanitised by [`sanitize_names`].
 
+use crate::atomic::write_atomic;
 use crate::error::OutputError;
 use crate::num::fmt_f64;
 use dem2d_engine::{StepSummary, Vec2};
@@ -76,17 +82,65 @@ pub struct CsvWriter {
 }
 
 impl CsvWriter {
-    /// Creates (truncates) `path` and writes the header for walls named `names` (sanitised).
+    /// Creates (replaces) `path` holding the header for walls named `names` (sanitised),
+    /// written atomically, and opens it for appending rows.
     pub fn create(path: &Path, names: &[String]) -> Result<Self, OutputError> {
-        let f = std::fs::File::create(path).map_err(|e| OutputError::io(path, e))?;
-        let mut w = Self {
+        write_atomic(path, format!("{}\n", header(names).join(",")).as_bytes())?;
+        Self::append(path, names.len())
+    }
+
+    /// Opens an existing `path` with `walls` wall columns for appending rows.
+    fn append(path: &Path, walls: usize) -> Result<Self, OutputError> {
+        let f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| OutputError::io(path, e))?;
+        Ok(Self {
             path: path.to_path_buf(),
             out: BufWriter::new(f),
-            walls: names.len(),
-        };
-        let line = header(names).join(",");
-        w.write_line(&line)?;
-        Ok(w)
+            walls,
+        })
+    }
+
+    /// Reopens the time series `path` of a run being resumed: keeps the header (which must be
+    /// the one for walls named `names`) and the complete rows whose time is at most `time`
+    /// (s), dropping later rows and a partial last line, rewrites the file atomically with
+    /// them (byte for byte as they were) and opens it for appending. Returns the writer and
+    /// the rows kept, as numbers.
+    pub fn resume(
+        path: &Path,
+        names: &[String],
+        time: f64,
+    ) -> Result<(Self, Vec<Vec<f64>>), OutputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
+        let head = header(names).join(",");
+        let mut lines = complete_lines(&text);
+        match lines.next() {
+            Some(h) if h.trim_end() == head => {}
+            Some(h) => {
+                return Err(OutputError::format(
+                    path,
+                    format!("header `{h}` does not match the run's walls (expected `{head}`)"),
+                ))
+            }
+            None => return Err(OutputError::format(path, "empty file: no header row")),
+        }
+        let mut kept = format!("{head}\n");
+        let mut rows = Vec::new();
+        for (k, line) in lines.enumerate() {
+            if line.trim().is_empty() {
+                continue;
+            }
+            let row = parse_row(path, line, k + 2, 11 + 2 * names.len())?;
+            if row[0] > time {
+                break;
+            }
+            kept.push_str(line);
+            kept.push('\n');
+            rows.push(row);
+        }
+        write_atomic(path, kept.as_bytes())?;
+        Ok((Self::append(path, names.len())?, rows))
     }
 
     fn write_line(&mut self, line: &str) -> Result<(), OutputError> {
@@ -137,7 +191,7 @@ impl CsvWriter {
 /// Reads a time series: the header's column names and every row as numbers.
 pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), OutputError> {
     let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
-    let mut lines = text.lines();
+    let mut lines = complete_lines(&text);
     let header: Vec<String> = lines
         .next()
         .ok_or_else(|| OutputError::format(path, "empty file: no header row"))?
@@ -149,27 +203,77 @@ pub fn read_timeseries(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), Outp
         if line.trim().is_empty() {
             continue;
         }
-        let row: Result<Vec<f64>, _> = line.split(',').map(|c| c.trim().parse::<f64>()).collect();
-        let row = row.map_err(|e| OutputError::format(path, format!("line {}: {e}", k + 2)))?;
-        if row.len() != header.len() {
-            return Err(OutputError::format(
-                path,
-                format!(
-                    "line {}: {} cells for {} columns",
-                    k + 2,
-                    row.len(),
-                    header.len()
-                ),
-            ));
-        }
-        rows.push(row);
+        rows.push(parse_row(path, line, k + 2, header.len())?);
     }
     Ok((header, rows))
+}
+
+/// The lines of `text` that end with a newline (`\n` or `\r\n`, removed): a last line
+/// without one is a row whose write was interrupted, and is left out.
+fn complete_lines(text: &str) -> impl Iterator<Item = &str> {
+    let complete = match text.rfind('\n') {
+        Some(k) => &text[..k + 1],
+        None => "",
+    };
+    complete.lines()
+}
+
+/// One row of numbers, line number `line` (1-based), which must have `columns` cells.
+fn parse_row(
+    path: &Path,
+    text: &str,
+    line: usize,
+    columns: usize,
+) -> Result<Vec<f64>, OutputError> {
+    let row: Result<Vec<f64>, _> = text.split(',').map(|c| c.trim().parse::<f64>()).collect();
+    let row = row.map_err(|e| OutputError::format(path, format!("line {line}: {e}")))?;
+    if row.len() != columns {
+        return Err(OutputError::format(
+            path,
+            format!("line {line}: {} cells for {columns} columns", row.len()),
+        ));
+    }
+    Ok(row)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_partial_last_line_is_dropped() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.csv");
+        let names = sanitize_names(&["w"]);
+        let mut w = CsvWriter::create(&p, &names).unwrap();
+        for k in 0..3 {
+            let s = StepSummary {
+                step: k,
+                time: k as f64 * 0.5,
+                ..StepSummary::default()
+            };
+            w.row(&s, &[Vec2::new(1.0, 2.0)]).unwrap();
+        }
+        drop(w);
+        let full = std::fs::read_to_string(&p).unwrap();
+        // A kill in the middle of the last row.
+        std::fs::write(&p, &full[..full.len() - 5]).unwrap();
+        assert_eq!(read_timeseries(&p).unwrap().1.len(), 2);
+        // Resuming at t = 0.5 keeps rows 0 and 1, byte for byte, and appends after them.
+        let (mut w, rows) = CsvWriter::resume(&p, &names, 0.5).unwrap();
+        assert_eq!(rows.len(), 2);
+        let s = StepSummary {
+            step: 2,
+            time: 1.0,
+            ..StepSummary::default()
+        };
+        w.row(&s, &[Vec2::new(1.0, 2.0)]).unwrap();
+        drop(w);
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), full);
+        // Another run's walls are refused.
+        let e = CsvWriter::resume(&p, &sanitize_names(&["x"]), 1.0).unwrap_err();
+        assert!(e.to_string().contains("does not match"), "{e}");
+    }
 
     #[test]
     fn names_are_sanitised_and_unique() {

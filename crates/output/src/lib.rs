@@ -14,8 +14,11 @@
 //! - `energy.png`, `particles.png`: plots of the time series ([`plots`]).
 //!
 //! Every file but the CSV is written to a temporary name and renamed, and the pvd is rewritten
-//! after each snapshot, so a run that stops at any point leaves valid files. All quantities
-//! are SI (m, s, kg, N, J, rad).
+//! after each snapshot, so a run that stops at any point leaves valid files. The CSV is
+//! created atomically with its header and then appended to, a row at a time (flushed): a kill
+//! can leave a partial last line, which the reader drops ([`csv`]). [`RunOutput::resume`]
+//! reopens a run's directory to continue it from a checkpoint. All quantities are SI (m, s,
+//! kg, N, J, rad).
 //!
 //! The readers ([`read_snapshot`], [`read_contacts`], [`read_snapshot_with_contacts`],
 //! [`read_pvd`], [`read_walls`], [`read_timeseries`]) read these files back, for tests,

@@ -1,11 +1,11 @@
 //! [`RunOutput`]: the files of one run in one directory, written as the run goes.
 
-use crate::atomic::write_atomic;
+use crate::atomic::{temp_target, write_atomic};
 use crate::contacts::{contact_records, contacts_vtp_bytes};
-use crate::csv::{sanitize_names, CsvWriter};
+use crate::csv::{header, sanitize_names, CsvWriter};
 use crate::error::OutputError;
 use crate::plots::{write_series_plots, Series};
-use crate::pvd::write_pvd;
+use crate::pvd::{read_pvd, write_pvd};
 use crate::vtp::{vtp_bytes, WallSegment};
 use crate::vtu::{vtu_bytes, SnapshotData};
 use dem2d_engine::{Partner, StepSummary, World};
@@ -110,17 +110,8 @@ impl RunOutput {
     /// (`particles_*.vtu`, `contacts_*.vtp`, `walls_*.vtp`) left in `dir` by an earlier run are removed.
     pub fn create(dir: &Path, world: &World, resolved_toml: &str) -> Result<Self, OutputError> {
         std::fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))?;
-        remove_old_snapshots(dir)?;
-        let header = format!(
-            "# dem2d {} — the fully resolved scenario of this run (defaults filled in).\n\
-             # Run it again with: dem2d run {}\n\n",
-            env!("CARGO_PKG_VERSION"),
-            names::RUN_TOML
-        );
-        write_atomic(
-            &dir.join(names::RUN_TOML),
-            format!("{header}{resolved_toml}").as_bytes(),
-        )?;
+        remove_old_snapshots(dir, 0)?;
+        write_run_toml(dir, resolved_toml)?;
         let walls = wall_segments(world);
         write_atomic(
             &dir.join(names::WALLS_VTP),
@@ -143,6 +134,87 @@ impl RunOutput {
             walls_move,
             series: Series::default(),
         })
+    }
+
+    /// Reopens the directory `dir` of a run written by [`Self::create`] to continue it with
+    /// `world`, restored from a checkpoint: keeps what the run had written up to time `time`
+    /// (s) and drops the rest, so that the continued run appends without duplicating or losing
+    /// a row or a frame.
+    ///
+    /// - `timeseries.csv`: the header (checked against the walls of `world`) and the complete
+    ///   rows with a time at most `time` are kept, byte for byte; later rows and a partial last
+    ///   line are dropped (rewritten atomically). A missing file (a run with `csv = false`) is
+    ///   created anew;
+    /// - `particles.pvd`, `contacts.pvd`, `walls.pvd`: the data sets with a time at most
+    ///   `time` are kept and the collections rewritten; the snapshot files after them
+    ///   (`particles_NNNNNN.vtu`, `contacts_NNNNNN.vtp`, `walls_NNNNNN.vtp`, by number) are
+    ///   removed, and numbering continues after the last one kept;
+    /// - temporary files of interrupted atomic writes (`.NAME.tmp`) are removed;
+    /// - `run.toml` and `walls.vtp` are left as they are ([`Self::rewrite_run_toml`]).
+    ///
+    /// The plots' series restarts from the rows kept.
+    pub fn resume(dir: &Path, world: &World, time: f64) -> Result<Self, OutputError> {
+        if !dir.join(names::RUN_TOML).is_file() {
+            return Err(OutputError::format(
+                dir,
+                format!("not a dem2d run directory (no {})", names::RUN_TOML),
+            ));
+        }
+        remove_temporaries(dir)?;
+        let walls = wall_segments(world);
+        let wall_names: Vec<&str> = walls.iter().map(|w| w.name.as_str()).collect();
+        let wall_names = sanitize_names(&wall_names);
+        let csv_path = dir.join(names::TIMESERIES);
+        let mut series = Series::default();
+        let csv = if csv_path.exists() {
+            let (csv, rows) = CsvWriter::resume(&csv_path, &wall_names, time)?;
+            if let Some(s) = Series::from_table(&header(&wall_names), &rows) {
+                series = s;
+            }
+            csv
+        } else {
+            CsvWriter::create(&csv_path, &wall_names)?
+        };
+        let snapshots = kept_entries(&dir.join(names::PARTICLES_PVD), time, usize::MAX)?;
+        let n = snapshots.len();
+        let contact_snapshots = kept_entries(&dir.join(names::CONTACTS_PVD), time, n)?;
+        let walls_move = world.walls().any_moving();
+        let wall_snapshots = if walls_move {
+            kept_entries(&dir.join(names::WALLS_PVD), time, n)?
+        } else {
+            Vec::new()
+        };
+        remove_old_snapshots(dir, n)?;
+        write_pvd(&dir.join(names::CONTACTS_PVD), &contact_snapshots)?;
+        write_pvd(&dir.join(names::PARTICLES_PVD), &snapshots)?;
+        if walls_move {
+            write_pvd(&dir.join(names::WALLS_PVD), &wall_snapshots)?;
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            csv,
+            snapshots,
+            contact_snapshots,
+            wall_snapshots,
+            walls_move,
+            series,
+        })
+    }
+
+    /// Rewrites `run.toml` (atomically) with `resolved_toml`, e.g. when a resumed run has a
+    /// new `time.end`.
+    pub fn rewrite_run_toml(&self, resolved_toml: &str) -> Result<(), OutputError> {
+        write_run_toml(&self.dir, resolved_toml)
+    }
+
+    /// Time (s) of the last time-series row or snapshot written (or kept on resuming), if any.
+    pub fn last_time(&self) -> Option<f64> {
+        let row = self.series.time.last().copied();
+        let snap = self.snapshots.last().map(|(t, _)| *t);
+        match (row, snap) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        }
     }
 
     /// The run directory.
@@ -233,19 +305,94 @@ impl RunOutput {
     }
 }
 
-/// Removes `particles_*.vtu`, `contacts_*.vtp` and `walls_*.vtp` files (our names only) from `dir`.
-fn remove_old_snapshots(dir: &Path) -> Result<(), OutputError> {
+/// Writes `run.toml`: `resolved_toml` under a header comment naming the dem2d version.
+fn write_run_toml(dir: &Path, resolved_toml: &str) -> Result<(), OutputError> {
+    let header = format!(
+        "# dem2d {} — the fully resolved scenario of this run (defaults filled in).\n\
+         # Run it again with: dem2d run {}\n\n",
+        env!("CARGO_PKG_VERSION"),
+        names::RUN_TOML
+    );
+    write_atomic(
+        &dir.join(names::RUN_TOML),
+        format!("{header}{resolved_toml}").as_bytes(),
+    )
+}
+
+/// The number of a snapshot file of ours (`particles_NNNNNN.vtu`, `contacts_NNNNNN.vtp`,
+/// `walls_NNNNNN.vtp`), `None` for other names.
+fn snapshot_number(name: &str) -> Option<usize> {
+    let digits = |prefix: &str, ext: &str| {
+        name.strip_prefix(prefix)
+            .and_then(|r| r.strip_suffix(ext))
+            .filter(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit()))
+    };
+    digits("particles_", ".vtu")
+        .or_else(|| digits("contacts_", ".vtp"))
+        .or_else(|| digits("walls_", ".vtp"))
+        .map(|d| d.parse().unwrap_or(usize::MAX))
+}
+
+/// Removes the snapshot files of ours numbered `from` or more from `dir`.
+fn remove_old_snapshots(dir: &Path, from: usize) -> Result<(), OutputError> {
     let entries = std::fs::read_dir(dir).map_err(|e| OutputError::io(dir, e))?;
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
-        let ours = |prefix: &str, ext: &str| {
-            name.strip_prefix(prefix)
-                .and_then(|r| r.strip_suffix(ext))
-                .is_some_and(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit()))
-        };
-        if ours("particles_", ".vtu") || ours("contacts_", ".vtp") || ours("walls_", ".vtp") {
+        if snapshot_number(&name).is_some_and(|k| k >= from) {
             std::fs::remove_file(entry.path()).map_err(|e| OutputError::io(entry.path(), e))?;
         }
     }
     Ok(())
+}
+
+/// Removes the temporary files `.NAME.tmp` that an interrupted [`write_atomic`] of one of our
+/// files left in `dir`.
+fn remove_temporaries(dir: &Path) -> Result<(), OutputError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| OutputError::io(dir, e))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let ours = temp_target(&name).is_some_and(|n| {
+            snapshot_number(n).is_some()
+                || n.ends_with(".pvd")
+                || [
+                    names::RUN_TOML,
+                    names::TIMESERIES,
+                    names::WALLS_VTP,
+                    names::ENERGY_PNG,
+                    names::PARTICLES_PNG,
+                ]
+                .contains(&n)
+        });
+        if ours {
+            std::fs::remove_file(entry.path()).map_err(|e| OutputError::io(entry.path(), e))?;
+        }
+    }
+    Ok(())
+}
+
+/// The first data sets of the collection `pvd` (at most `limit`) with a time at most `time`
+/// (s), as (time, file name); empty if the collection does not exist. The k-th must be the
+/// snapshot numbered k, as [`RunOutput::record_snapshot`] writes them.
+fn kept_entries(pvd: &Path, time: f64, limit: usize) -> Result<Vec<(f64, String)>, OutputError> {
+    if !pvd.exists() {
+        return Ok(Vec::new());
+    }
+    let mut kept = Vec::new();
+    for (k, (t, path)) in read_pvd(pvd)?.into_iter().enumerate() {
+        if t > time || k >= limit {
+            break;
+        }
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        if snapshot_number(&name) != Some(k) {
+            return Err(OutputError::format(
+                pvd,
+                format!("data set {k} is `{name}`, not snapshot number {k}"),
+            ));
+        }
+        kept.push((t, name));
+    }
+    Ok(kept)
 }

@@ -231,3 +231,59 @@ fn empty_world_writes_valid_files() {
         .unwrap()
         .is_empty());
 }
+
+/// Records `n` steps (a row and a snapshot each) into `out`.
+fn record_steps(w: &mut World, out: &mut RunOutput, n: usize) {
+    for _ in 0..n {
+        let s = w.step_with_summary().unwrap();
+        out.record(w, &s).unwrap();
+    }
+}
+
+#[test]
+fn resume_cuts_back_and_continues_the_numbering() {
+    // With a moving wall: walls_NNNNNN.vtp and walls.pvd are cut back too.
+    let dir = tempfile::tempdir().unwrap();
+    let straight = dir.path().join("straight");
+    let mut w = small_world(true);
+    let mut out = RunOutput::create(&straight, &w, "").unwrap();
+    record_steps(&mut w, &mut out, 6);
+    out.finish().unwrap();
+
+    // Written to 6, resumed with the state after step 3 (times 0, 1, 2 Δt kept).
+    let cut = dir.path().join("cut");
+    let mut w = small_world(true);
+    let mut out = RunOutput::create(&cut, &w, "").unwrap();
+    record_steps(&mut w, &mut out, 3);
+    let state = w.to_state();
+    record_steps(&mut w, &mut out, 3);
+    drop(out);
+    std::fs::write(cut.join(".particles_000006.vtu.tmp"), b"partial").unwrap();
+    let mut w = World::from_state(state).unwrap();
+    let mut out = RunOutput::resume(&cut, &w, 2.0 * w.params().dt).unwrap();
+    assert_eq!(out.snapshot_count(), 3);
+    assert_eq!(out.last_time(), Some(2.0 * w.params().dt));
+    assert!(!cut.join("particles_000003.vtu").exists());
+    assert!(!cut.join("walls_000005.vtp").exists());
+    assert!(!cut.join(".particles_000006.vtu.tmp").exists());
+    record_steps(&mut w, &mut out, 3);
+    out.finish().unwrap();
+    for f in [
+        "timeseries.csv",
+        "particles.pvd",
+        "contacts.pvd",
+        "walls.pvd",
+        "particles_000005.vtu",
+        "contacts_000004.vtp",
+        "walls_000003.vtp",
+    ] {
+        assert_eq!(
+            std::fs::read(straight.join(f)).unwrap(),
+            std::fs::read(cut.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    // Not a run folder.
+    let e = RunOutput::resume(dir.path(), &w, 0.0).unwrap_err();
+    assert!(e.to_string().contains("not a dem2d run directory"), "{e}");
+}

@@ -25,6 +25,8 @@ pub struct ScenarioFile {
     pub time: Option<TimeFile>,
     /// Snapshots and time series.
     pub output: Option<OutputFile>,
+    /// Coarse-grained continuum fields computed during the run.
+    pub fields: Option<FieldsFile>,
     /// Materials, referred to by name.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub materials: Vec<MaterialFile>,
@@ -168,6 +170,57 @@ pub struct OutputFile {
     pub plots: Option<bool>,
     /// Output folder. Default `out/<scenario file stem>`.
     pub dir: Option<String>,
+    /// Simulated time between checkpoints (s), written to `<dir>/checkpoints/`. Default: none.
+    pub checkpoint_interval: Option<f64>,
+    /// Checkpoints kept (the newest ones). Default 3.
+    pub checkpoint_keep: Option<u64>,
+}
+
+/// Coarse-graining kernel of `[fields]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FieldsKernelFile {
+    /// Gaussian cut off at 3 w.
+    Gaussian,
+    /// Lucy's quartic polynomial, cut off at √(56/5) w.
+    Lucy,
+}
+
+/// Profile axis of `[fields]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FieldsProfileFile {
+    /// Fields of y, averaged along x (`profile_y*.csv`).
+    Y,
+    /// Fields of x, averaged along y (`profile_x*.csv`).
+    X,
+    /// No profiles.
+    None,
+}
+
+/// `[fields]`: coarse-grained continuum fields (dem2d-fields) sampled during the run and
+/// written to `<output dir>/fields/`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldsFile {
+    /// Compute the fields. Default true (when the section is present).
+    pub enabled: Option<bool>,
+    /// `"gaussian"` (default) or `"lucy"`.
+    pub kernel: Option<FieldsKernelFile>,
+    /// Kernel width w (m). Default: the mean diameter of the initial discs (else 2 × the
+    /// largest radius a source inserts).
+    pub width: Option<f64>,
+    /// Grid spacing (m). Default w/2.
+    pub spacing: Option<f64>,
+    /// Simulated time between samples (s). Default `output.interval`.
+    pub interval: Option<f64>,
+    /// Samples averaged into one output frame. Default 1.
+    pub window: Option<u32>,
+    /// `"y"` (default), `"x"` or `"none"`.
+    pub profile: Option<FieldsProfileFile>,
+    /// Rectangle the grid covers, grown by the kernel's cut-off on every side (m). Default:
+    /// the box of the walls, the initial discs and the sources' regions.
+    pub region: Option<Region>,
 }
 
 /// A wall's prescribed motion (a rigid translation).

@@ -22,8 +22,18 @@ pub const OVERLAP_TOLERANCE: f64 = 1e-3;
 /// Most discs a scenario may create before the run (lattices and fills together).
 pub const MAX_INITIAL_DISCS: u64 = 20_000_000;
 
+/// Default `output.checkpoint_keep`.
+pub const DEFAULT_CHECKPOINT_KEEP: u64 = 3;
+
+/// Largest `output.checkpoint_keep`.
+pub const MAX_CHECKPOINT_KEEP: u64 = 1_000_000;
+
 /// Default [`Source::attempts`].
 pub const DEFAULT_SOURCE_ATTEMPTS: u32 = 20;
+
+/// Most placements tried per disc of a fill (`fills[i].attempts`): a jammed fill stops after
+/// this many tries, bounding the time validation takes.
+pub const MAX_FILL_ATTEMPTS: u32 = 100_000;
 
 /// Default placements tried per disc of a fill.
 pub const DEFAULT_FILL_ATTEMPTS: u32 = 1000;
@@ -41,7 +51,33 @@ pub struct OutputSettings {
     pub plots: bool,
     /// Output folder, as given (relative to the working directory).
     pub dir: String,
+    /// Simulated time between checkpoints (s); `None`: no periodic checkpoints.
+    pub checkpoint_interval: Option<f64>,
+    /// Checkpoints kept (≥ 1).
+    pub checkpoint_keep: usize,
 }
+
+/// `[fields]` settings, every default resolved (see `docs/scenario.md`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldsSettings {
+    /// Kernel shape.
+    pub kernel: FieldsKernelFile,
+    /// Kernel width w (m).
+    pub width: f64,
+    /// Grid spacing (m).
+    pub spacing: f64,
+    /// Simulated time between samples (s).
+    pub interval: f64,
+    /// Samples per output frame, ≥ 1.
+    pub window: u32,
+    /// Profile axis (`Y`: fields of y averaged along x), or none.
+    pub profile: FieldsProfileFile,
+    /// Rectangle the grid covers before it is grown by the kernel's cut-off (m).
+    pub region: Aabb,
+}
+
+/// Most grid nodes `[fields]` may ask for.
+pub const MAX_FIELD_NODES: f64 = 2.0e7;
 
 /// A validated scenario: what [`crate::build_world`] turns into a [`dem2d_engine::World`].
 #[derive(Debug, Clone)]
@@ -69,6 +105,8 @@ pub struct Scenario {
     pub safety_factor: Option<f64>,
     /// Outputs.
     pub output: OutputSettings,
+    /// Continuum fields sampled during the run (`[fields]`); `None` when absent or disabled.
+    pub fields: Option<FieldsSettings>,
     /// The file with every default filled in (what `run.toml` holds).
     pub resolved: ScenarioFile,
     pub(crate) ctx: Context,
@@ -678,16 +716,40 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         let velocity = v.pair(&key("velocity"), l.velocity.unwrap_or([0.0, 0.0]))?;
         let material = v.material(&key("material"), &l.material)?;
         let lseed = l.seed.unwrap_or(i as u64);
+        // Refused before its discs are generated (a typo in nx must not allocate millions of
+        // discs only to find the first outside): the lattice's extent must lie in the bound.
+        let (row, shift) = match l.kind {
+            LatticeKind::Square => (spacing, 0.0),
+            LatticeKind::Hex => (spacing * 3f64.sqrt() / 2.0, spacing / 2.0),
+        };
+        // Checked on the nominal centres, allowing for a jitter towards the inside, so that
+        // this refuses only lattices the check of every disc below would refuse too.
+        let reach = (l.radius - jitter / (1.0 - OVERLAP_TOLERANCE)).max(0.0);
+        let shifted = if l.ny > 1 { shift } else { 0.0 };
+        let lo = o;
+        let hi = o + Vec2::new(
+            (l.nx - 1) as f64 * spacing + shifted,
+            (l.ny - 1) as f64 * row,
+        );
+        if let Some(b) = bound {
+            if !(inside(b, lo, reach) && inside(b, hi, reach)) {
+                return Err(v.err(
+                    &key("nx"),
+                    format!(
+                        "the lattice of {} × {} discs spans from ({}, {}) to ({}, {}) m, \
+                         reaching outside {bound_name}",
+                        l.nx, l.ny, lo.x, lo.y, hi.x, hi.y
+                    ),
+                    "fewer discs per row or column, a smaller spacing, or another origin",
+                ));
+            }
+        }
         let r = &mut res.lattices[i];
         r.spacing = Some(spacing);
         r.jitter = Some(jitter);
         r.velocity = Some([velocity.x, velocity.y]);
         r.seed = Some(lseed);
         let mut rng = Rng::seed_from_u64(mix_seed(seed, lseed, 1 + i as u64));
-        let (row, shift) = match l.kind {
-            LatticeKind::Square => (spacing, 0.0),
-            LatticeKind::Hex => (spacing * 3f64.sqrt() / 2.0, spacing / 2.0),
-        };
         for jy in 0..l.ny {
             for ix in 0..l.nx {
                 let mut p = o + Vec2::new(
@@ -724,8 +786,12 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         let material = v.material(&key("material"), &f.material)?;
         let velocity = v.pair(&key("velocity"), f.velocity.unwrap_or([0.0, 0.0]))?;
         let attempts = f.attempts.unwrap_or(DEFAULT_FILL_ATTEMPTS);
-        if attempts == 0 {
-            return Err(v.err(&key("attempts"), "0 attempts".into(), "a whole number ≥ 1"));
+        if attempts == 0 || attempts > MAX_FILL_ATTEMPTS {
+            return Err(v.err(
+                &key("attempts"),
+                format!("{attempts} attempts"),
+                &format!("a whole number from 1 to {MAX_FILL_ATTEMPTS}"),
+            ));
         }
         let fseed = f.seed.unwrap_or(i as u64);
         let area = region.size().x * region.size().y;
@@ -1050,12 +1116,26 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             .map_or("run".to_string(), |s| s.to_string_lossy().into_owned());
         format!("out/{stem}")
     });
+    let checkpoint_interval = match o.checkpoint_interval {
+        Some(c) => Some(v.positive("output.checkpoint_interval", c, "s")?),
+        None => None,
+    };
+    let checkpoint_keep = o.checkpoint_keep.unwrap_or(DEFAULT_CHECKPOINT_KEEP);
+    if !(1..=MAX_CHECKPOINT_KEEP).contains(&checkpoint_keep) {
+        return Err(v.err(
+            "output.checkpoint_keep",
+            format!("{checkpoint_keep} checkpoints"),
+            &format!("a whole number from 1 to {MAX_CHECKPOINT_KEEP}"),
+        ));
+    }
     let output = OutputSettings {
         interval,
         vtu: o.vtu.unwrap_or(true),
         csv: o.csv.unwrap_or(true),
         plots: o.plots.unwrap_or(true),
         dir: dir.clone(),
+        checkpoint_interval,
+        checkpoint_keep: checkpoint_keep as usize,
     };
     res.output = Some(OutputFile {
         interval: Some(interval),
@@ -1063,7 +1143,11 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         csv: Some(output.csv),
         plots: Some(output.plots),
         dir: Some(dir),
+        checkpoint_interval,
+        checkpoint_keep: Some(checkpoint_keep),
     });
+
+    let fields = fields_settings(&v, raw, &mut res, &walls, &discs, &sources, interval)?;
 
     let params = Params {
         dt,
@@ -1098,6 +1182,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         dt_critical,
         safety_factor: factor,
         output,
+        fields,
         resolved: res,
         ctx,
     })
@@ -1263,4 +1348,133 @@ fn motion(v: &V<'_>, key: &str, m: &MotionFile) -> Result<WallMotion, ScenarioEr
             }
         }
     })
+}
+
+/// Checks `[fields]` and fills in its defaults; `None` when the section is absent or
+/// `enabled = false`.
+fn fields_settings(
+    v: &V<'_>,
+    raw: &ScenarioFile,
+    res: &mut ScenarioFile,
+    walls: &[Wall],
+    discs: &[DiscInit],
+    sources: &[Source],
+    output_interval: f64,
+) -> Result<Option<FieldsSettings>, ScenarioError> {
+    let Some(f) = raw.fields.clone() else {
+        return Ok(None);
+    };
+    let enabled = f.enabled.unwrap_or(true);
+    let kernel = f.kernel.unwrap_or(FieldsKernelFile::Gaussian);
+    let width = match f.width {
+        Some(w) => v.positive("fields.width", w, "m")?,
+        None if !discs.is_empty() => {
+            2.0 * discs.iter().map(|d| d.radius).sum::<f64>() / discs.len() as f64
+        }
+        None => match sources.iter().map(|s| s.size.max_radius()).reduce(f64::max) {
+            Some(r) => 2.0 * r,
+            None => {
+                return Err(v.err(
+                    "fields.width",
+                    "no width is given and there are no discs to take it from".into(),
+                    "`width = w` (m), a finite number > 0, e.g. the mean disc diameter",
+                ))
+            }
+        },
+    };
+    let spacing = match f.spacing {
+        Some(h) => {
+            let h = v.positive("fields.spacing", h, "m")?;
+            if h > width {
+                return Err(v.err(
+                    "fields.spacing",
+                    format!("{h} m is larger than the kernel width {width} m"),
+                    "0 < spacing ≤ width (m); width/2 or finer is advised",
+                ));
+            }
+            h
+        }
+        None => 0.5 * width,
+    };
+    let interval = v.positive(
+        "fields.interval",
+        f.interval.unwrap_or(output_interval),
+        "s",
+    )?;
+    let window = f.window.unwrap_or(1);
+    if window == 0 {
+        return Err(v.err(
+            "fields.window",
+            "0 samples per frame".into(),
+            "a whole number of samples ≥ 1 (1: a frame per sample)",
+        ));
+    }
+    let profile = f.profile.unwrap_or(FieldsProfileFile::Y);
+    let region = match f.region {
+        Some(r) => v.region("fields.region", r)?,
+        None => {
+            let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+            let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+            for w in walls {
+                lo = lo.min(w.p.min(w.q));
+                hi = hi.max(w.p.max(w.q));
+            }
+            for d in discs {
+                let r = Vec2::new(d.radius, d.radius);
+                lo = lo.min(d.position - r);
+                hi = hi.max(d.position + r);
+            }
+            for s in sources {
+                lo = lo.min(s.region.min);
+                hi = hi.max(s.region.max);
+            }
+            if !(lo.x.is_finite() && lo.y.is_finite() && hi.x.is_finite() && hi.y.is_finite()) {
+                return Err(v.err(
+                    "fields.region",
+                    "no region is given and there are no walls, discs or sources to put the \
+                     grid on"
+                        .into(),
+                    "`region = [[x0, y0], [x1, y1]]` (m)",
+                ));
+            }
+            Aabb { min: lo, max: hi }
+        }
+    };
+    // The largest cut-off (Lucy's, √(56/5) w) bounds the grid from above.
+    let c = 3.35 * width;
+    let size = region.size();
+    let nodes = ((size.x + 2.0 * c) / spacing + 2.0) * ((size.y + 2.0 * c) / spacing + 2.0);
+    if nodes.is_nan() || nodes > MAX_FIELD_NODES {
+        return Err(v.err(
+            "fields.spacing",
+            format!(
+                "a grid of spacing {spacing} m over {} × {} m (grown by the cut-off) has \
+                 {nodes:.3e} nodes",
+                size.x, size.y
+            ),
+            &format!(
+                "at most {MAX_FIELD_NODES:.0e} nodes: a coarser spacing, a smaller width or \
+                 a smaller `region`"
+            ),
+        ));
+    }
+    res.fields = Some(FieldsFile {
+        enabled: Some(enabled),
+        kernel: Some(kernel),
+        width: Some(width),
+        spacing: Some(spacing),
+        interval: Some(interval),
+        window: Some(window),
+        profile: Some(profile),
+        region: Some([[region.min.x, region.min.y], [region.max.x, region.max.y]]),
+    });
+    Ok(enabled.then_some(FieldsSettings {
+        kernel,
+        width,
+        spacing,
+        interval,
+        window,
+        profile,
+        region,
+    }))
 }

@@ -19,7 +19,7 @@ fn every_bad_file_names_its_key() {
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     files.sort();
-    assert!(files.len() >= 15, "only {} bad files", files.len());
+    assert!(files.len() >= 30, "only {} bad files", files.len());
     let mut failures = Vec::new();
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();
