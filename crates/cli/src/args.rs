@@ -110,8 +110,8 @@ pub struct BenchArgs {
     /// Case: dense, settling or flowing.
     #[arg(long, default_value = "dense")]
     pub case: String,
-    /// Number of discs.
-    #[arg(long, default_value_t = 10_000)]
+    /// Number of discs (1e4, 1e5, 1e6 give the lattices; `1e5` and `100000` both work).
+    #[arg(long, default_value = "1e4", value_parser = parse_count)]
     pub particles: usize,
     /// Worker threads (0: all cores).
     #[arg(long, default_value_t = 1)]
@@ -153,4 +153,17 @@ pub struct FieldsArgs {
     /// Print only the summary line, not every frame and file.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// A disc count written as an integer or in scientific notation (`1e5`).
+fn parse_count(s: &str) -> Result<usize, String> {
+    if let Ok(n) = s.parse::<usize>() {
+        return Ok(n);
+    }
+    match s.parse::<f64>() {
+        Ok(x) if (1.0..=1e9).contains(&x) && x.fract() == 0.0 => Ok(x as usize),
+        _ => Err(format!(
+            "'{s}' is not a disc count: give a whole number from 1 to 1e9"
+        )),
+    }
 }

@@ -328,3 +328,38 @@ fn cascade_inflow_follows_29_plus_29t() {
         );
     }
 }
+
+/// `dem2d bench` keeps the interface scripts rely on: `--particles 1e4`, a last line
+/// `particle-steps/s: <number>`, and the dense lattice's contact count (a touching hexagonal
+/// lattice of 100 × 100 discs has 3·100·100 − 3·100 − 2·100 + 1 = 29 501 neighbour pairs, and
+/// under gravity nearly all of them are pressed into contact within 500 steps).
+#[test]
+fn bench_prints_the_rate_last() {
+    let o = dem2d(&[
+        "bench",
+        "--case",
+        "dense",
+        "--particles",
+        "1e4",
+        "--steps",
+        "500",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let last = out.lines().last().unwrap_or("");
+    let rate: f64 = last
+        .strip_prefix("particle-steps/s: ")
+        .unwrap_or_else(|| panic!("last line is {last:?}"))
+        .parse()
+        .unwrap();
+    assert!(rate > 0.0);
+    let contacts: usize = out
+        .lines()
+        .find_map(|l| l.strip_prefix("contacts: "))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((20_000..=29_501).contains(&contacts), "{contacts} contacts");
+    let bad = dem2d(&["bench", "--case", "dense", "--particles", "lots"]);
+    assert_eq!(bad.status.code(), Some(2));
+}

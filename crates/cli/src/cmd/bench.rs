@@ -17,24 +17,7 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
     }
     let r = dem2d_bench::run(case, a.particles, a.threads, a.steps)
         .map_err(|e| Failure::new(ExitCode::PhysicsStop, anyhow::anyhow!(e)))?;
-    println!("case                      {}", r.case);
-    println!("particles                 {}", r.particles);
-    println!("threads                   {}", r.threads);
-    println!("steps                     {}", r.steps);
-    println!("seconds                   {:.3}", r.seconds);
-    println!(
-        "particle-steps per second {:.4e}",
-        r.particle_steps_per_second
-    );
-    println!(
-        "contacts (disc, wall)     {} {}",
-        r.contacts, r.wall_contacts
-    );
-    println!("kinetic energy (J)        {:.6e}", r.kinetic_energy);
-    println!("runout (m)                {:.6}", r.runout);
-    println!("neighbour-list builds     {}", r.builds);
-    if let Some(rss) = r.peak_rss {
-        println!("peak RSS (MiB)            {:.1}", rss as f64 / 1048576.0);
-    }
+    // The report ends with the line `particle-steps/s: <number>` that scripts read.
+    println!("{r}");
     Ok(())
 }
