@@ -192,8 +192,8 @@ pub struct BenchReport {
     pub peak_rss: Option<u64>,
 }
 
-/// Runs `steps` steps (the count if `None`) of `case` and times them. Set-up is not
-/// timed.
+/// Runs `steps` steps (the count if `None`) of `case` and times them. Set-up (building
+/// the discs, the first neighbour-list build and force computation) is not timed.
 pub fn run(
     case: Case,
     particles: usize,
@@ -203,6 +203,9 @@ pub fn run(
     let mut world = build(case, particles, threads, 1).map_err(|e| e.to_string())?;
     let steps = steps.unwrap_or_else(|| default_steps(case, particles));
     let n = world.particles().len();
+    // One untimed step builds the neighbour lists and computes the first forces, as LAMMPS's
+    // `setup` does before its timed loop.
+    world.step().map_err(|e| e.to_string())?;
     let start = Instant::now();
     for _ in 1..steps {
         world.step().map_err(|e| e.to_string())?;
