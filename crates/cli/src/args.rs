@@ -102,6 +102,10 @@ pub struct RenderArgs {
     /// Write the MP4 (needs ffmpeg on the PATH).
     #[arg(long)]
     pub mp4: bool,
+    /// Also draw maps of the coarse-grained pressure and velocity of every rendered snapshot
+    /// (into DIR/fields/, with the defaults of `dem2d fields`; that command has all the options).
+    #[arg(long)]
+    pub fields: bool,
 }
 
 /// `dem2d bench`.

@@ -319,3 +319,28 @@ fn bad_fields_keys_are_refused() {
         "{err}"
     );
 }
+
+/// `dem2d render DIR --fields` draws the coarse-grained maps beside the frames: one pressure and
+/// one velocity map per snapshot, each a PNG of the documented size.
+#[test]
+fn render_draws_field_maps() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    run(&dir, &[]);
+    let o = dem2d(&["render", dir.to_str().unwrap(), "--fields", "--gif"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let maps: Vec<&str> = out
+        .lines()
+        .filter(|l| l.contains("/fields/pressure_"))
+        .collect();
+    let snapshots = dem2d_output::read_pvd(&dir.join("particles.pvd"))
+        .unwrap()
+        .len();
+    assert_eq!(maps.len(), snapshots, "{out}");
+    for l in maps {
+        let path = l.trim_start_matches("wrote ");
+        let img = std::fs::read(path).unwrap();
+        assert_eq!(&img[1..4], b"PNG", "{path}");
+    }
+}

@@ -56,5 +56,18 @@ pub fn render(a: &RenderArgs) -> Result<(), Failure> {
             println!("no MP4: {why}");
         }
     }
+    if a.fields {
+        let cfg = dem2d_post::PostFieldsConfig {
+            every: a.every as usize,
+            ..dem2d_post::PostFieldsConfig::default()
+        };
+        let maps = dem2d_post::fields_on_run(&a.dir, &cfg)
+            .map_err(|e| Failure::new(ExitCode::Runtime, e))?;
+        for f in &maps.frames {
+            for p in [&f.pressure_png, &f.velocity_png].into_iter().flatten() {
+                println!("wrote {}", p.display());
+            }
+        }
+    }
     Ok(())
 }
