@@ -31,6 +31,10 @@ use rayon::prelude::*;
 
 /// Discs per task of the integrator; fixed, so that sums do not depend on the thread count.
 const DISC_CHUNK: usize = 1024;
+/// Below this many chunks a stage runs on the calling thread: waking the pool costs more than
+/// it saves (measured: the paper's 1692-disc collapse ran 14 % slower on 2 threads). The
+/// results are the same either way (the chunks and their order do not change).
+const MIN_PARALLEL_CHUNKS: usize = 4;
 /// Candidate pairs per task of the contact law.
 const PAIR_CHUNK: usize = 2048;
 
@@ -94,6 +98,8 @@ pub struct World {
     disc_stats: Vec<ChunkStats>,
     /// Smallest radius present (m), for the too-fast check.
     r_min: f64,
+    /// Disc–disc coefficients shared by every pair, if they are (see `uniform_coeffs`).
+    uniform: Option<ContactCoeffs>,
 }
 
 impl World {
@@ -147,6 +153,7 @@ impl World {
             pair_stats: Vec::new(),
             disc_stats: Vec::new(),
             r_min: f64::INFINITY,
+            uniform: None,
         })
     }
 
@@ -393,6 +400,10 @@ impl World {
         self.wall_p_build.clear();
         self.wall_p_build.extend_from_slice(&self.walls.p);
         self.max_disp2 = 0.0;
+        if self.needs_rebuild {
+            // The disc set may have changed (set-up, sources, sinks, restore).
+            self.uniform = self.uniform_coeffs();
+        }
         self.needs_rebuild = false;
         self.builds += 1;
         Ok(())
@@ -418,14 +429,27 @@ impl World {
         self.wall_contacts.remap(&map, order.len());
     }
 
-    /// The disc–disc coefficients when every pair has the same: one material with β damping.
+    /// The disc–disc coefficients when every pair has the same: all discs of one material and,
+    /// unless the damping is β alone, of one mass (monodisperse). Then the contact law needs no
+    /// table look-up and no √m_eff per pair. O(N); called when the disc set changes.
     fn uniform_coeffs(&self) -> Option<ContactCoeffs> {
-        let pc = self.materials.pair(0, 0);
-        (self.materials.len() == 1 && pc.zeta_factor == 0.0).then_some(ContactCoeffs {
+        let p = &self.particles;
+        let (&mat, &m) = (p.material.first()?, p.mass.first()?);
+        let pc = self.materials.pair(mat as usize, mat as usize);
+        let same_mass = || p.mass.iter().all(|&x| x == m);
+        if p.material.iter().any(|&x| x != mat) || (pc.zeta_factor != 0.0 && !same_mass()) {
+            return None;
+        }
+        let beta = if pc.zeta_factor == 0.0 {
+            pc.beta
+        } else {
+            pc.beta_for(0.5 * m)
+        };
+        Some(ContactCoeffs {
             k_n: pc.k_n,
             k_s: pc.k_s,
-            c_n: pc.beta * pc.k_n,
-            c_s: pc.beta * pc.k_s,
+            c_n: beta * pc.k_n,
+            c_s: beta * pc.k_s,
             friction: pc.friction,
             cohesion: pc.cohesion,
         })
@@ -445,13 +469,16 @@ impl World {
             table: &self.materials,
             law,
             overlap_limit: self.params.max_overlap_ratio,
-            uniform: self.uniform_coeffs(),
+            uniform: self.uniform,
         };
         let states = &mut self.pairs.state;
         let f_n = &mut self.pairs.f_n;
         let stats = &mut self.pair_stats;
         let n_chunks = states.len().div_ceil(PAIR_CHUNK);
-        let parallel = self.pool.as_ref().filter(|_| n_chunks > 1);
+        let parallel = self
+            .pool
+            .as_ref()
+            .filter(|_| n_chunks >= MIN_PARALLEL_CHUNKS);
         match (parallel, f_n.is_empty()) {
             (Some(pool), true) => pool.install(|| {
                 states
@@ -540,7 +567,7 @@ impl World {
             integrate_chunk(&inp, k * DISC_CHUNK, x, v, th, w, want)
         };
         match &self.pool {
-            Some(pool) if n_chunks > 1 => pool.install(|| {
+            Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => pool.install(|| {
                 p.position
                     .par_chunks_mut(DISC_CHUNK)
                     .zip(p.velocity.par_chunks_mut(DISC_CHUNK))
@@ -943,6 +970,7 @@ impl World {
         world.needs_rebuild = s.needs_rebuild;
         world.builds = s.builds;
         world.walls.move_to(world.time(), world.params.dt);
+        world.uniform = world.uniform_coeffs();
         Ok(world)
     }
 
