@@ -178,14 +178,7 @@ fn pair_rows<const WANT: bool, const INCREMENTAL: bool>(
                         let m_j = inp.mass[j];
                         pc.beta_for(m_i * m_j / (m_i + m_j))
                     };
-                    ContactCoeffs {
-                        k_n: pc.k_n,
-                        k_s: pc.k_s,
-                        c_n: beta * pc.k_n,
-                        c_s: beta * pc.k_s,
-                        friction: pc.friction,
-                        cohesion: pc.cohesion,
-                    }
+                    pc.with_beta(beta)
                 }
             };
             let mut spring_n = if incremental { fns[k] } else { 0.0 };
@@ -289,15 +282,7 @@ pub(crate) fn wall_contacts(
         let pc = inp
             .table
             .pair(inp.material[i] as usize, inp.wall_material[w] as usize);
-        let beta = pc.beta_for(inp.mass[i]);
-        let c = ContactCoeffs {
-            k_n: pc.k_n,
-            k_s: pc.k_s,
-            c_n: beta * pc.k_n,
-            c_s: beta * pc.k_s,
-            friction: pc.friction,
-            cohesion: pc.cohesion,
-        };
+        let c = pc.with_beta(pc.beta_for(inp.mass[i]));
         let mut spring_n = if incremental { f_n[p] } else { 0.0 };
         let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut spring_n);
         if incremental {

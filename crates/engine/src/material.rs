@@ -10,6 +10,8 @@
 //!
 //! The table is computed once; the inner loop only looks coefficients up.
 
+use crate::contact::cundall_strack::ContactCoeffs;
+
 /// How a material gives its contact damping (spec §5, P23–P25).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Damping {
@@ -128,6 +130,19 @@ impl PairCoeffs {
     #[inline(always)]
     pub fn beta_for(&self, m_eff: f64) -> f64 {
         self.beta + self.zeta_factor * m_eff.sqrt()
+    }
+
+    /// The coefficients of one contact with damping β (s): c_n = β k_n, c_s = β k_s (P25).
+    #[inline(always)]
+    pub fn with_beta(&self, beta: f64) -> ContactCoeffs {
+        ContactCoeffs {
+            k_n: self.k_n,
+            k_s: self.k_s,
+            c_n: beta * self.k_n,
+            c_s: beta * self.k_s,
+            friction: self.friction,
+            cohesion: self.cohesion,
+        }
     }
 }
 

@@ -445,14 +445,7 @@ impl World {
         } else {
             pc.beta_for(0.5 * m)
         };
-        Some(ContactCoeffs {
-            k_n: pc.k_n,
-            k_s: pc.k_s,
-            c_n: beta * pc.k_n,
-            c_s: beta * pc.k_s,
-            friction: pc.friction,
-            cohesion: pc.cohesion,
-        })
+        Some(pc.with_beta(beta))
     }
 
     fn compute_pair_forces(&mut self, law: LawOptions, want: bool) -> ChunkStats {

@@ -17,6 +17,7 @@
 //! Field data `TIME` (s) and `CYCLE` (step index), as in the particle snapshot.
 
 use crate::vtk::{f64_bytes, i64_bytes, vec3_bytes, Appended, VtkType};
+use crate::vtp::push_segments;
 use dem2d_engine::{Partner, Vec2, World};
 
 /// One contact as written to, or read from, a `contacts_NNNNNN.vtp` file.
@@ -74,7 +75,6 @@ pub fn contact_records(world: &World) -> Vec<ContactRecord> {
 
 /// The bytes of a `contacts_NNNNNN.vtp` file holding `contacts` at time `time` (s), step `step`.
 pub fn contacts_vtp_bytes(contacts: &[ContactRecord], time: f64, step: u64) -> Vec<u8> {
-    let n = contacts.len();
     let mut a = Appended::default();
     let mut h = String::from("<PolyData>\n<FieldData>\n");
     h.push_str(&a.field_f64("TIME", time));
@@ -82,31 +82,12 @@ pub fn contacts_vtp_bytes(contacts: &[ContactRecord], time: f64, step: u64) -> V
     let cycle = a.array(VtkType::Int64, "CYCLE", 1, &(step as i64).to_le_bytes());
     h.push_str(&cycle.replacen("<DataArray ", "<DataArray NumberOfTuples=\"1\" ", 1));
     h.push_str("\n</FieldData>\n");
-    h.push_str(&format!(
-        "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{n}\" \
-         NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n<Points>\n",
-        2 * n
-    ));
     let points: Vec<Vec2> = contacts
         .iter()
         .flat_map(|c| [c.a_point, c.b_point])
         .collect();
-    h.push_str(&a.array(VtkType::Float64, "Points", 3, &vec3_bytes(&points)));
-    h.push_str("\n</Points>\n<Lines>\n");
-    h.push_str(&a.array(
-        VtkType::Int64,
-        "connectivity",
-        1,
-        &i64_bytes((0..2 * n).map(|k| k as i64)),
-    ));
-    h.push('\n');
-    h.push_str(&a.array(
-        VtkType::Int64,
-        "offsets",
-        1,
-        &i64_bytes((1..=n).map(|k| 2 * k as i64)),
-    ));
-    h.push_str("\n</Lines>\n<CellData Scalars=\"normal_force\" Vectors=\"force\">\n");
+    push_segments(&mut h, &mut a, &points);
+    h.push_str("<CellData Scalars=\"normal_force\" Vectors=\"force\">\n");
     let forces: Vec<Vec2> = contacts.iter().map(|c| c.force).collect();
     let arrays: [(VtkType, &str, usize, Vec<u8>); 6] = [
         (

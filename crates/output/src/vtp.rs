@@ -19,20 +19,16 @@ pub struct WallSegment {
     pub force: Vec2,
 }
 
-/// The bytes of a `.vtp` file holding `walls` at time `time` (s).
-pub fn vtp_bytes(walls: &[WallSegment], time: f64) -> Vec<u8> {
-    let n = walls.len();
-    let mut a = Appended::default();
-    let mut h = String::from("<PolyData>\n<FieldData>\n");
-    h.push_str(&a.field_f64("TIME", time));
-    h.push_str("\n</FieldData>\n");
+/// Writes a `<Piece>` header and its `<Points>` and `<Lines>` for segments given as point pairs
+/// (`points[2k]`→`points[2k+1]`, m): one line cell per segment, ending after `</Lines>`.
+pub(crate) fn push_segments(h: &mut String, a: &mut Appended, points: &[Vec2]) {
+    let n = points.len() / 2;
     h.push_str(&format!(
         "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{n}\" \
          NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n<Points>\n",
         2 * n
     ));
-    let points: Vec<Vec2> = walls.iter().flat_map(|w| [w.p, w.q]).collect();
-    h.push_str(&a.array(VtkType::Float64, "Points", 3, &vec3_bytes(&points)));
+    h.push_str(&a.array(VtkType::Float64, "Points", 3, &vec3_bytes(points)));
     h.push_str("\n</Points>\n<Lines>\n");
     h.push_str(&a.array(
         VtkType::Int64,
@@ -47,7 +43,19 @@ pub fn vtp_bytes(walls: &[WallSegment], time: f64) -> Vec<u8> {
         1,
         &i64_bytes((1..=n).map(|k| 2 * k as i64)),
     ));
-    h.push_str("\n</Lines>\n<CellData>\n");
+    h.push_str("\n</Lines>\n");
+}
+
+/// The bytes of a `.vtp` file holding `walls` at time `time` (s).
+pub fn vtp_bytes(walls: &[WallSegment], time: f64) -> Vec<u8> {
+    let n = walls.len();
+    let mut a = Appended::default();
+    let mut h = String::from("<PolyData>\n<FieldData>\n");
+    h.push_str(&a.field_f64("TIME", time));
+    h.push_str("\n</FieldData>\n");
+    let points: Vec<Vec2> = walls.iter().flat_map(|w| [w.p, w.q]).collect();
+    push_segments(&mut h, &mut a, &points);
+    h.push_str("<CellData>\n");
     h.push_str(
         &a.array(
             VtkType::UInt32,

@@ -298,9 +298,10 @@ pub fn cg_snapshot(
     })
 }
 
-/// Removes the files an earlier `fields_on_run` left in `out` (our names only), so that a frame
-/// count that shrank leaves no stale frames.
-fn clear_old(out: &Path) -> Result<(), PostError> {
+/// Removes the numbered files an earlier fields run left in `out` (`fields_NNNNNN.vti`, the
+/// profiles, the PNG maps; our names only), so that a frame count that shrank leaves no stale
+/// frames. Used by `fields_on_run` and by the in-run recorder of the CLI.
+pub fn clear_old(out: &Path) -> Result<(), PostError> {
     let Ok(entries) = std::fs::read_dir(out) else {
         return Ok(());
     };

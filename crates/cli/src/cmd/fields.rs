@@ -191,7 +191,7 @@ impl RunFields {
             ..RunConfig::new(CgConfig::new(grid, kernel, s.width), s.window as usize)
         };
         let dir = run_dir.join("fields");
-        clear_frames(&dir).map_err(|e| Failure::new(ExitCode::Runtime, e))?;
+        dem2d_post::clear_old(&dir).map_err(|e| Failure::new(ExitCode::Runtime, e))?;
         let recorder = FieldsRecorder::new(cfg, &dir).map_err(recorder_failure)?;
         if !quiet {
             eprintln!(
@@ -259,26 +259,4 @@ fn recorder_failure(e: CgError) -> Failure {
         _ => ExitCode::Input,
     };
     Failure::new(code, anyhow::anyhow!("fields: {e}"))
-}
-
-/// Removes the numbered frames and profiles of an earlier run from `dir`.
-fn clear_frames(dir: &Path) -> std::io::Result<()> {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return Ok(());
-    };
-    let numbered = |name: &str, prefix: &str, ext: &str| {
-        name.strip_prefix(prefix)
-            .and_then(|r| r.strip_suffix(ext))
-            .is_some_and(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit()))
-    };
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        if numbered(&name, "fields_", ".vti")
-            || numbered(&name, "profile_x_", ".csv")
-            || numbered(&name, "profile_y_", ".csv")
-        {
-            std::fs::remove_file(e.path())?;
-        }
-    }
-    Ok(())
 }
