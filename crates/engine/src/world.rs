@@ -753,17 +753,17 @@ impl World {
             return;
         }
         let p = &self.particles;
+        let in_sink = |x: Vec2| self.sinks.iter().any(|s| s.region.contains(x));
+        // Most steps remove nothing: look before allocating.
+        if !p.position.iter().any(|&x| in_sink(x)) {
+            return;
+        }
         let mut keep = vec![true; p.len()];
-        let mut any = false;
         for (i, &x) in p.position.iter().enumerate() {
             if let Some(s) = self.sinks.iter_mut().find(|s| s.region.contains(x)) {
                 s.removed += 1;
                 keep[i] = false;
-                any = true;
             }
-        }
-        if !any {
-            return;
         }
         let mut map = vec![u32::MAX; keep.len()];
         let mut n = 0u32;
