@@ -7,6 +7,7 @@
 #   - the physics cross-check: contacts and kinetic energy after the settling, runout of the
 #     collapse (flowing), for both codes.
 # quick: reduced step counts (a few minutes); full (default): the issue's step counts.
+# NATIVE=1: also a dem2d built with -C target-cpu=native (column "native").
 # Raw output goes to $OUT (default bench/results/compare_<date>.txt).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -17,6 +18,12 @@ out="${OUT:-$here/results/compare_$(date +%Y%m%d_%H%M%S).txt}"
 : > "$out"
 (cd "$root" && cargo build --release -p dem2d-cli --quiet)
 dem2d="$root/target/release/dem2d"
+# NATIVE=1 also builds and runs dem2d for this CPU (-C target-cpu=native, the opt-in build for
+# users; CI and the default build stay portable). Results are the same bits either way.
+if [ "${NATIVE:-0}" = 1 ]; then
+  (cd "$root" && RUSTFLAGS="-C target-cpu=native" cargo build --release -p dem2d-cli --quiet --target-dir "$root/target/native")
+  native="$root/target/native/release/dem2d"
+fi
 command -v lmp >/dev/null 2>&1 || bash "$here/lammps/install.sh"
 
 if [ "$mode" = quick ]; then
@@ -34,6 +41,10 @@ for r in "${runs[@]}"; do
   for t in 1 2; do
     res="$("$dem2d" bench --case "$1" --particles "$2" --threads "$t" --steps "$3" | tr '\n' ' ')"
     echo "code=dem2d case=$1 n=$2 threads=$t steps=$3 $res" | tee -a "$out"
+    if [ -n "${native:-}" ]; then
+      res="$("$native" bench --case "$1" --particles "$2" --threads "$t" --steps "$3" | tr '\n' ' ')"
+      echo "code=dem2d-native case=$1 n=$2 threads=$t steps=$3 $res" | tee -a "$out"
+    fi
     for pair in hooke granular; do
       res="$("$here/lammps/run_lammps.sh" "$1" "$2" "$t" "$3" "$pair" | tr '\n' ' ')"
       echo "code=lammps-$pair case=$1 n=$2 threads=$t steps=$3 $res" | tee -a "$out"
