@@ -1,9 +1,13 @@
-//! `cargo run --release -p dem2d-bench --example bench -- CASE N THREADS [STEPS]`
+//! `cargo run --release -p dem2d-bench --example bench -- CASE N THREADS [STEPS] [portable]`
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let case: dem2d_bench::Case = a.get(1).map_or("dense", |s| s).parse().unwrap();
     let n: usize = a.get(2).map_or(10_000.0, |s| s.parse::<f64>().unwrap()) as usize;
     let t: usize = a.get(3).map_or(1, |s| s.parse().unwrap());
     let steps = a.get(4).map(|s| s.parse().unwrap());
-    println!("{}", dem2d_bench::run(case, n, t, steps).unwrap());
+    let portable = a.get(5).is_some_and(|s| s == "portable");
+    println!(
+        "{}",
+        dem2d_bench::run_with(case, n, t, steps, portable).unwrap()
+    );
 }

@@ -190,6 +190,8 @@ pub struct BenchReport {
     pub builds: u64,
     /// Peak resident memory of the process (bytes), if the OS reports it.
     pub peak_rss: Option<u64>,
+    /// Which compilation of the sweep ran: "avx2" or "portable".
+    pub kernels: &'static str,
 }
 
 /// Runs `steps` steps (the count if `None`) of `case` and times them. Set-up (building
@@ -200,7 +202,20 @@ pub fn run(
     threads: usize,
     steps: Option<u64>,
 ) -> Result<BenchReport, String> {
+    run_with(case, particles, threads, steps, false)
+}
+
+/// [`run`], optionally with the portable sweep instead of the AVX2 one the engine picks on a CPU
+/// that has it (the results are the same bits; only the speed differs).
+pub fn run_with(
+    case: Case,
+    particles: usize,
+    threads: usize,
+    steps: Option<u64>,
+    portable: bool,
+) -> Result<BenchReport, String> {
     let mut world = build(case, particles, threads, 1).map_err(|e| e.to_string())?;
+    let vector = world.use_vector_kernels(!portable);
     let steps = steps.unwrap_or_else(|| default_steps(case, particles));
     let n = world.particles().len();
     // One untimed step builds the neighbour lists and computes the first forces, as LAMMPS's
@@ -231,6 +246,7 @@ pub fn run(
         runout,
         builds: world.builds(),
         peak_rss: peak_rss(),
+        kernels: if vector { "avx2" } else { "portable" },
     })
 }
 
@@ -246,8 +262,8 @@ impl std::fmt::Display for BenchReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
-            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}",
-            self.case, self.particles, self.steps, self.threads, self.seconds, self.builds
+            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}  kernels: {}",
+            self.case, self.particles, self.steps, self.threads, self.seconds, self.builds, self.kernels
         )?;
         writeln!(f, "kinetic_energy: {:.6e}", self.kinetic_energy)?;
         writeln!(f, "contacts: {}", self.contacts)?;

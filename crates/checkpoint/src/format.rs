@@ -295,15 +295,12 @@ fn write_contact_state(w: &mut Writer, s: &ContactState) {
 }
 
 fn write_pairs(w: &mut Writer, p: &PairList) {
-    // The reverse index is derived data: World::from_state rebuilds it.
     let PairList {
         first,
         j,
         state,
         f_n,
         incremental,
-        rev_first: _,
-        rev_pair: _,
     } = p;
     w.seq(first, |w, &x| w.u32(x));
     w.seq(j, |w, &x| w.u32(x));
@@ -683,12 +680,11 @@ fn read_version_string(r: &mut Reader) -> Result<String, HeaderError> {
 /// Checks that `World::from_state` does not make but that the engine relies on: a source's
 /// size distribution and rate (validated by `World::add_source` only), one side per wall
 /// candidate (indexed alongside `wall` by the next neighbour-list build), and every pair's
-/// second disc within the rows of the list (the reverse index is built over the rows).
+/// second disc within the rows of the list (the sweep indexes discs by it).
 fn check_state(s: &WorldState) -> DecodeResult<()> {
     let rows = s.pairs.discs();
     if let Some(k) = s.pairs.j.iter().position(|&j| j as usize >= rows) {
-        // World::from_state checks j against the number of discs, but builds the reverse index
-        // over the rows, and would index out of bounds.
+        // World::from_state checks j against the rows; refused here with the file's context.
         return Err(format!(
             "pairs: second disc {} of pair {k} is beyond the {rows} rows of the list",
             s.pairs.j[k]
@@ -885,8 +881,6 @@ fn read_pairs(r: &mut Reader) -> DecodeResult<PairList> {
         state: r.seq(32, "pairs.state", |r| read_contact_state(r, "pairs.state"))?,
         f_n: r.seq(8, "pairs.f_n", |r| r.f64("pairs.f_n"))?,
         incremental: r.bool("pairs.incremental")?,
-        rev_first: Vec::new(),
-        rev_pair: Vec::new(),
     })
 }
 

@@ -238,8 +238,8 @@ fn inconsistent_state_is_refused_by_load_world() {
             && msg.contains("does not give a valid world: inconsistent state"),
         "{msg}"
     );
-    // A pair whose second disc lies beyond the rows (World::from_state would index out of
-    // bounds building its reverse index) is refused by the reader.
+    // A pair whose second disc lies beyond the rows (the sweep would index out of bounds) is
+    // refused by the reader.
     let mut s = w.to_state();
     s.pairs.j.push(u32::MAX);
     s.pairs.state.push(Default::default());

@@ -179,8 +179,4 @@ fn every_variant_round_trips() {
     assert_eq!(back.wall_contacts.side, s.wall_contacts.side);
     assert!(!s.wall_contacts.side.is_empty());
     assert_eq!(back.particles.material, s.particles.material);
-    assert!(
-        back.pairs.rev_first.is_empty(),
-        "rebuilt by World::from_state"
-    );
 }

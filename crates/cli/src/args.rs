@@ -123,6 +123,9 @@ pub struct BenchArgs {
     /// Steps to time (default: the case's standard count).
     #[arg(long)]
     pub steps: Option<u64>,
+    /// Use the portable (SSE2) sweep even on a CPU with AVX2 (same results, for comparison).
+    #[arg(long)]
+    pub portable: bool,
 }
 
 /// `dem2d fields` (docs/fields.md, "Fields from a finished run").

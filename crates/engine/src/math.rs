@@ -32,3 +32,23 @@ impl Aabb {
         self.max - self.min
     }
 }
+
+/// The smaller of two numbers in one instruction: no NaN handling (`b` if `b < a`, else `a`).
+#[inline(always)]
+pub(crate) fn fmin(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
+/// The larger of two numbers in one instruction: no NaN handling (`b` if `b > a`, else `a`).
+#[inline(always)]
+pub(crate) fn fmax(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}

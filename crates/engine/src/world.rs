@@ -4,10 +4,11 @@
 //! 1. `move_walls`: wall end points at t_N, velocities at t_N − Δt/2.
 //! 2. `update_broad_phase`: rebuild the candidate lists when something moved more than skin/2
 //!    (every step with the paper's linked list), carrying the history over.
-//! 3. `compute_pair_forces`, `compute_wall_forces`: the contact law (P2–P15, P23–P25).
-//! 4. `integrate`: force sums in a fixed order, damped leapfrog (P18–P20, P33–P34).
-//! 5. `sum_wall_forces`, clock, diagnosis (non-finite state, overlap beyond the limit).
-//! 6. `apply_sinks`, `apply_sources`: remove and insert discs between steps.
+//! 3. `sweep`: for each disc in order, the contact law over its pairs and walls (P2–P15,
+//!    P23–P25), its force sum in a fixed order and its damped leapfrog step (P18–P20,
+//!    P33–P34), in parallel over blocks of discs (see [`crate::sweep`]).
+//! 4. `sum_wall_forces`, clock, diagnosis (non-finite state, overlap beyond the limit).
+//! 5. `apply_sinks`, `apply_sources`: remove and insert discs between steps.
 
 use crate::broad_phase::neighbors::{CellMethod, NeighborBuilder};
 use crate::broad_phase::BroadPhase;
@@ -15,8 +16,7 @@ use crate::contact::cundall_strack::ContactCoeffs;
 use crate::contact::store::{PairList, WallContactList};
 use crate::contact::{LawOptions, NormalForceMode};
 use crate::error::{BlowUpKind, Diagnosis, EngineError};
-use crate::forces::{pair_chunk, wall_contacts, ChunkStats, PairInput, WallInput};
-use crate::integrate::{integrate_chunk, IntegrateInput};
+use crate::integrate;
 use crate::material::MaterialTable;
 use crate::math::Vec2;
 use crate::params::Params;
@@ -24,28 +24,27 @@ use crate::particles::{DiscInit, Particles};
 use crate::rng::Rng;
 use crate::sources::{is_free, random_centre, Sink, Source, SourceState};
 use crate::state::WorldState;
+use crate::stats::ChunkStats;
 use crate::summary::StepSummary;
+use crate::sweep::{
+    cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut, SweepInput,
+    SweepStats, DISC_CHUNK,
+};
 use crate::timestep::critical_time_step;
 use crate::walls::{Wall, Walls};
 use rayon::prelude::*;
 
-/// Discs per task of the integrator; fixed, so that sums do not depend on the thread count.
-const DISC_CHUNK: usize = 1024;
-/// Below this many chunks a stage runs on the calling thread: waking the pool costs more than
+/// Below this many chunks the sweep runs on the calling thread: waking the pool costs more than
 /// it saves (measured: the paper's 1692-disc collapse ran 14 % slower on 2 threads). The
-/// results are the same either way (the chunks and their order do not change).
+/// results are the same either way (see [`crate::sweep`]).
 const MIN_PARALLEL_CHUNKS: usize = 4;
-/// Candidate pairs per task of the contact law.
-const PAIR_CHUNK: usize = 2048;
 
-/// One chunk of the integrator's mutable arrays: index, positions, velocities, angles, spins.
-type DiscChunk<'a> = (
-    usize,
-    (
-        ((&'a mut [Vec2], &'a mut [Vec2]), &'a mut [f64]),
-        &'a mut [f64],
-    ),
-);
+/// Takes the first `n` elements off the front of a mutable slice.
+fn take_front<'a, T>(s: &mut &'a mut [T], n: usize) -> &'a mut [T] {
+    let (a, b) = std::mem::take(s).split_at_mut(n);
+    *s = b;
+    a
+}
 
 /// The other body of a contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -94,8 +93,18 @@ pub struct World {
     builds: u64,
     dt_checked: bool,
     pool: Option<rayon::ThreadPool>,
-    pair_stats: Vec<ChunkStats>,
-    disc_stats: Vec<ChunkStats>,
+    /// Per-disc sums of the forces as second disc (zero between steps).
+    acc: Vec<Acc>,
+    /// The cut of the discs into blocks, and the (builds, discs, blocks) it was made for.
+    plan: Vec<BlockPlan>,
+    plan_key: Option<(u64, usize, usize)>,
+    /// Overlaps of the cross pairs and where each block's start.
+    cross_overlap: Vec<f64>,
+    cross_starts: Vec<usize>,
+    /// Sums per chunk of the sweep.
+    stats: Vec<SweepStats>,
+    /// Run the sweep compiled for AVX2 (same results; see [`World::use_vector_kernels`]).
+    vector: bool,
     /// Smallest radius present (m), for the too-fast check.
     r_min: f64,
     /// Disc–disc coefficients shared by every pair, if they are (see `uniform_coeffs`).
@@ -150,8 +159,13 @@ impl World {
             builds: 0,
             dt_checked: false,
             pool,
-            pair_stats: Vec::new(),
-            disc_stats: Vec::new(),
+            acc: Vec::new(),
+            plan: Vec::new(),
+            plan_key: None,
+            cross_overlap: Vec::new(),
+            cross_starts: Vec::new(),
+            stats: Vec::new(),
+            vector: crate::sweep::vector_kernels_available(),
             r_min: f64::INFINITY,
             uniform: None,
         })
@@ -296,6 +310,15 @@ impl World {
         }
     }
 
+    /// Chooses between the sweep compiled for AVX2, used by default when the CPU has it, and the
+    /// portable (SSE2) one. Both give bit-identical results (a test asserts it); the choice is
+    /// for benchmarks and tests. Asking for AVX2 on a CPU without it keeps the portable sweep.
+    /// Returns whether the AVX2 sweep is now used.
+    pub fn use_vector_kernels(&mut self, yes: bool) -> bool {
+        self.vector = yes && crate::sweep::vector_kernels_available();
+        self.vector
+    }
+
     // ----- the step -----------------------------------------------------------------------
 
     /// Advances one time step.
@@ -322,9 +345,7 @@ impl World {
             no_tension: self.params.no_tension,
             dt,
         };
-        let pair_stats = self.compute_pair_forces(law, want);
-        let wall_stats = self.compute_wall_forces(law, want);
-        let disc_stats = self.integrate(want);
+        let (pair_stats, wall_stats, disc_stats) = self.sweep(law, want);
         self.sum_wall_forces();
         let summary = StepSummary {
             step: self.step,
@@ -448,144 +469,125 @@ impl World {
         Some(pc.with_beta(beta))
     }
 
-    fn compute_pair_forces(&mut self, law: LawOptions, want: bool) -> ChunkStats {
-        let p = &self.particles;
-        let inp = PairInput {
+    /// Contact law, force sums and leapfrog in one sweep over the discs (see [`crate::sweep`]).
+    /// Returns the sums over the pairs, the wall candidates and the discs.
+    fn sweep(&mut self, law: LawOptions, want: bool) -> (ChunkStats, ChunkStats, ChunkStats) {
+        let n = self.particles.len();
+        if n == 0 {
+            self.max_disp2 = 0.0;
+            return Default::default();
+        }
+        if self.acc.len() != n {
+            self.acc.clear();
+            self.acc.resize(n, Acc::default());
+        }
+        let n_chunks = n.div_ceil(DISC_CHUNK);
+        let blocks = match &self.pool {
+            Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => pool.current_num_threads(),
+            _ => 1,
+        };
+        let key = (self.builds, n, blocks);
+        if self.plan_key != Some(key) {
+            self.plan = plan_blocks(&self.pairs.first, &self.pairs.j, n, blocks);
+            self.plan_key = Some(key);
+        }
+        let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
+        let p = &mut self.particles;
+        let wc = &mut self.wall_contacts;
+        let inp = SweepInput {
+            radius: &p.radius,
+            mass: &p.mass,
+            inv_mass: &p.inv_mass,
+            inv_inertia: &p.inv_inertia,
+            material: &p.material,
+            x_build: &self.x_build,
             first: &self.pairs.first,
             j: &self.pairs.j,
-            position: &p.position,
-            velocity: &p.velocity,
-            omega: &p.omega,
-            radius: &p.radius,
-            mass: &p.mass,
-            material: &p.material,
-            table: &self.materials,
-            law,
-            overlap_limit: self.params.max_overlap_ratio,
-            uniform: self.uniform,
-        };
-        let states = &mut self.pairs.state;
-        let f_n = &mut self.pairs.f_n;
-        let stats = &mut self.pair_stats;
-        let n_chunks = states.len().div_ceil(PAIR_CHUNK);
-        let parallel = self
-            .pool
-            .as_ref()
-            .filter(|_| n_chunks >= MIN_PARALLEL_CHUNKS);
-        match (parallel, f_n.is_empty()) {
-            (Some(pool), true) => pool.install(|| {
-                states
-                    .par_chunks_mut(PAIR_CHUNK)
-                    .enumerate()
-                    .map(|(k, s)| pair_chunk(&inp, k * PAIR_CHUNK, s, &mut [], want))
-                    .collect_into_vec(stats)
-            }),
-            (Some(pool), false) => pool.install(|| {
-                states
-                    .par_chunks_mut(PAIR_CHUNK)
-                    .zip(f_n.par_chunks_mut(PAIR_CHUNK))
-                    .enumerate()
-                    .map(|(k, (s, f))| pair_chunk(&inp, k * PAIR_CHUNK, s, f, want))
-                    .collect_into_vec(stats)
-            }),
-            (None, _) => {
-                // One call over all pairs: the kernel's sums then run in one sequence, so split
-                // them at the same chunk boundaries as the parallel path (determinism).
-                stats.clear();
-                let incremental = !f_n.is_empty();
-                for (k, s) in states.chunks_mut(PAIR_CHUNK).enumerate() {
-                    let range = k * PAIR_CHUNK..k * PAIR_CHUNK + s.len();
-                    let f = if incremental {
-                        &mut f_n[range]
-                    } else {
-                        &mut [][..]
-                    };
-                    stats.push(pair_chunk(&inp, k * PAIR_CHUNK, s, f, want));
-                }
-            }
-        }
-        stats.iter().fold(ChunkStats::default(), |a, b| a.merge(b))
-    }
-
-    fn compute_wall_forces(&mut self, law: LawOptions, want: bool) -> ChunkStats {
-        let p = &self.particles;
-        let inp = WallInput {
-            disc: &self.wall_contacts.disc,
-            side: &self.wall_contacts.side,
-            wall: &self.wall_contacts.wall,
-            position: &p.position,
-            velocity: &p.velocity,
-            omega: &p.omega,
-            radius: &p.radius,
-            mass: &p.mass,
-            material: &p.material,
+            wall_first: &wc.first,
+            wall: &wc.wall,
+            wall_side: &wc.side,
             wall_p: &self.walls.p,
             wall_q: &self.walls.q,
             wall_velocity: &self.walls.velocity,
             wall_material: &self.walls.material,
             table: &self.materials,
             law,
-        };
-        wall_contacts(
-            &inp,
-            &mut self.wall_contacts.state,
-            &mut self.wall_contacts.f_n,
-            want,
-        )
-    }
-
-    fn integrate(&mut self, want: bool) -> ChunkStats {
-        let (keep, kick) = IntegrateInput::factors(self.params.global_damping, self.params.dt);
-        let p = &mut self.particles;
-        let inp = IntegrateInput {
-            radius: &p.radius,
-            mass: &p.mass,
-            inv_mass: &p.inv_mass,
-            inv_inertia: &p.inv_inertia,
-            pair_first: &self.pairs.first,
-            pair_state: &self.pairs.state,
-            rev_first: &self.pairs.rev_first,
-            rev_pair: &self.pairs.rev_pair,
-            wall_first: &self.wall_contacts.first,
-            wall_state: &self.wall_contacts.state,
-            x_build: &self.x_build,
+            overlap_limit: self.params.max_overlap_ratio,
+            uniform: self.uniform,
             gravity: self.params.gravity,
             keep,
             kick,
             dt: self.params.dt,
         };
-        let stats = &mut self.disc_stats;
-        let n_chunks = p.position.len().div_ceil(DISC_CHUNK);
-        let work = |(k, (((x, v), th), w)): DiscChunk| {
-            integrate_chunk(&inp, k * DISC_CHUNK, x, v, th, w, want)
-        };
-        match &self.pool {
-            Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => pool.install(|| {
-                p.position
-                    .par_chunks_mut(DISC_CHUNK)
-                    .zip(p.velocity.par_chunks_mut(DISC_CHUNK))
-                    .zip(p.theta.par_chunks_mut(DISC_CHUNK))
-                    .zip(p.omega.par_chunks_mut(DISC_CHUNK))
-                    .enumerate()
-                    .map(work)
-                    .collect_into_vec(stats)
-            }),
-            _ => {
-                stats.clear();
-                stats.extend(
-                    p.position
-                        .chunks_mut(DISC_CHUNK)
-                        .zip(p.velocity.chunks_mut(DISC_CHUNK))
-                        .zip(p.theta.chunks_mut(DISC_CHUNK))
-                        .zip(p.omega.chunks_mut(DISC_CHUNK))
-                        .enumerate()
-                        .map(work),
-                );
-            }
+        let incremental = self.pairs.incremental;
+        let vector = self.vector;
+        cross_pairs(
+            &inp,
+            &self.plan[..self.plan.len() - 1],
+            CrossMut {
+                x: &p.position,
+                v: &p.velocity,
+                omega: &p.omega,
+                pairs: &mut self.pairs.state,
+                pair_f_n: &mut self.pairs.f_n,
+                acc: &mut self.acc,
+                overlap: &mut self.cross_overlap,
+            },
+            &mut self.cross_starts,
+        );
+        self.stats.clear();
+        self.stats.resize(n_chunks, SweepStats::default());
+        let (mut x, mut v) = (&mut p.position[..], &mut p.velocity[..]);
+        let (mut theta, mut omega) = (&mut p.theta[..], &mut p.omega[..]);
+        let mut acc = &mut self.acc[..];
+        let (mut pairs, mut pair_f_n) = (&mut self.pairs.state[..], &mut self.pairs.f_n[..]);
+        let (mut walls, mut wall_f_n) = (&mut wc.state[..], &mut wc.f_n[..]);
+        let mut stats = &mut self.stats[..];
+        let mut work = Vec::with_capacity(self.plan.len());
+        for (k, plan) in self.plan.iter().enumerate() {
+            let d = plan.discs.clone();
+            let n_pairs = (inp.first[d.end] - inp.first[d.start]) as usize;
+            let n_walls = (inp.wall_first[d.end] - inp.wall_first[d.start]) as usize;
+            let cross = self
+                .cross_starts
+                .get(k)
+                .map_or(self.cross_overlap.len(), |&s| s);
+            let cross_end = self
+                .cross_starts
+                .get(k + 1)
+                .map_or(self.cross_overlap.len(), |&s| s);
+            work.push(BlockMut {
+                plan: plan.clone(),
+                x: take_front(&mut x, d.len()),
+                v: take_front(&mut v, d.len()),
+                theta: take_front(&mut theta, d.len()),
+                omega: take_front(&mut omega, d.len()),
+                acc: take_front(&mut acc, d.len()),
+                pairs: take_front(&mut pairs, n_pairs),
+                pair_f_n: take_front(&mut pair_f_n, if incremental { n_pairs } else { 0 }),
+                walls: take_front(&mut walls, n_walls),
+                wall_f_n: take_front(&mut wall_f_n, if incremental { n_walls } else { 0 }),
+                cross_overlap: &self.cross_overlap[cross..cross_end],
+                stats: take_front(&mut stats, d.len().div_ceil(DISC_CHUNK)),
+            });
         }
-        let total = stats.iter().fold(ChunkStats::default(), |a, b| a.merge(b));
-        self.max_disp2 = total.max_disp2;
-        total
+        match &self.pool {
+            Some(pool) if work.len() > 1 => pool.install(|| {
+                work.into_par_iter()
+                    .for_each(|b| sweep_block(&inp, b, want, vector))
+            }),
+            _ => work
+                .into_iter()
+                .for_each(|b| sweep_block(&inp, b, want, vector)),
+        }
+        let mut total = SweepStats::default();
+        for s in &self.stats {
+            total.pairs = total.pairs.merge(&s.pairs);
+            total.walls = total.walls.merge(&s.walls);
+            total.discs = total.discs.merge(&s.discs);
+        }
+        self.max_disp2 = total.discs.max_disp2;
+        (total.pairs, total.walls, total.discs)
     }
 
     fn sum_wall_forces(&mut self) {
@@ -947,7 +949,6 @@ impl World {
             incremental,
             ..s.pairs
         };
-        world.pairs.build_reverse();
         world.wall_contacts = WallContactList {
             incremental,
             ..s.wall_contacts

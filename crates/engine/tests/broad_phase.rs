@@ -8,7 +8,7 @@
 //! same cut-off test. Any difference fails: a cell side below 2R_max + skin, a neighbour block
 //! clipped wrongly at the border, an off-by-one in the cell index of a disc on a cell boundary,
 //! a pair counted twice or with i > j. The builder's rows must be sorted (the force sums rely on
-//! it for a fixed order) and its reverse index must list each pair once under its second disc.
+//! it for a fixed order).
 //!
 //! Then a World run with the linked list and with Verlet cells on a settling packing must see
 //! the same contact count every step and bit-identical states: both give each disc's pairs in
@@ -78,18 +78,6 @@ fn from_builder(
             set.insert((i, j as usize));
         }
     }
-    // Reverse index: every pair exactly once, under its second disc, ascending.
-    let mut seen = vec![false; pairs.len()];
-    for k in 0..x.len() {
-        let group = &pairs.rev_pair[pairs.rev_first[k] as usize..pairs.rev_first[k + 1] as usize];
-        assert!(group.windows(2).all(|w| w[0] < w[1]));
-        for &p in group {
-            assert_eq!(pairs.j[p as usize] as usize, k);
-            assert!(!seen[p as usize]);
-            seen[p as usize] = true;
-        }
-    }
-    assert!(seen.iter().all(|&s| s));
     set
 }
 
@@ -210,8 +198,6 @@ fn parallel_build_matches_serial_and_all_pairs() {
             ));
             assert_eq!(serial.first, parallel.first);
             assert_eq!(serial.j, parallel.j);
-            assert_eq!(serial.rev_first, parallel.rev_first);
-            assert_eq!(serial.rev_pair, parallel.rev_pair);
             let got = from_builder(method, &x, &r, skin, Some(&pool));
             println!("{method:?}, skin {skin}: {} pairs", expected.len());
             assert_eq!(got, expected, "{method:?}, skin {skin}");

@@ -5,11 +5,13 @@
 //!    angles and spins after 4000 steps, and identical summaries every step. Any dependence on
 //!    addresses, hash-map order, uninitialised or stale scratch memory, or an unseeded generator
 //!    breaks it.
-//! 2. The same run with 1 and with 2 threads is bit-identical too: the engine splits the work in
-//!    fixed chunks (4096 discs, 8192 pairs) and sums per disc in a fixed order, so the thread
-//!    count cannot change any rounding. The test uses 12 000 discs (3 integrator chunks, several
-//!    pair chunks, the parallel neighbour build and the reordering of discs along the cells, which
-//!    starts above 4096 discs) for a few hundred steps.
+//! 2. The same run with 1, 2 and 3 threads is bit-identical too: the sweep cuts the discs into
+//!    blocks, one per thread, computes the pairs that cross a cut first and sums every disc's
+//!    forces in the same order whatever the cut (see the engine's `sweep` module), so the thread
+//!    count cannot change any rounding. The test uses 12 000 discs (12 chunks of 1024, the
+//!    parallel neighbour build and the reordering of discs along the cells) for 200 steps; a
+//!    second set-up, a strip 3000 discs wide cut into 7 blocks, has pairs that reach past the
+//!    next block.
 
 mod common;
 use common::*;
@@ -89,7 +91,7 @@ fn two_runs_are_bit_identical() {
     assert!(a.0 == b.0, "states differ");
 }
 
-fn big_run(threads: usize) -> (StateBits, Vec<StepSummary>) {
+fn big_run(threads: usize, nx: usize, ny: usize, vector: bool) -> (StateBits, Vec<StepSummary>) {
     let (r_min, r_max) = (0.92 * R, R);
     let dt = 0.1 * critical_time_step(disc_mass(r_min), K_N);
     let params = Params {
@@ -102,7 +104,8 @@ fn big_run(threads: usize) -> (StateBits, Vec<StepSummary>) {
         ..Params::default()
     };
     let mut world = World::new(params, table(0.3, 0.45, 0.0)).unwrap();
-    let (nx, ny) = (120, 100);
+    let used = world.use_vector_kernels(vector);
+    assert!(vector || !used, "the portable sweep was asked for");
     // Pitch 1.92 R_max, the mean diameter: about half the lattice neighbours start overlapping
     // (by up to 4 % of R), so contacts exist from the first step.
     let pitch = 1.92 * r_max;
@@ -130,7 +133,7 @@ fn big_run(threads: usize) -> (StateBits, Vec<StepSummary>) {
     for _ in 0..200 {
         summaries.push(world.step_with_summary().unwrap());
     }
-    assert!(world.pairs().len() > 2 * 8192, "several pair chunks");
+    assert!(world.pairs().len() > 2 * 8192, "many pairs");
     let ids = &world.particles().id;
     assert!(
         ids.windows(2).any(|w| w[0] > w[1]),
@@ -140,15 +143,42 @@ fn big_run(threads: usize) -> (StateBits, Vec<StepSummary>) {
 }
 
 #[test]
-fn one_and_two_threads_are_bit_identical() {
-    let serial = big_run(1);
-    let parallel = big_run(2);
+fn one_two_and_three_threads_are_bit_identical() {
+    let serial = big_run(1, 120, 100, true);
     let last = serial.1.last().unwrap();
     println!(
         "{} discs, {} contacts and {} wall contacts at the last step",
         last.particles, last.contacts, last.wall_contacts
     );
     assert!(last.contacts > 10_000);
+    for threads in [2, 3] {
+        let parallel = big_run(threads, 120, 100, true);
+        assert!(
+            serial.1 == parallel.1,
+            "summaries differ ({threads} threads)"
+        );
+        assert!(serial.0 == parallel.0, "states differ ({threads} threads)");
+    }
+}
+
+#[test]
+fn pairs_reaching_past_the_next_block_keep_results_bit_identical() {
+    // Rows of 3000 discs: blocks of one or two chunks (1024 discs) are thinner than the reach
+    // of a disc's pairs along the disc order.
+    let serial = big_run(1, 3000, 4, true);
+    let parallel = big_run(7, 3000, 4, true);
+    let contacts = serial.1.last().unwrap().contacts;
+    println!("{contacts} contacts at the last step");
+    assert!(contacts > 2000, "the discs should touch");
     assert!(serial.1 == parallel.1, "summaries differ");
     assert!(serial.0 == parallel.0, "states differ");
+}
+
+#[test]
+fn avx2_and_portable_sweeps_are_bit_identical() {
+    // On a CPU without AVX2 both runs use the portable sweep and the test is trivially true.
+    let vector = big_run(2, 120, 100, true);
+    let portable = big_run(2, 120, 100, false);
+    assert!(vector.1 == portable.1, "summaries differ");
+    assert!(vector.0 == portable.0, "states differ");
 }

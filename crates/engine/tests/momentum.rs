@@ -7,8 +7,9 @@
 //! and over 5000 steps that random walk stays near 1e-14 of |P|. The velocities are the
 //! leapfrog's half-step values v^{N+½}; the momentum is exact for them (P18 with equal and
 //! opposite forces). Any asymmetry would show as an error of the order of an impulse over |P|,
-//! 1e-3 or more: a pair's force missing from its second disc's sum (a hole or a duplicate in the
-//! reverse index the integrator uses for the −f side), the tangential force applied with the same
+//! 1e-3 or more: a pair's force missing from its second disc's sum (the sweep's accumulator of
+//! the −f side, or a pair crossing a block cut counted twice or not at all), the tangential force
+//! applied with the same
 //! sign to both discs, or a force computed separately for each disc of a pair with that disc's
 //! own mass in the dashpot instead of m_eff.
 

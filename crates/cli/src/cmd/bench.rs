@@ -15,7 +15,7 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
             anyhow::anyhow!("--particles must be ≥ 1"),
         ));
     }
-    let r = dem2d_bench::run(case, a.particles, a.threads, a.steps)
+    let r = dem2d_bench::run_with(case, a.particles, a.threads, a.steps, a.portable)
         .map_err(|e| Failure::new(ExitCode::PhysicsStop, anyhow::anyhow!(e)))?;
     // The report ends with the line `particle-steps/s: <number>` that scripts read.
     println!("{r}");

@@ -176,7 +176,6 @@ impl NeighborBuilder {
             }));
             pairs.f_n.extend_from_slice(&part.f_n);
         }
-        pairs.build_reverse();
         true
     }
 

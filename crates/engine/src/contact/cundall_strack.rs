@@ -8,6 +8,8 @@
 //! them into vectors: f_a = −(F_n + D_n) e − (F_s + D_s) t, f_b = −f_a,
 //! M_a += (F_s + D_s) R_a, M_b += (F_s + D_s) R_b (P15).
 
+use crate::math::fmax;
+
 /// How the normal spring force is computed (spec §3, "Decision — normal force").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum NormalForceMode {
@@ -88,7 +90,7 @@ pub fn contact_force(
     // Tangential spring: ΔF_s = k_s v_s Δt (P9, P12, P13).
     let trial = *f_s + c.k_s * v_s * opts.dt;
     // Sliding limit (P14): |F_s| ≤ F_n tan φ_μ + c.
-    let limit = (spring_n.max(0.0) * c.friction + c.cohesion).max(0.0);
+    let limit = fmax(fmax(spring_n, 0.0) * c.friction + c.cohesion, 0.0);
     if trial.abs() > limit {
         *f_s = limit.copysign(trial);
         // Sliding: no tangential viscous damping, only friction dissipates (spec §5).

@@ -3,9 +3,8 @@
 //! Disc–disc candidates are kept in compressed-sparse-row form: the partners `j > i` of disc `i`
 //! are `j[first[i]..first[i+1]]`, sorted. Each entry carries the tangential spring force F_s of
 //! the contact (0 while the pair does not touch, so that a new contact starts at 0), the normal
-//! spring force in incremental mode, and the force of the last step. A reverse index lists, for
-//! every disc, the entries where it is the second disc, so that per-disc force sums can be made
-//! in a fixed order whatever the number of threads (bit-identical results).
+//! spring force in incremental mode, and the force of the last step (for outputs, and for the
+//! sweep to read back the pairs it computed ahead; see `crate::sweep`).
 //!
 //! Candidates are all pairs closer than R_i + R_j + skin; the list is rebuilt when any disc or
 //! wall has moved more than skin/2 since the last build, so no touching pair is ever missing.
@@ -48,11 +47,6 @@ pub struct PairList {
     pub f_n: Vec<f64>,
     /// Whether the list keeps the normal-force history (incremental normal force).
     pub incremental: bool,
-    /// Reverse row offsets: entries where disc k is the second disc are
-    /// `rev_pair[rev_first[k]..rev_first[k+1]]` (len = discs + 1).
-    pub rev_first: Vec<u32>,
-    /// Pair indices, grouped by second disc, ascending within a group.
-    pub rev_pair: Vec<u32>,
 }
 
 impl PairList {
@@ -75,28 +69,6 @@ impl PairList {
     #[inline(always)]
     pub fn row(&self, i: usize) -> std::ops::Range<usize> {
         self.first[i] as usize..self.first[i + 1] as usize
-    }
-
-    /// Builds the reverse index from `first` and `j` (counting sort by second disc).
-    pub(crate) fn build_reverse(&mut self) {
-        let n = self.discs();
-        self.rev_first.clear();
-        self.rev_first.resize(n + 1, 0);
-        for &j in &self.j {
-            self.rev_first[j as usize + 1] += 1;
-        }
-        for k in 0..n {
-            self.rev_first[k + 1] += self.rev_first[k];
-        }
-        self.rev_pair.clear();
-        self.rev_pair.shrink_to(self.j.len());
-        self.rev_pair.resize(self.j.len(), 0);
-        let mut fill: Vec<u32> = self.rev_first[..n].to_vec();
-        for p in 0..self.j.len() {
-            let j = self.j[p] as usize;
-            self.rev_pair[fill[j] as usize] = p as u32;
-            fill[j] += 1;
-        }
     }
 
     /// Renumbers discs after a change of order or a removal: `map[old] = new` or `u32::MAX` for a
@@ -129,7 +101,6 @@ impl PairList {
         for k in 0..n_new {
             self.first[k + 1] += self.first[k];
         }
-        self.build_reverse();
     }
 }
 

@@ -1,0 +1,66 @@
+//! Sums over a chunk of the sweep: contacts, energies, the largest overlap, displacement and
+//! speed, the bounding box and a finiteness check, merged in chunk order (deterministic).
+
+use crate::math::Vec2;
+
+/// Sums over a chunk of work, combined in chunk order (deterministic).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ChunkStats {
+    pub contacts: usize,
+    pub elastic: f64,
+    pub max_overlap_ratio: f64,
+    /// Index of the body with the largest overlap ratio (disc, or wall candidate).
+    pub worst: usize,
+    pub kinetic: f64,
+    pub rotational: f64,
+    pub potential: f64,
+    pub max_disp2: f64,
+    pub max_speed2: f64,
+    /// Bounding box of the new positions (m).
+    pub lo: Vec2,
+    pub hi: Vec2,
+    /// A disc (index) whose centre crossed a wall (index).
+    pub crossed: Option<(usize, usize)>,
+    pub finite_check: f64,
+}
+
+impl Default for ChunkStats {
+    fn default() -> Self {
+        Self {
+            contacts: 0,
+            elastic: 0.0,
+            max_overlap_ratio: 0.0,
+            worst: 0,
+            kinetic: 0.0,
+            rotational: 0.0,
+            potential: 0.0,
+            max_disp2: 0.0,
+            max_speed2: 0.0,
+            lo: Vec2::splat(f64::INFINITY),
+            hi: Vec2::splat(f64::NEG_INFINITY),
+            crossed: None,
+            finite_check: 0.0,
+        }
+    }
+}
+
+impl ChunkStats {
+    pub fn merge(mut self, o: &ChunkStats) -> Self {
+        self.contacts += o.contacts;
+        self.elastic += o.elastic;
+        if o.max_overlap_ratio > self.max_overlap_ratio {
+            self.max_overlap_ratio = o.max_overlap_ratio;
+            self.worst = o.worst;
+        }
+        self.kinetic += o.kinetic;
+        self.rotational += o.rotational;
+        self.potential += o.potential;
+        self.max_disp2 = self.max_disp2.max(o.max_disp2);
+        self.max_speed2 = self.max_speed2.max(o.max_speed2);
+        self.crossed = self.crossed.or(o.crossed);
+        self.lo = self.lo.min(o.lo);
+        self.hi = self.hi.max(o.hi);
+        self.finite_check += o.finite_check;
+        self
+    }
+}

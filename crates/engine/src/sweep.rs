@@ -1,0 +1,588 @@
+//! Stages "compute forces" and "integrate", fused into one sweep over the discs.
+//!
+//! Disc i's candidate pairs (i, j > i) are its row of the pair list, and every pair (h, i) with
+//! h < i lies in an earlier row. So once row i and disc i's wall candidates are done, every
+//! force on disc i is known: the sweep advances disc i right away (P18–P20, P33–P34) and never
+//! reads it again in this step. Each disc's data is loaded once per step and the pair forces
+//! are summed while they are in registers.
+//!
+//! The force of a pair on its second disc j goes into an accumulator `acc[j]`, in row order
+//! (ascending i); the first disc sums its row in the row's order. Disc i's total is
+//! `((acc[i] + row sum) + wall sum) + m g`, each partial sum starting from zero.
+//!
+//! Threads: the discs are cut into blocks of whole chunks (a chunk is `DISC_CHUNK` discs).
+//! Pairs whose second disc lies in a later block ("cross pairs") are computed first, on one
+//! thread, in row order, and their forces added to `acc[j]`; their first disc lies in an earlier
+//! block, so in row order they come before every contribution from j's own block. The blocks
+//! then sweep in parallel, reading a cross pair's stored force instead of computing it. Every
+//! sum is thus made in the same order for any cut, one block being the serial sweep, and the
+//! results are bit-identical for any number of threads.
+
+use std::ops::Range;
+
+use crate::contact::cundall_strack::{contact_force, elastic_energy, ContactCoeffs, LawOptions};
+use crate::contact::geometry::{closest_point_on_segment, tangent};
+use crate::contact::store::{side_of, ContactState};
+use crate::integrate::advance;
+use crate::material::MaterialTable;
+use crate::math::{fmin, Vec2};
+use crate::stats::ChunkStats;
+
+/// Discs per chunk: the unit of the per-chunk sums and of the cut into blocks. Fixed, so that
+/// sums do not depend on the thread count.
+pub(crate) const DISC_CHUNK: usize = 1024;
+
+/// Forces on a disc as the second disc of its pairs, summed in row order (N, and N for the
+/// tangential force whose torque is R·Σ).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Acc {
+    /// Σ −force of the pairs (h, i), h < i (N).
+    pub f: Vec2,
+    /// Σ (F_s + D_s) of those pairs (N).
+    pub t: f64,
+}
+
+/// The sums of one chunk: its pairs (rows), its wall candidates and its discs.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct SweepStats {
+    pub pairs: ChunkStats,
+    pub walls: ChunkStats,
+    pub discs: ChunkStats,
+}
+
+/// What the sweep reads and does not change.
+pub(crate) struct SweepInput<'a> {
+    pub radius: &'a [f64],
+    pub mass: &'a [f64],
+    pub inv_mass: &'a [f64],
+    pub inv_inertia: &'a [f64],
+    pub material: &'a [u16],
+    pub x_build: &'a [Vec2],
+    /// Pair list rows and second discs.
+    pub first: &'a [u32],
+    pub j: &'a [u32],
+    /// Wall candidates: rows, wall index, side at appearance.
+    pub wall_first: &'a [u32],
+    pub wall: &'a [u16],
+    pub wall_side: &'a [i8],
+    pub wall_p: &'a [Vec2],
+    pub wall_q: &'a [Vec2],
+    pub wall_velocity: &'a [Vec2],
+    pub wall_material: &'a [u16],
+    pub table: &'a MaterialTable,
+    pub law: LawOptions,
+    /// Overlap ratios above this are always recorded (the diagnosis limit).
+    pub overlap_limit: f64,
+    /// The disc–disc coefficients when they are the same for every pair.
+    pub uniform: Option<ContactCoeffs>,
+    pub gravity: Vec2,
+    /// (1 − αΔt/2)/(1 + αΔt/2)
+    pub keep: f64,
+    /// Δt/(1 + αΔt/2)
+    pub kick: f64,
+    pub dt: f64,
+}
+
+/// How a block is cut, fixed between neighbour-list builds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct BlockPlan {
+    /// The block's discs (whole chunks).
+    pub discs: Range<usize>,
+    /// First row of the block that has a pair reaching a later block (`discs.end` if none).
+    pub cross_from: usize,
+}
+
+/// Cuts `n` discs into at most `blocks` blocks of whole chunks with about equal work (pairs
+/// plus discs), and finds each block's first row with a cross pair.
+pub(crate) fn plan_blocks(first: &[u32], j: &[u32], n: usize, blocks: usize) -> Vec<BlockPlan> {
+    let chunks = n.div_ceil(DISC_CHUNK);
+    let blocks = blocks.clamp(1, chunks.max(1));
+    let work = |c: usize| {
+        let i = (c * DISC_CHUNK).min(n);
+        first[i] as usize + i
+    };
+    let total = work(chunks);
+    let mut cuts = vec![0usize];
+    for b in 1..blocks {
+        let target = total * b / blocks;
+        // First chunk boundary at or past the target, after the previous cut.
+        let prev = *cuts.last().unwrap_or(&0);
+        let c = (prev + 1..chunks)
+            .find(|&c| work(c) >= target)
+            .unwrap_or(chunks);
+        if c < chunks {
+            cuts.push(c);
+        }
+    }
+    cuts.push(chunks);
+    cuts.dedup();
+    cuts.windows(2)
+        .map(|w| {
+            let discs = (w[0] * DISC_CHUNK).min(n)..(w[1] * DISC_CHUNK).min(n);
+            let end = discs.end;
+            let cross_from = discs
+                .clone()
+                .find(|&i| {
+                    let (a, b) = (first[i] as usize, first[i + 1] as usize);
+                    b > a && j[b - 1] as usize >= end
+                })
+                .unwrap_or(end);
+            BlockPlan { discs, cross_from }
+        })
+        .collect()
+}
+
+/// A disc as the law sees it.
+#[derive(Clone, Copy)]
+struct Body {
+    x: Vec2,
+    v: Vec2,
+    /// ω R (m/s).
+    w_r: f64,
+    r: f64,
+    m: f64,
+    mat: u16,
+}
+
+/// The disc–disc law (P2–P15, P23–P25) for one candidate, a first; writes the pair's history
+/// and force. Returns the overlap δ (m), or −1 when the discs do not touch (history dropped).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_law<const INC: bool>(
+    inp: &SweepInput,
+    a: &Body,
+    x_b: Vec2,
+    v_b: Vec2,
+    w_b: f64,
+    b: usize,
+    s: &mut ContactState,
+    f_n: &mut f64,
+) -> f64 {
+    let r_b = inp.radius[b];
+    let d = x_b - a.x;
+    let dist2 = d.length_squared();
+    let touch = a.r + r_b;
+    if dist2 >= touch * touch {
+        *s = ContactState::default(); // separated: history dropped
+        if INC {
+            *f_n = 0.0;
+        }
+        return -1.0;
+    }
+    let dist = dist2.sqrt();
+    let e = d * (1.0 / dist); // (P3), from a to b
+    let t = tangent(e); // (P4)
+    let overlap = touch - dist; // (P2)
+    let dv = a.v - v_b;
+    let v_n = dv.dot(e); // (P6)
+    let v_s = dv.dot(t) - (a.w_r + w_b * r_b); // (P7)
+    let c = match inp.uniform {
+        Some(c) => c,
+        None => {
+            let pc = inp.table.pair(a.mat as usize, inp.material[b] as usize);
+            let beta = if pc.zeta_factor == 0.0 {
+                pc.beta
+            } else {
+                let m_b = inp.mass[b];
+                pc.beta_for(a.m * m_b / (a.m + m_b))
+            };
+            pc.with_beta(beta)
+        }
+    };
+    let mut spring_n = if INC { *f_n } else { 0.0 };
+    let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut spring_n);
+    if INC {
+        *f_n = spring_n;
+    }
+    s.force = -f.normal * e - f.tangential * t; // (P15)
+    s.f_t = f.tangential;
+    overlap
+}
+
+/// Adds a touching pair to its chunk's sums.
+#[inline(always)]
+fn pair_stats<const WANT: bool>(
+    inp: &SweepInput,
+    st: &mut ChunkStats,
+    a: &Body,
+    b: usize,
+    overlap: f64,
+    f_s: f64,
+    disc: usize,
+) {
+    let r_min = fmin(a.r, inp.radius[b]);
+    // Overlap beyond the diagnosis limit, or every overlap when a summary is wanted.
+    if WANT || overlap > inp.overlap_limit * r_min {
+        let ratio = overlap / r_min;
+        if ratio > st.max_overlap_ratio {
+            st.max_overlap_ratio = ratio;
+            st.worst = disc;
+        }
+    }
+    if WANT {
+        let (k_n, k_s) = match inp.uniform {
+            Some(c) => (c.k_n, c.k_s),
+            None => {
+                let pc = inp.table.pair(a.mat as usize, inp.material[b] as usize);
+                (pc.k_n, pc.k_s)
+            }
+        };
+        st.contacts += 1;
+        st.elastic += elastic_energy(overlap, f_s, k_n, k_s);
+    }
+}
+
+/// The disc–wall law for candidate `q` of disc `i`: the wall is body b with its velocity, no
+/// rotation and infinite mass (spec §3, "Decision — walls"). Returns the force on the disc and
+/// F_s + D_s when touching.
+#[inline(always)]
+fn wall_law<const WANT: bool, const INC: bool>(
+    inp: &SweepInput,
+    st: &mut ChunkStats,
+    a: &Body,
+    i: usize,
+    q: usize,
+    s: &mut ContactState,
+    f_n: &mut f64,
+) -> Option<(Vec2, f64)> {
+    let w = inp.wall[q] as usize;
+    let (p, pq) = (inp.wall_p[w], inp.wall_q[w]);
+    let d = closest_point_on_segment(a.x, p, pq) - a.x;
+    let dist2 = d.length_squared();
+    if dist2 >= a.r * a.r {
+        *s = ContactState::default();
+        if INC {
+            *f_n = 0.0;
+        }
+        return None;
+    }
+    // The centre changed sides of the wall within the segment: the disc passed through.
+    let side = side_of(a.x, p, pq);
+    let along = (a.x - p).dot(pq - p);
+    let was = inp.wall_side[q];
+    if st.crossed.is_none()
+        && was != 0
+        && side != 0
+        && side != was
+        && along > 0.0
+        && along < (pq - p).length_squared()
+    {
+        st.crossed = Some((i, w));
+    }
+    let dist = dist2.sqrt();
+    let overlap = a.r - dist;
+    let ratio = overlap / a.r;
+    if ratio > st.max_overlap_ratio {
+        st.max_overlap_ratio = ratio;
+        st.worst = i;
+    }
+    if dist == 0.0 {
+        // Centre on the wall: no normal direction. Reported as a full overlap (ratio 1).
+        *s = ContactState::default();
+        return None;
+    }
+    let e = d / dist; // from the disc towards the wall
+    let t = tangent(e);
+    let dv = a.v - inp.wall_velocity[w];
+    let v_n = dv.dot(e);
+    let v_s = dv.dot(t) - a.w_r;
+    let pc = inp
+        .table
+        .pair(a.mat as usize, inp.wall_material[w] as usize);
+    let c = pc.with_beta(pc.beta_for(a.m));
+    let mut spring_n = if INC { *f_n } else { 0.0 };
+    let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut spring_n);
+    if INC {
+        *f_n = spring_n;
+    }
+    s.force = -f.normal * e - f.tangential * t;
+    s.f_t = f.tangential;
+    if WANT {
+        st.contacts += 1;
+        st.elastic += elastic_energy(overlap, s.f_s, pc.k_n, pc.k_s);
+    }
+    Some((s.force, s.f_t))
+}
+
+/// The mutable arrays of the whole system, for the cross pairs.
+pub(crate) struct CrossMut<'a> {
+    pub x: &'a [Vec2],
+    pub v: &'a [Vec2],
+    pub omega: &'a [f64],
+    pub pairs: &'a mut [ContactState],
+    /// Normal-force history (incremental mode), else empty.
+    pub pair_f_n: &'a mut [f64],
+    pub acc: &'a mut [Acc],
+    /// Out: the overlap of each cross pair (−1 when not touching), in row order, block by block.
+    pub overlap: &'a mut Vec<f64>,
+}
+
+/// Computes the cross pairs of every block but the last, in row order, storing their forces and
+/// adding them to their second disc's accumulator. Returns where each block's overlaps start.
+pub(crate) fn cross_pairs(
+    inp: &SweepInput,
+    plan: &[BlockPlan],
+    m: CrossMut,
+    starts: &mut Vec<usize>,
+) {
+    let incremental = !m.pair_f_n.is_empty();
+    m.overlap.clear();
+    starts.clear();
+    let mut dummy = 0.0;
+    for b in plan {
+        starts.push(m.overlap.len());
+        let end = b.discs.end;
+        for i in b.cross_from..end {
+            let row = inp.first[i] as usize..inp.first[i + 1] as usize;
+            let js = &inp.j[row.clone()];
+            let from = row.start + js.partition_point(|&j| (j as usize) < end);
+            if from == row.end {
+                continue;
+            }
+            let a = Body {
+                x: m.x[i],
+                v: m.v[i],
+                w_r: m.omega[i] * inp.radius[i],
+                r: inp.radius[i],
+                m: inp.mass[i],
+                mat: inp.material[i],
+            };
+            for p in from..row.end {
+                let j = inp.j[p] as usize;
+                let f_n = if incremental {
+                    &mut m.pair_f_n[p]
+                } else {
+                    &mut dummy
+                };
+                let s = &mut m.pairs[p];
+                let overlap = if incremental {
+                    pair_law::<true>(inp, &a, m.x[j], m.v[j], m.omega[j], j, s, f_n)
+                } else {
+                    pair_law::<false>(inp, &a, m.x[j], m.v[j], m.omega[j], j, s, f_n)
+                };
+                if overlap >= 0.0 {
+                    let acc = &mut m.acc[j];
+                    acc.f -= s.force;
+                    acc.t += s.f_t;
+                }
+                m.overlap.push(overlap);
+            }
+        }
+    }
+}
+
+/// One block's mutable arrays, indexed from the block's first disc, pair and wall candidate.
+pub(crate) struct BlockMut<'a> {
+    pub plan: BlockPlan,
+    pub x: &'a mut [Vec2],
+    pub v: &'a mut [Vec2],
+    pub theta: &'a mut [f64],
+    pub omega: &'a mut [f64],
+    pub acc: &'a mut [Acc],
+    pub pairs: &'a mut [ContactState],
+    /// Normal-force history (incremental mode), else empty.
+    pub pair_f_n: &'a mut [f64],
+    pub walls: &'a mut [ContactState],
+    /// Normal-force history of the wall candidates (incremental mode), else empty.
+    pub wall_f_n: &'a mut [f64],
+    /// The block's cross-pair overlaps, in row order.
+    pub cross_overlap: &'a [f64],
+    /// One entry per chunk of the block.
+    pub stats: &'a mut [SweepStats],
+}
+
+/// Whether this CPU can run the sweep compiled for AVX2 (x86-64 only).
+pub(crate) fn vector_kernels_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Sweeps one block: contact law, force sums and leapfrog for each of its discs in order.
+///
+/// With `vector` (only ever set when [`vector_kernels_available`]), the same code compiled for
+/// AVX2 runs: wider registers and more of them, the same operations in the same order, so the
+/// same bits (Rust never fuses a multiply and an add on its own, and IEEE 754 fixes the result
+/// of every operation used).
+pub(crate) fn sweep_block(inp: &SweepInput, b: BlockMut, want: bool, vector: bool) {
+    #[cfg(target_arch = "x86_64")]
+    if vector {
+        // SAFETY: `sweep_block_avx2` needs only that the CPU supports AVX2; `vector` is set
+        // only after `vector_kernels_available()` (`is_x86_feature_detected!("avx2")`) returned
+        // true on this machine (see `World::new` and `World::use_vector_kernels`).
+        unsafe { sweep_block_avx2(inp, b, want) };
+        return;
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = vector;
+    sweep_block_portable(inp, b, want);
+}
+
+/// [`sweep_block_portable`] compiled with AVX2 enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sweep_block_avx2(inp: &SweepInput, b: BlockMut, want: bool) {
+    sweep_block_portable(inp, b, want);
+}
+
+/// The sweep for the instruction set the crate was compiled for.
+#[inline(always)]
+fn sweep_block_portable(inp: &SweepInput, b: BlockMut, want: bool) {
+    match (want, b.pair_f_n.is_empty()) {
+        (false, true) => sweep::<false, false>(inp, b),
+        (false, false) => sweep::<false, true>(inp, b),
+        (true, true) => sweep::<true, false>(inp, b),
+        (true, false) => sweep::<true, true>(inp, b),
+    }
+}
+
+#[inline(always)]
+fn sweep<const WANT: bool, const INC: bool>(inp: &SweepInput, b: BlockMut) {
+    let Range { start: i0, end: i1 } = b.plan.discs.clone();
+    let nd = i1 - i0;
+    // Block-local views of exactly `nd` discs: one bounds check then covers them all.
+    let (x, v) = (&mut b.x[..nd], &mut b.v[..nd]);
+    let (theta, omega, acc) = (&mut b.theta[..nd], &mut b.omega[..nd], &mut b.acc[..nd]);
+    let (radius, mass, material) = (
+        &inp.radius[i0..i1],
+        &inp.mass[i0..i1],
+        &inp.material[i0..i1],
+    );
+    let first = &inp.first[i0..=i1];
+    let wall_first = &inp.wall_first[i0..=i1];
+    let (p_base, w_base) = (first[0] as usize, wall_first[0] as usize);
+    let cross_from = b.plan.cross_from - i0;
+    let mut next_cross = 0usize;
+    let mut dummy = 0.0;
+    for (c, out) in b.stats.iter_mut().enumerate() {
+        let (c0, c1) = (c * DISC_CHUNK, ((c + 1) * DISC_CHUNK).min(nd));
+        let mut st = SweepStats::default();
+        for li in c0..c1 {
+            let i = i0 + li;
+            let r = radius[li];
+            let a = Body {
+                x: x[li],
+                v: v[li],
+                w_r: omega[li] * r,
+                r,
+                m: mass[li],
+                mat: material[li],
+            };
+            // Row i: forces summed in the row's order, their reactions added to acc[j].
+            let (mut f_row, mut t_row) = (Vec2::ZERO, 0.0);
+            let (p0, p1) = (first[li] as usize, first[li + 1] as usize);
+            let js = &inp.j[p0..p1];
+            let states = &mut b.pairs[p0 - p_base..p1 - p_base];
+            let f_ns = if INC {
+                &mut b.pair_f_n[p0 - p_base..p1 - p_base]
+            } else {
+                &mut [][..]
+            };
+            let cross_row = li >= cross_from;
+            for (k, (&j, s)) in js.iter().zip(states.iter_mut()).enumerate() {
+                let j = j as usize;
+                if cross_row && j >= i1 {
+                    // Computed before the sweep.
+                    let overlap = b.cross_overlap[next_cross];
+                    next_cross += 1;
+                    if overlap >= 0.0 {
+                        f_row += s.force;
+                        t_row += s.f_t;
+                        pair_stats::<WANT>(inp, &mut st.pairs, &a, j, overlap, s.f_s, i);
+                    }
+                    continue;
+                }
+                let lj = j - i0;
+                let f_n = if INC { &mut f_ns[k] } else { &mut dummy };
+                let overlap = pair_law::<INC>(inp, &a, x[lj], v[lj], omega[lj], j, s, f_n);
+                if overlap >= 0.0 {
+                    f_row += s.force;
+                    t_row += s.f_t;
+                    let acc = &mut acc[lj];
+                    acc.f -= s.force;
+                    acc.t += s.f_t;
+                    pair_stats::<WANT>(inp, &mut st.pairs, &a, j, overlap, s.f_s, i);
+                }
+            }
+            // Disc i's wall candidates.
+            let (mut f_wall, mut t_wall) = (Vec2::ZERO, 0.0);
+            for q in wall_first[li] as usize..wall_first[li + 1] as usize {
+                let lq = q - w_base;
+                let f_n = if INC { &mut b.wall_f_n[lq] } else { &mut dummy };
+                let s = &mut b.walls[lq];
+                if let Some((f, t)) = wall_law::<WANT, INC>(inp, &mut st.walls, &a, i, q, s, f_n) {
+                    f_wall += f;
+                    t_wall += t;
+                }
+            }
+            // Every force on disc i is known: advance it.
+            let sum = std::mem::take(&mut acc[li]);
+            let force = ((sum.f + f_row) + f_wall) + inp.gravity * a.m;
+            let torque = ((sum.t + t_row) + t_wall) * r; // ΣM = Σ (F_s + D_s) R (P15)
+            advance::<WANT>(
+                inp,
+                i,
+                force,
+                torque,
+                &mut x[li],
+                &mut v[li],
+                &mut theta[li],
+                &mut omega[li],
+                &mut st.discs,
+            );
+        }
+        *out = st;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A CSR list where disc i pairs with i + 1 and i + `reach`.
+    fn list(n: usize, reach: usize) -> (Vec<u32>, Vec<u32>) {
+        let (mut first, mut j) = (vec![0u32], Vec::new());
+        for i in 0..n {
+            for k in [i + 1, i + reach] {
+                if k < n {
+                    j.push(k as u32);
+                }
+            }
+            first.push(j.len() as u32);
+        }
+        (first, j)
+    }
+
+    #[test]
+    fn blocks_are_whole_chunks_cover_all_discs_and_find_cross_rows() {
+        let n = 10 * DISC_CHUNK + 17;
+        let (first, j) = list(n, 1500);
+        for blocks in [1, 2, 3, 7, 64] {
+            let plan = plan_blocks(&first, &j, n, blocks);
+            assert!(plan.len() <= blocks.min(11));
+            assert_eq!(plan[0].discs.start, 0);
+            assert_eq!(plan.last().unwrap().discs.end, n);
+            for w in plan.windows(2) {
+                assert_eq!(w[0].discs.end, w[1].discs.start);
+                assert_eq!(w[0].discs.end % DISC_CHUNK, 0, "cuts at whole chunks");
+            }
+            for b in &plan {
+                // The first row with a partner (i + 1 or i + 1500, below n) past the block.
+                let e = b.discs.end;
+                let reaches = |i: usize| [i + 1, i + 1500].iter().any(|&k| k < n && k >= e);
+                let expected = b.discs.clone().find(|&i| reaches(i)).unwrap_or(e);
+                assert_eq!(b.cross_from, expected, "{blocks} blocks: {b:?}");
+            }
+        }
+        // Two blocks split the work about evenly.
+        let plan = plan_blocks(&first, &j, n, 2);
+        assert_eq!(plan.len(), 2);
+        let (a, b) = (plan[0].discs.len(), plan[1].discs.len());
+        assert!(a.abs_diff(b) <= DISC_CHUNK, "{a} vs {b}");
+    }
+}
