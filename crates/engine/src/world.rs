@@ -32,12 +32,17 @@ use crate::sweep::{
 };
 use crate::timestep::critical_time_step;
 use crate::walls::{Wall, Walls};
-use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// Below this many chunks the sweep runs on the calling thread: waking the pool costs more than
 /// it saves (measured: the paper's 1692-disc collapse ran 14 % slower on 2 threads). The
 /// results are the same either way (see [`crate::sweep`]).
 const MIN_PARALLEL_CHUNKS: usize = 4;
+
+/// Blocks of the sweep per thread: more than one lets the pool balance uneven blocks (the cost
+/// is more pairs crossing a cut, computed on one thread before the blocks run).
+const BLOCKS_PER_THREAD: usize = 4;
 
 /// Takes the first `n` elements off the front of a mutable slice.
 fn take_front<'a, T>(s: &mut &'a mut [T], n: usize) -> &'a mut [T] {
@@ -483,7 +488,9 @@ impl World {
         }
         let n_chunks = n.div_ceil(DISC_CHUNK);
         let blocks = match &self.pool {
-            Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => pool.current_num_threads(),
+            Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => {
+                BLOCKS_PER_THREAD * pool.current_num_threads()
+            }
             _ => 1,
         };
         let key = (self.builds, n, blocks);
@@ -572,10 +579,31 @@ impl World {
             });
         }
         match &self.pool {
-            Some(pool) if work.len() > 1 => pool.install(|| {
-                work.into_par_iter()
-                    .for_each(|b| sweep_block(&inp, b, want, vector))
-            }),
+            Some(pool) if work.len() > 1 => {
+                // The calling thread sweeps too, beside threads − 1 pool workers, each taking the
+                // next block until none is left: the caller starts at once instead of sleeping
+                // while a worker wakes up (tens to hundreds of µs in a virtual machine), and a
+                // late worker just takes fewer blocks. Which thread sweeps a block changes no
+                // result.
+                let next = AtomicUsize::new(0);
+                let slots: Vec<Mutex<Option<BlockMut>>> =
+                    work.into_iter().map(|b| Mutex::new(Some(b))).collect();
+                let run = || loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(slot) = slots.get(k) else { break };
+                    // Each index is taken once, so the slot is full and its lock free.
+                    let block = slot.lock().ok().and_then(|mut b| b.take());
+                    if let Some(b) = block {
+                        sweep_block(&inp, b, want, vector);
+                    }
+                };
+                pool.in_place_scope(|scope| {
+                    for _ in 1..pool.current_num_threads() {
+                        scope.spawn(|_| run());
+                    }
+                    run();
+                });
+            }
             _ => work
                 .into_iter()
                 .for_each(|b| sweep_block(&inp, b, want, vector)),
