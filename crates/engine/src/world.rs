@@ -40,9 +40,11 @@ use std::sync::Mutex;
 /// results are the same either way (see [`crate::sweep`]).
 const MIN_PARALLEL_CHUNKS: usize = 4;
 
-/// Blocks of the sweep per thread: more than one lets the pool balance uneven blocks (the cost
-/// is more pairs crossing a cut, computed on one thread before the blocks run).
-const BLOCKS_PER_THREAD: usize = 4;
+/// Blocks of the sweep per thread. More would let the threads balance uneven blocks, but each
+/// cut adds pairs computed on one thread before the blocks run: measured with
+/// `--example scaling`, 4 blocks per thread scaled worse (settling 1e5: 1.33–1.38 against
+/// 1.39–1.44 on 2 threads; dense 1e5: 1.54–1.61 against 1.67–1.70).
+const BLOCKS_PER_THREAD: usize = 1;
 
 /// Takes the first `n` elements off the front of a mutable slice.
 fn take_front<'a, T>(s: &mut &'a mut [T], n: usize) -> &'a mut [T] {
