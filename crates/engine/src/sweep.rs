@@ -317,8 +317,9 @@ pub(crate) struct CrossMut<'a> {
     pub overlap: &'a mut Vec<f64>,
 }
 
-/// Computes the cross pairs of every block but the last, in row order, storing their forces and
-/// adding them to their second disc's accumulator. Returns where each block's overlaps start.
+/// Computes the cross pairs of the blocks in `plan` (every block but the last), in row order,
+/// storing their forces and adding them to their second disc's accumulator; `starts` receives
+/// where each block's overlaps begin in `m.overlap`.
 pub(crate) fn cross_pairs(
     inp: &SweepInput,
     plan: &[BlockPlan],

@@ -105,7 +105,7 @@ pub struct World {
     /// The cut of the discs into blocks, and the (builds, discs, blocks) it was made for.
     plan: Vec<BlockPlan>,
     plan_key: Option<(u64, usize, usize)>,
-    /// Overlaps of the cross pairs and where each block's start.
+    /// Overlaps of the cross pairs, and where each block's begin in that list.
     cross_overlap: Vec<f64>,
     cross_starts: Vec<usize>,
     /// Sums per chunk of the sweep.
