@@ -192,6 +192,26 @@ pub struct BenchReport {
     pub peak_rss: Option<u64>,
     /// Which compilation of the sweep ran: "avx2" or "portable".
     pub kernels: &'static str,
+    /// FNV-1a hash of the bits of every disc's position, velocity, angle and angular velocity
+    /// at the end: two runs with equal hashes ended in bit-identical states.
+    pub state_hash: u64,
+}
+
+/// FNV-1a over the bits of the discs' state (see [`BenchReport::state_hash`]).
+pub fn state_hash(p: &dem2d_engine::Particles) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: f64| {
+        for b in x.to_bits().to_le_bytes() {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for i in 0..p.len() {
+        let (x, v) = (p.position[i], p.velocity[i]);
+        for c in [x.x, x.y, v.x, v.y, p.theta[i], p.omega[i]] {
+            eat(c);
+        }
+    }
+    h
 }
 
 /// Runs `steps` steps (the count if `None`) of `case` and times them. Set-up (building
@@ -247,6 +267,7 @@ pub fn run_with(
         builds: world.builds(),
         peak_rss: peak_rss(),
         kernels: if vector { "avx2" } else { "portable" },
+        state_hash: state_hash(world.particles()),
     })
 }
 
@@ -269,6 +290,7 @@ impl std::fmt::Display for BenchReport {
         writeln!(f, "contacts: {}", self.contacts)?;
         writeln!(f, "wall_contacts: {}", self.wall_contacts)?;
         writeln!(f, "runout: {:.6e}", self.runout)?;
+        writeln!(f, "state_hash: {:016x}", self.state_hash)?;
         if let Some(b) = self.peak_rss {
             writeln!(
                 f,

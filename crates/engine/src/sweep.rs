@@ -20,7 +20,9 @@
 
 use std::ops::Range;
 
-use crate::contact::cundall_strack::{contact_force, elastic_energy, ContactCoeffs, LawOptions};
+use crate::contact::cundall_strack::{
+    contact_force, elastic_energy, law, ContactCoeffs, LawOptions,
+};
 use crate::contact::geometry::{closest_point_on_segment, tangent};
 use crate::contact::store::{side_of, ContactState};
 use crate::integrate::advance;
@@ -73,6 +75,9 @@ pub(crate) struct SweepInput<'a> {
     pub law: LawOptions,
     /// Overlap ratios above this are always recorded (the diagnosis limit).
     pub overlap_limit: f64,
+    /// `overlap_limit` × the smallest radius (m): a pair whose overlap is below this cannot be
+    /// past the limit, so its ratio need not be computed.
+    pub overlap_floor: f64,
     /// The disc–disc coefficients when they are the same for every pair.
     pub uniform: Option<ContactCoeffs>,
     pub gravity: Vec2,
@@ -144,21 +149,24 @@ struct Body {
     mat: u16,
 }
 
-/// The disc–disc law (P2–P15, P23–P25) for one candidate, a first; writes the pair's history
-/// and force. Returns the overlap δ (m), or −1 when the discs do not touch (history dropped).
+/// The disc–disc law (P2–P15, P23–P25) for one candidate, a first and b (radius `r_b`) second;
+/// writes the pair's history and force. Returns the overlap δ (m), or −1 when the discs do not
+/// touch (history dropped). `INC`: incremental normal force; `UNI`: the coefficients are
+/// `uni` for every pair (`inp.uniform`).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_law<const INC: bool>(
+fn pair_law<const INC: bool, const UNI: bool>(
     inp: &SweepInput,
+    uni: &ContactCoeffs,
     a: &Body,
     x_b: Vec2,
     v_b: Vec2,
     w_b: f64,
+    r_b: f64,
     b: usize,
     s: &mut ContactState,
     f_n: &mut f64,
 ) -> f64 {
-    let r_b = inp.radius[b];
     let d = x_b - a.x;
     let dist2 = d.length_squared();
     let touch = a.r + r_b;
@@ -169,28 +177,36 @@ fn pair_law<const INC: bool>(
         }
         return -1.0;
     }
-    let dist = dist2.sqrt();
-    let e = d * (1.0 / dist); // (P3), from a to b
+    let [dist, inv] = distance(dist2);
+    let e = d * inv; // (P3), from a to b
     let t = tangent(e); // (P4)
     let overlap = touch - dist; // (P2)
     let dv = a.v - v_b;
     let v_n = dv.dot(e); // (P6)
     let v_s = dv.dot(t) - (a.w_r + w_b * r_b); // (P7)
-    let c = match inp.uniform {
-        Some(c) => c,
-        None => {
-            let pc = inp.table.pair(a.mat as usize, inp.material[b] as usize);
-            let beta = if pc.zeta_factor == 0.0 {
-                pc.beta
-            } else {
-                let m_b = inp.mass[b];
-                pc.beta_for(a.m * m_b / (a.m + m_b))
-            };
-            pc.with_beta(beta)
-        }
+    let c = if UNI {
+        *uni
+    } else {
+        let pc = inp.table.pair(a.mat as usize, inp.material[b] as usize);
+        let beta = if pc.zeta_factor == 0.0 {
+            pc.beta
+        } else {
+            let m_b = inp.mass[b];
+            pc.beta_for(a.m * m_b / (a.m + m_b))
+        };
+        pc.with_beta(beta)
     };
     let mut spring_n = if INC { *f_n } else { 0.0 };
-    let f = contact_force(overlap, v_n, v_s, &c, &inp.law, &mut s.f_s, &mut spring_n);
+    let f = law::<INC>(
+        overlap,
+        v_n,
+        v_s,
+        &c,
+        inp.law.no_tension,
+        inp.dt,
+        &mut s.f_s,
+        &mut spring_n,
+    );
     if INC {
         *f_n = spring_n;
     }
@@ -199,38 +215,58 @@ fn pair_law<const INC: bool>(
     overlap
 }
 
-/// Adds a touching pair to its chunk's sums.
+/// The distance |x_b − x_a| and its inverse (m, 1/m) from its square. The inverse is |d|/|d|²
+/// rather than 1/|d|, so that the square root and the division need not wait for each other.
 #[inline(always)]
-fn pair_stats<const WANT: bool>(
+fn distance(dist2: f64) -> [f64; 2] {
+    let dist = dist2.sqrt();
+    [dist, dist * (1.0 / dist2)]
+}
+
+/// Adds a touching pair (b of radius `r_b` second) to its chunk's sums.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_stats<const WANT: bool, const UNI: bool>(
     inp: &SweepInput,
     st: &mut ChunkStats,
     a: &Body,
     b: usize,
+    r_b: f64,
     overlap: f64,
     f_s: f64,
     disc: usize,
 ) {
-    let r_min = fmin(a.r, inp.radius[b]);
     // Overlap beyond the diagnosis limit, or every overlap when a summary is wanted.
-    if WANT || overlap > inp.overlap_limit * r_min {
+    if WANT || overlap > inp.overlap_floor {
+        let r_min = fmin(a.r, r_b);
         let ratio = overlap / r_min;
-        if ratio > st.max_overlap_ratio {
+        if ratio > st.max_overlap_ratio && (WANT || overlap > inp.overlap_limit * r_min) {
             st.max_overlap_ratio = ratio;
             st.worst = disc;
         }
     }
     if WANT {
-        let (k_n, k_s) = match inp.uniform {
-            Some(c) => (c.k_n, c.k_s),
-            None => {
-                let pc = inp.table.pair(a.mat as usize, inp.material[b] as usize);
-                (pc.k_n, pc.k_s)
-            }
+        let (k_n, k_s) = if UNI {
+            let c = inp.uniform.unwrap_or(NO_COEFFS);
+            (c.k_n, c.k_s)
+        } else {
+            let pc = inp.table.pair(a.mat as usize, inp.material[b] as usize);
+            (pc.k_n, pc.k_s)
         };
         st.contacts += 1;
         st.elastic += elastic_energy(overlap, f_s, k_n, k_s);
     }
 }
+
+/// Placeholder coefficients where none are shared (never used for a force).
+const NO_COEFFS: ContactCoeffs = ContactCoeffs {
+    k_n: 0.0,
+    k_s: 0.0,
+    c_n: 0.0,
+    c_s: 0.0,
+    friction: 0.0,
+    cohesion: 0.0,
+};
 
 /// The disc–wall law for candidate `q` of disc `i`: the wall is body b with its velocity, no
 /// rotation and infinite mass (spec §3, "Decision — walls"). Returns the force on the disc and
@@ -356,10 +392,11 @@ pub(crate) fn cross_pairs(
                     &mut dummy
                 };
                 let s = &mut m.pairs[p];
+                let (x_b, v_b, w_b, r_b) = (m.x[j], m.v[j], m.omega[j], inp.radius[j]);
                 let overlap = if incremental {
-                    pair_law::<true>(inp, &a, m.x[j], m.v[j], m.omega[j], j, s, f_n)
+                    pair_law::<true, false>(inp, &NO_COEFFS, &a, x_b, v_b, w_b, r_b, j, s, f_n)
                 } else {
-                    pair_law::<false>(inp, &a, m.x[j], m.v[j], m.omega[j], j, s, f_n)
+                    pair_law::<false, false>(inp, &NO_COEFFS, &a, x_b, v_b, w_b, r_b, j, s, f_n)
                 };
                 if overlap >= 0.0 {
                     let acc = &mut m.acc[j];
@@ -434,16 +471,31 @@ fn sweep_block_avx2(inp: &SweepInput, b: BlockMut, want: bool) {
 /// The sweep for the instruction set the crate was compiled for.
 #[inline(always)]
 fn sweep_block_portable(inp: &SweepInput, b: BlockMut, want: bool) {
-    match (want, b.pair_f_n.is_empty()) {
-        (false, true) => sweep::<false, false>(inp, b),
-        (false, false) => sweep::<false, true>(inp, b),
-        (true, true) => sweep::<true, false>(inp, b),
-        (true, false) => sweep::<true, true>(inp, b),
+    match (want, !b.pair_f_n.is_empty(), inp.uniform.is_some()) {
+        (false, false, false) => sweep::<false, false, false>(inp, b),
+        (false, false, true) => sweep::<false, false, true>(inp, b),
+        (false, true, false) => sweep::<false, true, false>(inp, b),
+        (false, true, true) => sweep::<false, true, true>(inp, b),
+        (true, false, false) => sweep::<true, false, false>(inp, b),
+        (true, false, true) => sweep::<true, false, true>(inp, b),
+        (true, true, false) => sweep::<true, true, false>(inp, b),
+        (true, true, true) => sweep::<true, true, true>(inp, b),
+    }
+}
+
+/// How many of a row's partners `js` (sorted) lie in the block, which ends at disc `end`; only a
+/// `cross_row` has partners past it.
+#[inline(always)]
+fn in_block(js: &[u32], cross_row: bool, end: usize) -> usize {
+    if cross_row {
+        js.partition_point(|&j| (j as usize) < end)
+    } else {
+        js.len()
     }
 }
 
 #[inline(always)]
-fn sweep<const WANT: bool, const INC: bool>(inp: &SweepInput, b: BlockMut) {
+fn sweep<const WANT: bool, const INC: bool, const UNI: bool>(inp: &SweepInput, b: BlockMut) {
     let Range { start: i0, end: i1 } = b.plan.discs.clone();
     let nd = i1 - i0;
     // Block-local views of exactly `nd` discs: one bounds check then covers them all.
@@ -460,6 +512,7 @@ fn sweep<const WANT: bool, const INC: bool>(inp: &SweepInput, b: BlockMut) {
     let cross_from = b.plan.cross_from - i0;
     let mut next_cross = 0usize;
     let mut dummy = 0.0;
+    let uni = inp.uniform.unwrap_or(NO_COEFFS);
     for (c, out) in b.stats.iter_mut().enumerate() {
         let (c0, c1) = (c * DISC_CHUNK, ((c + 1) * DISC_CHUNK).min(nd));
         let mut st = SweepStats::default();
@@ -484,30 +537,33 @@ fn sweep<const WANT: bool, const INC: bool>(inp: &SweepInput, b: BlockMut) {
             } else {
                 &mut [][..]
             };
-            let cross_row = li >= cross_from;
-            for (k, (&j, s)) in js.iter().zip(states.iter_mut()).enumerate() {
+            // The row's pairs within the block, then (j sorted) those computed before the sweep.
+            let n_in = in_block(js, li >= cross_from, i1);
+            let (in_js, cross_js) = js.split_at(n_in);
+            let (in_states, cross_states) = states.split_at_mut(n_in);
+            for (k, (&j, s)) in in_js.iter().zip(in_states.iter_mut()).enumerate() {
                 let j = j as usize;
-                if cross_row && j >= i1 {
-                    // Computed before the sweep.
-                    let overlap = b.cross_overlap[next_cross];
-                    next_cross += 1;
-                    if overlap >= 0.0 {
-                        f_row += s.force;
-                        t_row += s.f_t;
-                        pair_stats::<WANT>(inp, &mut st.pairs, &a, j, overlap, s.f_s, i);
-                    }
-                    continue;
-                }
                 let lj = j - i0;
+                let (x_b, v_b, w_b, r_b) = (x[lj], v[lj], omega[lj], radius[lj]);
                 let f_n = if INC { &mut f_ns[k] } else { &mut dummy };
-                let overlap = pair_law::<INC>(inp, &a, x[lj], v[lj], omega[lj], j, s, f_n);
+                let overlap = pair_law::<INC, UNI>(inp, &uni, &a, x_b, v_b, w_b, r_b, j, s, f_n);
                 if overlap >= 0.0 {
                     f_row += s.force;
                     t_row += s.f_t;
                     let acc = &mut acc[lj];
                     acc.f -= s.force;
                     acc.t += s.f_t;
-                    pair_stats::<WANT>(inp, &mut st.pairs, &a, j, overlap, s.f_s, i);
+                    pair_stats::<WANT, UNI>(inp, &mut st.pairs, &a, j, r_b, overlap, s.f_s, i);
+                }
+            }
+            for (&j, s) in cross_js.iter().zip(cross_states.iter()) {
+                let overlap = b.cross_overlap[next_cross];
+                next_cross += 1;
+                if overlap >= 0.0 {
+                    f_row += s.force;
+                    t_row += s.f_t;
+                    let (j, r_b) = (j as usize, inp.radius[j as usize]);
+                    pair_stats::<WANT, UNI>(inp, &mut st.pairs, &a, j, r_b, overlap, s.f_s, i);
                 }
             }
             // Disc i's wall candidates.

@@ -105,6 +105,8 @@ pub struct World {
     /// The cut of the discs into blocks, and the (builds, discs, blocks) it was made for.
     plan: Vec<BlockPlan>,
     plan_key: Option<(u64, usize, usize)>,
+    /// The diagnosis limit × the smallest radius (m), computed with the plan.
+    overlap_floor: f64,
     /// Overlaps of the cross pairs, and where each block's begin in that list.
     cross_overlap: Vec<f64>,
     cross_starts: Vec<usize>,
@@ -169,6 +171,7 @@ impl World {
             acc: Vec::new(),
             plan: Vec::new(),
             plan_key: None,
+            overlap_floor: 0.0,
             cross_overlap: Vec::new(),
             cross_starts: Vec::new(),
             stats: Vec::new(),
@@ -499,6 +502,12 @@ impl World {
         if self.plan_key != Some(key) {
             self.plan = plan_blocks(&self.pairs.first, &self.pairs.j, n, blocks);
             self.plan_key = Some(key);
+            let r_min = self
+                .particles
+                .radius
+                .iter()
+                .fold(f64::INFINITY, |a, &r| a.min(r));
+            self.overlap_floor = self.params.max_overlap_ratio * r_min;
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let p = &mut self.particles;
@@ -522,6 +531,7 @@ impl World {
             table: &self.materials,
             law,
             overlap_limit: self.params.max_overlap_ratio,
+            overlap_floor: self.overlap_floor,
             uniform: self.uniform,
             gravity: self.params.gravity,
             keep,

@@ -60,10 +60,12 @@ pub struct ContactForce {
     pub sliding: bool,
 }
 
-/// Applies the law to one touching contact (δ > 0), updating its history in place.
+/// Applies the law to one touching contact (δ ≥ 0), updating its history in place.
 ///
 /// `f_s` is the tangential spring force carried from the last step (0 for a new contact);
-/// `f_n` the normal spring force carried in incremental mode (ignored otherwise).
+/// `f_n` the normal spring force carried in incremental mode (ignored otherwise). The
+/// coefficients must be physical (stiffness > 0, friction and cohesion ≥ 0), as those of a
+/// validated [`crate::Material`] are.
 #[inline(always)]
 pub fn contact_force(
     overlap: f64,
@@ -74,23 +76,49 @@ pub fn contact_force(
     f_s: &mut f64,
     f_n: &mut f64,
 ) -> ContactForce {
-    // Normal spring: (P10, P13) literally, or k_n δ.
-    let spring_n = match opts.normal {
-        NormalForceMode::Overlap => c.k_n * overlap,
-        NormalForceMode::Incremental => {
-            *f_n += c.k_n * v_n * opts.dt; // ΔF_n = k_n Δn, Δn = v_n Δt (P8, P10, P13)
-            *f_n
+    match opts.normal {
+        NormalForceMode::Overlap => {
+            law::<false>(overlap, v_n, v_s, c, opts.no_tension, opts.dt, f_s, f_n)
         }
+        NormalForceMode::Incremental => {
+            law::<true>(overlap, v_n, v_s, c, opts.no_tension, opts.dt, f_s, f_n)
+        }
+    }
+}
+
+/// [`contact_force`] with the normal-force mode fixed at compile time (`INC`: incremental), for
+/// loops that know it; Δt in s. The coefficients must be those of validated materials
+/// (stiffness > 0, friction and cohesion ≥ 0), as every [`ContactCoeffs`] the engine makes is:
+/// the sliding limit is then ≥ 0 without a clamp.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn law<const INC: bool>(
+    overlap: f64,
+    v_n: f64,
+    v_s: f64,
+    c: &ContactCoeffs,
+    no_tension: bool,
+    dt: f64,
+    f_s: &mut f64,
+    f_n: &mut f64,
+) -> ContactForce {
+    // Normal spring: (P10, P13) literally, or k_n δ.
+    let spring_n = if INC {
+        *f_n += v_n * (c.k_n * dt); // ΔF_n = k_n Δn, Δn = v_n Δt (P8, P10, P13)
+        *f_n
+    } else {
+        c.k_n * overlap
     };
     // Normal dashpot (P23).
     let mut normal = spring_n + c.c_n * v_n;
-    if opts.no_tension && normal < 0.0 {
+    if no_tension && normal < 0.0 {
         normal = 0.0;
     }
     // Tangential spring: ΔF_s = k_s v_s Δt (P9, P12, P13).
-    let trial = *f_s + c.k_s * v_s * opts.dt;
-    // Sliding limit (P14): |F_s| ≤ F_n tan φ_μ + c.
-    let limit = fmax(fmax(spring_n, 0.0) * c.friction + c.cohesion, 0.0);
+    let trial = *f_s + v_s * (c.k_s * dt);
+    // Sliding limit (P14): |F_s| ≤ F_n tan φ_μ + c, with F_n ≥ 0 (k_n δ is, for δ > 0).
+    let pressing = if INC { fmax(spring_n, 0.0) } else { spring_n };
+    let limit = pressing * c.friction + c.cohesion;
     if trial.abs() > limit {
         *f_s = limit.copysign(trial);
         // Sliding: no tangential viscous damping, only friction dissipates (spec §5).
