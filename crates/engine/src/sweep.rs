@@ -97,15 +97,51 @@ pub(crate) struct BlockPlan {
     pub cross_from: usize,
 }
 
-/// Cuts `n` discs into at most `blocks` blocks of whole chunks with about equal work (pairs
-/// plus discs), and finds each block's first row with a cross pair.
-pub(crate) fn plan_blocks(first: &[u32], j: &[u32], n: usize, blocks: usize) -> Vec<BlockPlan> {
+/// Relative cost of the sweep's parts, in units of a candidate pair that does not touch
+/// (about 20 instructions): a disc (row set-up, walls, leapfrog, about 100 instructions) and
+/// the extra of a touching pair. The law adds about 95 instructions, but with its square root
+/// and division it overlaps with other work; 2 is the weight that timed the two blocks of the
+/// dense case equal on two threads (5 made the touching block 10 % faster, 0 10 % slower).
+const WORK_DISC: u64 = 5;
+const WORK_TOUCHING: u64 = 2;
+
+/// The work of the sweep up to each chunk (len = chunks + 1), from the candidates, the discs
+/// and which candidates touch now (`x`, `radius`): a block of touching discs costs several
+/// times a block of falling ones.
+pub(crate) fn chunk_work(first: &[u32], j: &[u32], x: &[Vec2], radius: &[f64]) -> Vec<u64> {
+    let n = x.len();
+    let mut work = Vec::with_capacity(n.div_ceil(DISC_CHUNK) + 1);
+    let mut sum = 0u64;
+    work.push(0);
+    for c0 in (0..n).step_by(DISC_CHUNK) {
+        for i in c0..(c0 + DISC_CHUNK).min(n) {
+            let row = first[i] as usize..first[i + 1] as usize;
+            let touching = j[row.clone()]
+                .iter()
+                .filter(|&&b| {
+                    let touch = radius[i] + radius[b as usize];
+                    (x[b as usize] - x[i]).length_squared() < touch * touch
+                })
+                .count() as u64;
+            sum += WORK_DISC + row.len() as u64 + WORK_TOUCHING * touching;
+        }
+        work.push(sum);
+    }
+    work
+}
+
+/// Cuts `n` discs into at most `blocks` blocks of whole chunks with about equal work (`work`,
+/// from [`chunk_work`]), and finds each block's first row with a cross pair.
+pub(crate) fn plan_blocks(
+    first: &[u32],
+    j: &[u32],
+    n: usize,
+    blocks: usize,
+    work: &[u64],
+) -> Vec<BlockPlan> {
     let chunks = n.div_ceil(DISC_CHUNK);
     let blocks = blocks.clamp(1, chunks.max(1));
-    let work = |c: usize| {
-        let i = (c * DISC_CHUNK).min(n);
-        first[i] as usize + i
-    };
+    let work = |c: usize| work[c] as usize;
     let total = work(chunks);
     let mut cuts = vec![0usize];
     for b in 1..blocks {
@@ -619,8 +655,11 @@ mod tests {
     fn blocks_are_whole_chunks_cover_all_discs_and_find_cross_rows() {
         let n = 10 * DISC_CHUNK + 17;
         let (first, j) = list(n, 1500);
+        // Discs 1 m apart on a line, radius 0.6 m: i and i + 1 touch, i and i + 1500 do not.
+        let x: Vec<Vec2> = (0..n).map(|i| Vec2::new(i as f64, 0.0)).collect();
+        let work = chunk_work(&first, &j, &x, &vec![0.6; n]);
         for blocks in [1, 2, 3, 7, 64] {
-            let plan = plan_blocks(&first, &j, n, blocks);
+            let plan = plan_blocks(&first, &j, n, blocks, &work);
             assert!(plan.len() <= blocks.min(11));
             assert_eq!(plan[0].discs.start, 0);
             assert_eq!(plan.last().unwrap().discs.end, n);
@@ -637,9 +676,41 @@ mod tests {
             }
         }
         // Two blocks split the work about evenly.
-        let plan = plan_blocks(&first, &j, n, 2);
+        let plan = plan_blocks(&first, &j, n, 2, &work);
         assert_eq!(plan.len(), 2);
         let (a, b) = (plan[0].discs.len(), plan[1].discs.len());
         assert!(a.abs_diff(b) <= DISC_CHUNK, "{a} vs {b}");
+    }
+
+    #[test]
+    fn touching_pairs_weigh_more_than_candidates() {
+        // 64 chunks; in the first 16 the discs touch their next neighbour, in the rest they are
+        // 2 m apart (radius 0.6 m) with the same candidates.
+        let n = 64 * DISC_CHUNK;
+        let (first, j) = list(n, 1500);
+        let x: Vec<Vec2> = (0..n)
+            .map(|i| {
+                let s = if i < 16 * DISC_CHUNK { 1.0 } else { 2.0 };
+                Vec2::new(i as f64 * s, 0.0)
+            })
+            .collect();
+        let work = chunk_work(&first, &j, &x, &vec![0.6; n]);
+        let per_disc = |c: usize| (work[c + 1] - work[c]) as f64 / DISC_CHUNK as f64;
+        // A touching chunk: disc + 2 candidates + 1 touching; a falling one: disc + 2.
+        let (d, t) = (WORK_DISC as f64, WORK_TOUCHING as f64);
+        assert!(
+            (per_disc(0) - (d + 2.0 + t)).abs() < 1e-9,
+            "{}",
+            per_disc(0)
+        );
+        assert!((per_disc(40) - (d + 2.0)).abs() < 1e-9, "{}", per_disc(40));
+        // Half the work lies in fewer than half the discs: the first block is shorter, cut at
+        // the first chunk boundary at or past half the work.
+        let plan = plan_blocks(&first, &j, n, 2, &work);
+        assert_eq!(plan.len(), 2);
+        assert!(plan[0].discs.len() < plan[1].discs.len(), "{plan:?}");
+        let half = work[64] / 2;
+        let cut = plan[0].discs.end / DISC_CHUNK;
+        assert!(work[cut] >= half && work[cut - 1] < half, "{plan:?}");
     }
 }

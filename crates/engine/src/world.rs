@@ -27,12 +27,12 @@ use crate::state::WorldState;
 use crate::stats::ChunkStats;
 use crate::summary::StepSummary;
 use crate::sweep::{
-    cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut, SweepInput,
-    SweepStats, DISC_CHUNK,
+    chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut,
+    SweepInput, SweepStats, DISC_CHUNK,
 };
+use crate::threads::Threads;
 use crate::timestep::critical_time_step;
 use crate::walls::{Wall, Walls};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 /// Below this many chunks the sweep runs on the calling thread: waking the pool costs more than
@@ -99,7 +99,7 @@ pub struct World {
     needs_rebuild: bool,
     builds: u64,
     dt_checked: bool,
-    pool: Option<rayon::ThreadPool>,
+    pool: Option<Threads>,
     /// Per-disc sums of the forces as second disc (zero between steps).
     acc: Vec<Acc>,
     /// The cut of the discs into blocks, and the (builds, discs, blocks) it was made for.
@@ -129,18 +129,7 @@ impl World {
         } else {
             params.threads
         };
-        let pool = if threads > 1 {
-            Some(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .map_err(|e| {
-                        EngineError::InvalidInput(format!("cannot start {threads} threads: {e}"))
-                    })?,
-            )
-        } else {
-            None
-        };
+        let pool = Threads::new(threads).map_err(EngineError::InvalidInput)?;
         let incremental = params.normal_force == NormalForceMode::Incremental;
         Ok(Self {
             params,
@@ -493,14 +482,19 @@ impl World {
         }
         let n_chunks = n.div_ceil(DISC_CHUNK);
         let blocks = match &self.pool {
-            Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => {
-                BLOCKS_PER_THREAD * pool.current_num_threads()
-            }
+            Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => BLOCKS_PER_THREAD * pool.count(),
             _ => 1,
         };
         let key = (self.builds, n, blocks);
         if self.plan_key != Some(key) {
-            self.plan = plan_blocks(&self.pairs.first, &self.pairs.j, n, blocks);
+            let p = &self.particles;
+            let (first, j) = (&self.pairs.first, &self.pairs.j);
+            let work = if blocks > 1 {
+                chunk_work(first, j, &p.position, &p.radius)
+            } else {
+                vec![0; n_chunks + 1]
+            };
+            self.plan = plan_blocks(first, j, n, blocks, &work);
             self.plan_key = Some(key);
             let r_min = self
                 .particles
@@ -592,28 +586,14 @@ impl World {
         }
         match &self.pool {
             Some(pool) if work.len() > 1 => {
-                // The calling thread sweeps too, beside threads − 1 pool workers, each taking the
-                // next block until none is left: the caller starts at once instead of sleeping
-                // while a worker wakes up (tens to hundreds of µs in a virtual machine), and a
-                // late worker just takes fewer blocks. Which thread sweeps a block changes no
-                // result.
-                let next = AtomicUsize::new(0);
+                // Each block is taken once, so its slot is full and its lock free.
                 let slots: Vec<Mutex<Option<BlockMut>>> =
                     work.into_iter().map(|b| Mutex::new(Some(b))).collect();
-                let run = || loop {
-                    let k = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(slot) = slots.get(k) else { break };
-                    // Each index is taken once, so the slot is full and its lock free.
-                    let block = slot.lock().ok().and_then(|mut b| b.take());
+                pool.run(slots.len(), |k| {
+                    let block = slots[k].lock().ok().and_then(|mut b| b.take());
                     if let Some(b) = block {
                         sweep_block(&inp, b, want, vector);
                     }
-                };
-                pool.in_place_scope(|scope| {
-                    for _ in 1..pool.current_num_threads() {
-                        scope.spawn(|_| run());
-                    }
-                    run();
                 });
             }
             _ => work

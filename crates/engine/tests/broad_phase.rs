@@ -63,7 +63,7 @@ fn from_builder(
     x: &[Vec2],
     r: &[f64],
     skin: f64,
-    pool: Option<&rayon::ThreadPool>,
+    pool: Option<&dem2d_engine::Threads>,
 ) -> Pairs {
     let mut builder = NeighborBuilder::default();
     let mut pairs = PairList::default();
@@ -170,10 +170,7 @@ fn parallel_build_matches_serial_and_all_pairs() {
         .map(|_| Vec2::new(rng.range(0.0, side), rng.range(0.0, side)))
         .collect();
     let r: Vec<f64> = (0..n).map(|_| rng.range(r_min, 3.0 * r_min)).collect();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .unwrap();
+    let pool = dem2d_engine::Threads::new(2).unwrap().unwrap();
     for skin in [0.0, 0.5 * r_min] {
         let expected = brute_force(&x, &r, skin);
         assert!(expected.len() > n, "the packing should be dense");

@@ -5,7 +5,8 @@ use super::{CellGrid, CellLayout, LinkedCellList};
 use crate::contact::geometry::distance_squared_to_segment;
 use crate::contact::store::{side_of, ContactState, PairList, WallContactList};
 use crate::math::Vec2;
-use rayon::prelude::*;
+use crate::threads::Threads;
+use std::sync::Mutex;
 
 /// Scratch space of the broad phase, kept between builds so that steady state allocates nothing.
 #[derive(Debug, Clone, Default)]
@@ -112,7 +113,7 @@ impl NeighborBuilder {
         radius: &[f64],
         skin: f64,
         pairs: &mut PairList,
-        pool: Option<&rayon::ThreadPool>,
+        pool: Option<&Threads>,
     ) -> bool {
         let r_max = radius.iter().copied().fold(0.0, f64::max);
         let min_cell = (2.0 * r_max + skin).max(f64::MIN_POSITIVE);
@@ -137,16 +138,25 @@ impl NeighborBuilder {
             incremental: pairs.incremental,
         };
         let n_chunks = n.div_ceil(BUILD_CHUNK);
+        let rows = |k: usize| ctx.rows(k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n));
         let parts: Vec<RowBlock> = match pool {
-            Some(pool) if n_chunks > 1 => pool.install(|| {
-                (0..n_chunks)
-                    .into_par_iter()
-                    .map(|k| ctx.rows(k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n)))
+            Some(pool) if n_chunks > 1 => {
+                let slots: Vec<Mutex<Option<RowBlock>>> =
+                    (0..n_chunks).map(|_| Mutex::new(None)).collect();
+                pool.run(n_chunks, |k| {
+                    let part = rows(k);
+                    if let Ok(mut slot) = slots[k].lock() {
+                        *slot = Some(part);
+                    }
+                });
+                // A slot is empty only if its lock was poisoned (a panic elsewhere): redo it.
+                slots
+                    .into_iter()
+                    .enumerate()
+                    .map(|(k, s)| s.into_inner().ok().flatten().unwrap_or_else(|| rows(k)))
                     .collect()
-            }),
-            _ => (0..n_chunks)
-                .map(|k| ctx.rows(k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n)))
-                .collect(),
+            }
+            _ => (0..n_chunks).map(rows).collect(),
         };
         // Concatenate the blocks in disc order (the same list whatever the thread count),
         // freeing the old list first and each block once copied, so that the peak memory is

@@ -1,0 +1,82 @@
+//! The threads a world runs on: the calling thread and a pool of `threads − 1` workers.
+//!
+//! Parallel work is a list of `n` items taken one at a time from a shared counter by the
+//! calling thread and every worker: the caller starts at once instead of sleeping while a worker
+//! wakes up (tens to hundreds of µs in a virtual machine), a late worker just takes fewer items,
+//! and no worker is left idle beside the caller competing for a core. Which thread runs an item
+//! changes no result: every item writes its own output.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// A pool of worker threads that works beside the calling thread.
+#[derive(Debug)]
+pub struct Threads {
+    pool: rayon::ThreadPool,
+}
+
+impl Threads {
+    /// `threads` threads in all (the caller and `threads − 1` workers); `None` for one thread.
+    /// Fails if the operating system cannot start the workers.
+    pub fn new(threads: usize) -> Result<Option<Self>, String> {
+        if threads <= 1 {
+            return Ok(None);
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads - 1)
+            .build()
+            .map(|pool| Some(Self { pool }))
+            .map_err(|e| format!("cannot start {threads} threads: {e}"))
+    }
+
+    /// Threads in all, the caller included.
+    pub fn count(&self) -> usize {
+        self.pool.current_num_threads() + 1
+    }
+
+    /// Runs `work(k)` once for every k in `0..n`, on the calling thread and the workers; returns
+    /// when all are done.
+    pub fn run<F: Fn(usize) + Sync>(&self, n: usize, work: F) {
+        let next = AtomicUsize::new(0);
+        let take = || loop {
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            if k >= n {
+                break;
+            }
+            work(k);
+        };
+        let helpers = self.pool.current_num_threads().min(n.saturating_sub(1));
+        let finished = AtomicUsize::new(0);
+        self.pool.in_place_scope(|scope| {
+            for _ in 0..helpers {
+                scope.spawn(|_| {
+                    // Counts the helper as finished even if `work` panics (the scope then
+                    // re-raises the panic on this thread).
+                    let _done = Finished(&finished);
+                    take();
+                });
+            }
+            take();
+            // Wait for the helpers without sleeping: a thread put to sleep in the scope's
+            // blocking wait takes 100-200 µs to wake in a virtual machine, a few percent of a
+            // step. Spin briefly, then yield the core in case there are more threads than cores.
+            let mut spins = 0u32;
+            while finished.load(Ordering::Acquire) < helpers {
+                if spins < 4096 {
+                    spins += 1;
+                    std::hint::spin_loop();
+                } else {
+                    std::thread::yield_now();
+                }
+            }
+        });
+    }
+}
+
+/// Adds one to a count when dropped (at the end of a helper, or while it unwinds).
+struct Finished<'a>(&'a AtomicUsize);
+
+impl Drop for Finished<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_add(1, Ordering::Release);
+    }
+}
