@@ -190,7 +190,7 @@ pub struct BenchReport {
     pub builds: u64,
     /// Peak resident memory of the process (bytes), if the OS reports it.
     pub peak_rss: Option<u64>,
-    /// Which compilation of the sweep ran: "avx2" or "portable".
+    /// Which compilation of the sweep ran: "avx512", "avx2" or "portable".
     pub kernels: &'static str,
     /// FNV-1a hash of the bits of every disc's position, velocity, angle and angular velocity
     /// at the end: two runs with equal hashes ended in bit-identical states.
@@ -222,20 +222,20 @@ pub fn run(
     threads: usize,
     steps: Option<u64>,
 ) -> Result<BenchReport, String> {
-    run_with(case, particles, threads, steps, false)
+    run_with(case, particles, threads, steps, Kernels::best())
 }
 
-/// [`run`], optionally with the portable sweep instead of the AVX2 one the engine picks on a CPU
-/// that has it (the results are the same bits; only the speed differs).
+/// [`run`] with a chosen compilation of the sweep instead of the widest the CPU has (see
+/// [`World::set_kernels`]; the results are the same bits, only the speed differs).
 pub fn run_with(
     case: Case,
     particles: usize,
     threads: usize,
     steps: Option<u64>,
-    portable: bool,
+    kernels: Kernels,
 ) -> Result<BenchReport, String> {
     let mut world = build(case, particles, threads, 1).map_err(|e| e.to_string())?;
-    let vector = world.use_vector_kernels(!portable);
+    world.set_kernels(kernels);
     let steps = steps.unwrap_or_else(|| default_steps(case, particles));
     let n = world.particles().len();
     // One untimed step builds the neighbour lists and computes the first forces, as LAMMPS's
@@ -266,7 +266,7 @@ pub fn run_with(
         runout,
         builds: world.builds(),
         peak_rss: peak_rss(),
-        kernels: if vector { "avx2" } else { "portable" },
+        kernels: world.kernels().name(),
         state_hash: state_hash(world.particles()),
     })
 }

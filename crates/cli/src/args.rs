@@ -123,9 +123,26 @@ pub struct BenchArgs {
     /// Steps to time (default: the case's standard count).
     #[arg(long)]
     pub steps: Option<u64>,
-    /// Use the portable (SSE2) sweep even on a CPU with AVX2 (same results, for comparison).
-    #[arg(long)]
+    /// Use the portable (SSE2) sweep even on a CPU with AVX2 (same as `--kernels portable`).
+    #[arg(long, conflicts_with = "kernels")]
     pub portable: bool,
+    /// Which compilation of the sweep to run: best (the widest the CPU has), avx512, avx2 or
+    /// portable. All give the same results; one the CPU lacks falls back to the next below it.
+    #[arg(long, value_enum, default_value_t = KernelsArg::Best)]
+    pub kernels: KernelsArg,
+}
+
+/// `--kernels` of `dem2d bench`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum KernelsArg {
+    /// The widest the CPU has.
+    Best,
+    /// AVX-512 F and VL.
+    Avx512,
+    /// AVX2.
+    Avx2,
+    /// The portable build (SSE2 on x86-64).
+    Portable,
 }
 
 /// `dem2d fields` (docs/fields.md, "Fields from a finished run").

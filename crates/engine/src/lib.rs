@@ -57,6 +57,7 @@ pub use rng::Rng;
 pub use sources::{Sink, SizeDistribution, Source, SourceState};
 pub use state::{Fnv64, WorldState};
 pub use summary::StepSummary;
+pub use sweep::Kernels;
 pub use threads::Threads;
 pub use timestep::critical_time_step;
 pub use walls::{Wall, WallMotion, Walls};

@@ -465,35 +465,76 @@ pub(crate) struct BlockMut<'a> {
     pub stats: &'a mut [SweepStats],
 }
 
-/// Whether this CPU can run the sweep compiled for AVX2 (x86-64 only).
-pub(crate) fn vector_kernels_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
+/// Which compilation of the sweep runs. All give bit-identical results: the same operations in
+/// the same order (Rust never fuses a multiply and an add on its own, and IEEE 754 fixes the
+/// result of every operation used); the wider instruction sets only bring more and wider
+/// registers, so fewer values are spilled to memory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kernels {
+    /// The instruction set the crate was compiled for (SSE2 on a default x86-64 build).
+    Portable,
+    /// AVX2 (x86-64 CPUs since 2013).
+    Avx2,
+    /// AVX-512 F and VL: 32 vector registers (x86-64 server CPUs since 2017).
+    Avx512,
+}
+
+impl Kernels {
+    /// Whether this CPU can run them.
+    pub fn available(self) -> bool {
+        match self {
+            Kernels::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            Kernels::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(target_arch = "x86_64")]
+            Kernels::Avx512 => {
+                std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+
+    /// The fastest this CPU can run (the default of a world).
+    pub fn best() -> Self {
+        [Kernels::Avx512, Kernels::Avx2]
+            .into_iter()
+            .find(|k| k.available())
+            .unwrap_or(Kernels::Portable)
+    }
+
+    /// "portable", "avx2" or "avx512".
+    pub fn name(self) -> &'static str {
+        match self {
+            Kernels::Portable => "portable",
+            Kernels::Avx2 => "avx2",
+            Kernels::Avx512 => "avx512",
+        }
     }
 }
 
-/// Sweeps one block: contact law, force sums and leapfrog for each of its discs in order.
-///
-/// With `vector` (only ever set when [`vector_kernels_available`]), the same code compiled for
-/// AVX2 runs: wider registers and more of them, the same operations in the same order, so the
-/// same bits (Rust never fuses a multiply and an add on its own, and IEEE 754 fixes the result
-/// of every operation used).
-pub(crate) fn sweep_block(inp: &SweepInput, b: BlockMut, want: bool, vector: bool) {
-    #[cfg(target_arch = "x86_64")]
-    if vector {
-        // SAFETY: `sweep_block_avx2` needs only that the CPU supports AVX2; `vector` is set
-        // only after `vector_kernels_available()` (`is_x86_feature_detected!("avx2")`) returned
-        // true on this machine (see `World::new` and `World::use_vector_kernels`).
-        unsafe { sweep_block_avx2(inp, b, want) };
-        return;
+/// Sweeps one block: contact law, force sums and leapfrog for each of its discs in order, with
+/// the `kernels` compilation (only ever one that is [`Kernels::available`]; see [`Kernels`] for
+/// why all give the same bits).
+pub(crate) fn sweep_block(inp: &SweepInput, b: BlockMut, want: bool, kernels: Kernels) {
+    match kernels {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `sweep_block_avx2` needs only that the CPU supports AVX2; a world sets
+        // `Kernels::Avx2` only after `Kernels::Avx2.available()` (`is_x86_feature_detected!`)
+        // returned true on this machine (`World::new`, `World::set_kernels`).
+        Kernels::Avx2 => unsafe { sweep_block_avx2(inp, b, want) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above, with `Kernels::Avx512.available()` (AVX-512 F and VL detected).
+        Kernels::Avx512 => unsafe { sweep_block_avx512(inp, b, want) },
+        _ => sweep_block_portable(inp, b, want),
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = vector;
+}
+
+/// [`sweep_block_portable`] compiled with AVX-512 F and VL enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl")]
+fn sweep_block_avx512(inp: &SweepInput, b: BlockMut, want: bool) {
     sweep_block_portable(inp, b, want);
 }
 

@@ -27,7 +27,7 @@ use crate::state::WorldState;
 use crate::stats::ChunkStats;
 use crate::summary::StepSummary;
 use crate::sweep::{
-    chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut,
+    chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut, Kernels,
     SweepInput, SweepStats, DISC_CHUNK,
 };
 use crate::threads::Threads;
@@ -112,8 +112,8 @@ pub struct World {
     cross_starts: Vec<usize>,
     /// Sums per chunk of the sweep.
     stats: Vec<SweepStats>,
-    /// Run the sweep compiled for AVX2 (same results; see [`World::use_vector_kernels`]).
-    vector: bool,
+    /// Which compilation of the sweep runs (same results; see [`World::set_kernels`]).
+    kernels: Kernels,
     /// Smallest radius present (m), for the too-fast check.
     r_min: f64,
     /// Disc–disc coefficients shared by every pair, if they are (see `uniform_coeffs`).
@@ -164,7 +164,7 @@ impl World {
             cross_overlap: Vec::new(),
             cross_starts: Vec::new(),
             stats: Vec::new(),
-            vector: crate::sweep::vector_kernels_available(),
+            kernels: Kernels::best(),
             r_min: f64::INFINITY,
             uniform: None,
         })
@@ -309,13 +309,35 @@ impl World {
         }
     }
 
-    /// Chooses between the sweep compiled for AVX2, used by default when the CPU has it, and the
-    /// portable (SSE2) one. Both give bit-identical results (a test asserts it); the choice is
-    /// for benchmarks and tests. Asking for AVX2 on a CPU without it keeps the portable sweep.
-    /// Returns whether the AVX2 sweep is now used.
+    /// Chooses the compilation of the sweep: by default the widest the CPU has
+    /// ([`Kernels::best`]). All give bit-identical results (a test asserts it); the choice is
+    /// for benchmarks and tests. Asking for one the CPU lacks falls back to the best it has
+    /// below it. Returns the one now used.
+    pub fn set_kernels(&mut self, kernels: Kernels) -> Kernels {
+        let order = [Kernels::Avx512, Kernels::Avx2, Kernels::Portable];
+        let from = order.iter().position(|&k| k == kernels).unwrap_or(2);
+        self.kernels = order[from..]
+            .iter()
+            .copied()
+            .find(|k| k.available())
+            .unwrap_or(Kernels::Portable);
+        self.kernels
+    }
+
+    /// The compilation of the sweep in use.
+    pub fn kernels(&self) -> Kernels {
+        self.kernels
+    }
+
+    /// The widest sweep the CPU has (`true`) or the portable one (`false`); returns whether a
+    /// vector build is now used. See [`World::set_kernels`].
     pub fn use_vector_kernels(&mut self, yes: bool) -> bool {
-        self.vector = yes && crate::sweep::vector_kernels_available();
-        self.vector
+        let k = if yes {
+            Kernels::best()
+        } else {
+            Kernels::Portable
+        };
+        self.set_kernels(k) != Kernels::Portable
     }
 
     // ----- the step -----------------------------------------------------------------------
@@ -533,7 +555,7 @@ impl World {
             dt: self.params.dt,
         };
         let incremental = self.pairs.incremental;
-        let vector = self.vector;
+        let kernels = self.kernels;
         cross_pairs(
             &inp,
             &self.plan[..self.plan.len() - 1],
@@ -592,13 +614,13 @@ impl World {
                 pool.run(slots.len(), |k| {
                     let block = slots[k].lock().ok().and_then(|mut b| b.take());
                     if let Some(b) = block {
-                        sweep_block(&inp, b, want, vector);
+                        sweep_block(&inp, b, want, kernels);
                     }
                 });
             }
             _ => work
                 .into_iter()
-                .for_each(|b| sweep_block(&inp, b, want, vector)),
+                .for_each(|b| sweep_block(&inp, b, want, kernels)),
         }
         let mut total = SweepStats::default();
         for s in &self.stats {

@@ -91,7 +91,12 @@ fn two_runs_are_bit_identical() {
     assert!(a.0 == b.0, "states differ");
 }
 
-fn big_run(threads: usize, nx: usize, ny: usize, vector: bool) -> (StateBits, Vec<StepSummary>) {
+fn big_run(
+    threads: usize,
+    nx: usize,
+    ny: usize,
+    kernels: Kernels,
+) -> (StateBits, Vec<StepSummary>) {
     let (r_min, r_max) = (0.92 * R, R);
     let dt = 0.1 * critical_time_step(disc_mass(r_min), K_N);
     let params = Params {
@@ -104,8 +109,11 @@ fn big_run(threads: usize, nx: usize, ny: usize, vector: bool) -> (StateBits, Ve
         ..Params::default()
     };
     let mut world = World::new(params, table(0.3, 0.45, 0.0)).unwrap();
-    let used = world.use_vector_kernels(vector);
-    assert!(vector || !used, "the portable sweep was asked for");
+    let used = world.set_kernels(kernels);
+    assert!(
+        used == kernels || !kernels.available(),
+        "{used:?} for {kernels:?}"
+    );
     // Pitch 1.92 R_max, the mean diameter: about half the lattice neighbours start overlapping
     // (by up to 4 % of R), so contacts exist from the first step.
     let pitch = 1.92 * r_max;
@@ -144,7 +152,7 @@ fn big_run(threads: usize, nx: usize, ny: usize, vector: bool) -> (StateBits, Ve
 
 #[test]
 fn one_two_and_three_threads_are_bit_identical() {
-    let serial = big_run(1, 120, 100, true);
+    let serial = big_run(1, 120, 100, Kernels::best());
     let last = serial.1.last().unwrap();
     println!(
         "{} discs, {} contacts and {} wall contacts at the last step",
@@ -152,7 +160,7 @@ fn one_two_and_three_threads_are_bit_identical() {
     );
     assert!(last.contacts > 10_000);
     for threads in [2, 3] {
-        let parallel = big_run(threads, 120, 100, true);
+        let parallel = big_run(threads, 120, 100, Kernels::best());
         assert!(
             serial.1 == parallel.1,
             "summaries differ ({threads} threads)"
@@ -165,8 +173,8 @@ fn one_two_and_three_threads_are_bit_identical() {
 fn pairs_reaching_past_the_next_block_keep_results_bit_identical() {
     // Rows of 3000 discs: blocks of one or two chunks (1024 discs) are thinner than the reach
     // of a disc's pairs along the disc order.
-    let serial = big_run(1, 3000, 4, true);
-    let parallel = big_run(7, 3000, 4, true);
+    let serial = big_run(1, 3000, 4, Kernels::best());
+    let parallel = big_run(7, 3000, 4, Kernels::best());
     let contacts = serial.1.last().unwrap().contacts;
     println!("{contacts} contacts at the last step");
     assert!(contacts > 2000, "the discs should touch");
@@ -175,10 +183,14 @@ fn pairs_reaching_past_the_next_block_keep_results_bit_identical() {
 }
 
 #[test]
-fn avx2_and_portable_sweeps_are_bit_identical() {
-    // On a CPU without AVX2 both runs use the portable sweep and the test is trivially true.
-    let vector = big_run(2, 120, 100, true);
-    let portable = big_run(2, 120, 100, false);
-    assert!(vector.1 == portable.1, "summaries differ");
-    assert!(vector.0 == portable.0, "states differ");
+fn avx512_avx2_and_portable_sweeps_are_bit_identical() {
+    // On a CPU without AVX-512 (or AVX2) those runs fall back to a narrower sweep and their
+    // comparison is trivially true; the test prints which ran.
+    let portable = big_run(2, 120, 100, Kernels::Portable);
+    for k in [Kernels::Avx2, Kernels::Avx512] {
+        println!("{}: available {}", k.name(), k.available());
+        let vector = big_run(2, 120, 100, k);
+        assert!(vector.1 == portable.1, "{k:?}: summaries differ");
+        assert!(vector.0 == portable.0, "{k:?}: states differ");
+    }
 }

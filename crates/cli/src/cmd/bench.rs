@@ -1,7 +1,8 @@
 //! `dem2d bench`: times one of the standard cases of `dem2d-bench`.
 
-use crate::args::BenchArgs;
+use crate::args::{BenchArgs, KernelsArg};
 use crate::{ExitCode, Failure};
+use dem2d_engine::Kernels;
 
 /// Runs the benchmark and prints its report.
 pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
@@ -15,7 +16,13 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
             anyhow::anyhow!("--particles must be ≥ 1"),
         ));
     }
-    let r = dem2d_bench::run_with(case, a.particles, a.threads, a.steps, a.portable)
+    let kernels = match (a.portable, a.kernels) {
+        (true, _) | (_, KernelsArg::Portable) => Kernels::Portable,
+        (_, KernelsArg::Best) => Kernels::best(),
+        (_, KernelsArg::Avx512) => Kernels::Avx512,
+        (_, KernelsArg::Avx2) => Kernels::Avx2,
+    };
+    let r = dem2d_bench::run_with(case, a.particles, a.threads, a.steps, kernels)
         .map_err(|e| Failure::new(ExitCode::PhysicsStop, anyhow::anyhow!(e)))?;
     // The report ends with the line `particle-steps/s: <number>` that scripts read.
     println!("{r}");
