@@ -2,7 +2,8 @@
 //! in turn, 10 steps each, in one process, so that a drift of the machine's speed (other tenants
 //! of a virtual machine) hits both alike.
 //!
-//! `cargo run --release -p dem2d-bench --example scaling -- CASE N ROUNDS`
+//! `cargo run --release -p dem2d-bench --example scaling -- CASE N ROUNDS [KERNELS]`
+//! (KERNELS: avx512, avx2 or portable; default the widest the CPU has)
 use std::time::Instant;
 
 fn main() {
@@ -10,8 +11,15 @@ fn main() {
     let case: dem2d_bench::Case = a.get(1).map_or("dense", |s| s).parse().unwrap();
     let n = a.get(2).map_or(1e5, |s| s.parse::<f64>().unwrap()) as usize;
     let rounds: usize = a.get(3).map_or(30, |s| s.parse().unwrap());
+    let kernels = match a.get(4).map(|s| s.as_str()) {
+        Some("portable") => dem2d_engine::Kernels::Portable,
+        Some("avx2") => dem2d_engine::Kernels::Avx2,
+        _ => dem2d_engine::Kernels::best(),
+    };
     let mut w1 = dem2d_bench::build(case, n, 1, 1).unwrap();
     let mut w2 = dem2d_bench::build(case, n, 2, 1).unwrap();
+    w1.set_kernels(kernels);
+    w2.set_kernels(kernels);
     w1.step().unwrap();
     w2.step().unwrap();
     let (mut t1, mut t2) = (0.0, 0.0);
@@ -29,8 +37,9 @@ fn main() {
     }
     let ps = (w1.particles().len() * rounds * 10) as f64;
     println!(
-        "{} {n}: 1 thread {:.3e} particle-steps/s, 2 threads {:.3e}, 2t/1t {:.3}",
+        "{} {n} ({}): 1 thread {:.3e} particle-steps/s, 2 threads {:.3e}, 2t/1t {:.3}",
         case.name(),
+        w1.kernels().name(),
         ps / t1,
         ps / t2,
         t1 / t2
