@@ -9,7 +9,7 @@
 //!
 //! Called by the sweep ([`crate::sweep`]) for each disc once all its forces are summed.
 
-use crate::math::{fmax, fmin, Vec2};
+use crate::math::{fmax, Vec2};
 use crate::stats::ChunkStats;
 use crate::sweep::SweepInput;
 
@@ -55,8 +55,6 @@ pub(crate) fn advance<const WANT: bool>(
     // Plain comparisons (one instruction each): a NaN is caught by `finite_check` instead.
     st.max_disp2 = fmax(st.max_disp2, disp2);
     st.max_speed2 = fmax(st.max_speed2, v_new.length_squared());
-    st.lo = Vec2::new(fmin(st.lo.x, x_new.x), fmin(st.lo.y, x_new.y));
-    st.hi = Vec2::new(fmax(st.hi.x, x_new.x), fmax(st.hi.y, x_new.y));
     // NaN or ∞ in x (hence in v) or ω makes this sum non-finite.
     st.finite_check += disp2 + w_new;
 }

@@ -1,7 +1,5 @@
 //! Sums over a chunk of the sweep: contacts, energies, the largest overlap, displacement and
-//! speed, the bounding box and a finiteness check, merged in chunk order (deterministic).
-
-use crate::math::Vec2;
+//! speed and a finiteness check, merged in chunk order (deterministic).
 
 /// Sums over a chunk of work, combined in chunk order (deterministic).
 #[derive(Debug, Clone, Copy)]
@@ -16,9 +14,6 @@ pub(crate) struct ChunkStats {
     pub potential: f64,
     pub max_disp2: f64,
     pub max_speed2: f64,
-    /// Bounding box of the new positions (m).
-    pub lo: Vec2,
-    pub hi: Vec2,
     /// A disc (index) whose centre crossed a wall (index).
     pub crossed: Option<(usize, usize)>,
     pub finite_check: f64,
@@ -36,8 +31,6 @@ impl Default for ChunkStats {
             potential: 0.0,
             max_disp2: 0.0,
             max_speed2: 0.0,
-            lo: Vec2::splat(f64::INFINITY),
-            hi: Vec2::splat(f64::NEG_INFINITY),
             crossed: None,
             finite_check: 0.0,
         }
@@ -58,8 +51,6 @@ impl ChunkStats {
         self.max_disp2 = self.max_disp2.max(o.max_disp2);
         self.max_speed2 = self.max_speed2.max(o.max_speed2);
         self.crossed = self.crossed.or(o.crossed);
-        self.lo = self.lo.min(o.lo);
-        self.hi = self.hi.max(o.hi);
         self.finite_check += o.finite_check;
         self
     }

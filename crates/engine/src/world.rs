@@ -94,6 +94,8 @@ pub struct World {
     step: u64,
     next_id: u32,
     x_build: Vec<Vec2>,
+    /// Bounding box of `x_build` (m), computed when first needed after `x_build` changed.
+    build_box: Option<(Vec2, Vec2)>,
     wall_p_build: Vec<Vec2>,
     max_disp2: f64,
     needs_rebuild: bool,
@@ -151,6 +153,7 @@ impl World {
             step: 0,
             next_id: 0,
             x_build: Vec::new(),
+            build_box: None,
             wall_p_build: Vec::new(),
             max_disp2: 0.0,
             needs_rebuild: true,
@@ -211,6 +214,7 @@ impl World {
         })?;
         self.particles.push(id, &d, m, inertia);
         self.x_build.push(d.position);
+        self.build_box = None;
         self.r_min = self.r_min.min(d.radius);
         self.needs_rebuild = true;
         self.dt_checked = false;
@@ -383,6 +387,7 @@ impl World {
                 .max(wall_stats.max_overlap_ratio),
         };
         self.step += 1;
+        self.update_build_box();
         self.diagnose(&pair_stats, &wall_stats, &disc_stats)?;
         self.apply_sinks();
         self.apply_sources();
@@ -439,6 +444,7 @@ impl World {
         );
         self.x_build.clear();
         self.x_build.extend_from_slice(&self.particles.position);
+        self.build_box = None;
         self.wall_p_build.clear();
         self.wall_p_build.extend_from_slice(&self.walls.p);
         self.max_disp2 = 0.0;
@@ -763,7 +769,15 @@ impl World {
                 ),
             })));
         }
-        let inside = |d: &crate::math::Aabb| d.contains(discs.lo) && d.contains(discs.hi);
+        // Every disc is within √max_disp2 of where it was at the last build: if that box grown
+        // by it lies in the domain, no disc left; otherwise look at each.
+        let inside = |d: &crate::math::Aabb| {
+            let Some((lo, hi)) = self.build_box else {
+                return false; // not computed: look at each disc
+            };
+            let m = Vec2::splat(discs.max_disp2.sqrt());
+            d.contains(lo - m) && d.contains(hi + m)
+        };
         let escaped = self
             .params
             .domain
@@ -790,6 +804,17 @@ impl World {
             }
         }
         Ok(())
+    }
+
+    /// Computes the bounding box of the positions at the last build (m) if it is not known
+    /// and a domain is to be checked (O(N), once per change of `x_build`).
+    fn update_build_box(&mut self) {
+        if self.build_box.is_none() && self.params.domain.is_some() {
+            self.build_box = Some(self.x_build.iter().fold(
+                (Vec2::splat(f64::INFINITY), Vec2::splat(f64::NEG_INFINITY)),
+                |(lo, hi), &x| (lo.min(x), hi.max(x)),
+            ));
+        }
     }
 
     fn apply_sinks(&mut self) {
@@ -822,6 +847,7 @@ impl World {
         self.wall_contacts.remap(&map, n as usize);
         self.x_build.clear();
         self.x_build.extend_from_slice(&self.particles.position);
+        self.build_box = None;
         self.needs_rebuild = true;
     }
 
@@ -870,6 +896,7 @@ impl World {
                 self.next_id = self.next_id.wrapping_add(1);
                 self.particles.push(id, &d, m, inertia);
                 self.x_build.push(d.position);
+                self.build_box = None;
                 self.r_min = self.r_min.min(d.radius);
                 self.needs_rebuild = true;
             }
@@ -1001,6 +1028,7 @@ impl World {
         world.step = s.step;
         world.next_id = s.next_id;
         world.x_build = s.x_build;
+        world.build_box = None;
         world.wall_p_build = s.wall_p_build;
         world.max_disp2 = s.max_disp2;
         world.needs_rebuild = s.needs_rebuild;

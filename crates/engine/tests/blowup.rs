@@ -138,11 +138,34 @@ fn disc_outside_the_domain() {
         ..Params::default()
     };
     let mut w = World::new(params, material(1e5)).unwrap();
+    // A resting row far from the domain's edge, and one disc falling out of it, so that the
+    // escape is found by looking at each disc (the box of the discs grown by their largest
+    // displacement crosses the edge) and at the first step the disc is out.
+    for k in 0..50 {
+        let x = Vec2::new(-0.05 + 0.002 * k as f64, 0.05);
+        w.add_disc(DiscInit::at_rest(x, 0.0005, 0)).unwrap();
+    }
     w.add_disc(DiscInit::at_rest(Vec2::new(0.0, -0.0995), 0.005, 0))
         .unwrap();
-    let d = run_until_error(&mut w, 100_000);
+    let lowest = |w: &World| {
+        w.particles()
+            .position
+            .iter()
+            .map(|x| x.y)
+            .fold(1.0, f64::min)
+    };
+    let (d, y_before) = loop {
+        let y_before = lowest(&w);
+        match w.step() {
+            Ok(()) => assert!(w.step_count() < 100_000, "no blow-up"),
+            Err(EngineError::BlowUp(d)) => break (*d, y_before),
+            Err(e) => panic!("expected a blow-up, got {e}"),
+        }
+    };
     assert_eq!(d.kind, BlowUpKind::OutsideDomain);
-    assert!(d.positions[0].y < -0.1);
+    assert!(d.positions[0].y < -0.1, "{:?}", d.positions);
+    // Caught at the step that took it out: before that step it was inside.
+    assert!(y_before >= -0.1, "{y_before}");
 }
 
 #[test]
