@@ -262,7 +262,7 @@ fn distance(dist2: f64) -> [f64; 2] {
 /// Adds a touching pair (b of radius `r_b` second) to its chunk's sums.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_stats<const WANT: bool, const UNI: bool>(
+fn pair_stats<const WANT: bool>(
     inp: &SweepInput,
     st: &mut ChunkStats,
     a: &Body,
@@ -282,12 +282,12 @@ fn pair_stats<const WANT: bool, const UNI: bool>(
         }
     }
     if WANT {
-        let (k_n, k_s) = if UNI {
-            let c = inp.uniform.unwrap_or(NO_COEFFS);
-            (c.k_n, c.k_s)
-        } else {
-            let pc = inp.table.pair(a.mat as usize, inp.material[b] as usize);
-            (pc.k_n, pc.k_s)
+        let (k_n, k_s) = match inp.uniform {
+            Some(c) => (c.k_n, c.k_s),
+            None => {
+                let pc = inp.table.pair(a.mat as usize, inp.material[b] as usize);
+                (pc.k_n, pc.k_s)
+            }
         };
         st.contacts += 1;
         st.elastic += elastic_energy(overlap, f_s, k_n, k_s);
@@ -630,7 +630,7 @@ fn sweep<const WANT: bool, const INC: bool, const UNI: bool>(inp: &SweepInput, b
                     let acc = &mut acc[lj];
                     acc.f -= s.force;
                     acc.t += s.f_t;
-                    pair_stats::<WANT, UNI>(inp, &mut st.pairs, &a, j, r_b, overlap, s.f_s, i);
+                    pair_stats::<WANT>(inp, &mut st.pairs, &a, j, r_b, overlap, s.f_s, i);
                 }
             }
             for (&j, s) in cross_js.iter().zip(cross_states.iter()) {
@@ -640,7 +640,7 @@ fn sweep<const WANT: bool, const INC: bool, const UNI: bool>(inp: &SweepInput, b
                     f_row += s.force;
                     t_row += s.f_t;
                     let (j, r_b) = (j as usize, inp.radius[j as usize]);
-                    pair_stats::<WANT, UNI>(inp, &mut st.pairs, &a, j, r_b, overlap, s.f_s, i);
+                    pair_stats::<WANT>(inp, &mut st.pairs, &a, j, r_b, overlap, s.f_s, i);
                 }
             }
             // Disc i's wall candidates.
