@@ -496,12 +496,20 @@ impl Kernels {
         }
     }
 
-    /// The fastest this CPU can run (the default of a world).
-    pub fn best() -> Self {
-        [Kernels::Avx512, Kernels::Avx2]
-            .into_iter()
+    /// These if this CPU can run them, else the widest narrower ones it can.
+    pub fn or_narrower(self) -> Self {
+        let order = [Kernels::Avx512, Kernels::Avx2, Kernels::Portable];
+        let from = order.iter().position(|&k| k == self).unwrap_or(0);
+        order[from..]
+            .iter()
+            .copied()
             .find(|k| k.available())
             .unwrap_or(Kernels::Portable)
+    }
+
+    /// The fastest this CPU can run (the default of a world).
+    pub fn best() -> Self {
+        Kernels::Avx512.or_narrower()
     }
 
     /// "portable", "avx2" or "avx512".

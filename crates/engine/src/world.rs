@@ -318,30 +318,13 @@ impl World {
     /// for benchmarks and tests. Asking for one the CPU lacks falls back to the best it has
     /// below it. Returns the one now used.
     pub fn set_kernels(&mut self, kernels: Kernels) -> Kernels {
-        let order = [Kernels::Avx512, Kernels::Avx2, Kernels::Portable];
-        let from = order.iter().position(|&k| k == kernels).unwrap_or(2);
-        self.kernels = order[from..]
-            .iter()
-            .copied()
-            .find(|k| k.available())
-            .unwrap_or(Kernels::Portable);
+        self.kernels = kernels.or_narrower();
         self.kernels
     }
 
     /// The compilation of the sweep in use.
     pub fn kernels(&self) -> Kernels {
         self.kernels
-    }
-
-    /// The widest sweep the CPU has (`true`) or the portable one (`false`); returns whether a
-    /// vector build is now used. See [`World::set_kernels`].
-    pub fn use_vector_kernels(&mut self, yes: bool) -> bool {
-        let k = if yes {
-            Kernels::best()
-        } else {
-            Kernels::Portable
-        };
-        self.set_kernels(k) != Kernels::Portable
     }
 
     // ----- the step -----------------------------------------------------------------------
