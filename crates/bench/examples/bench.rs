@@ -1,5 +1,6 @@
-//! `cargo run --release -p dem2d-bench --example bench -- CASE N THREADS [STEPS] [KERNELS]`
-//! (KERNELS: avx512, avx2 or portable; default the widest the CPU has)
+//! `cargo run --release -p dem2d-bench --example bench -- CASE N THREADS [STEPS] [KERNELS] [general]`
+//! (KERNELS: avx512, avx2 or portable, default the widest the CPU has; `general`: not the
+//! monodisperse sweep)
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let case: dem2d_bench::Case = a.get(1).map_or("dense", |s| s).parse().unwrap();
@@ -11,8 +12,9 @@ fn main() {
         Some("avx2") => dem2d_engine::Kernels::Avx2,
         _ => dem2d_engine::Kernels::best(),
     };
+    let mono = a.get(6).map(|s| s.as_str()) != Some("general");
     println!(
         "{}",
-        dem2d_bench::run_with(case, n, t, steps, kernels).unwrap()
+        dem2d_bench::run_with(case, n, t, steps, kernels, mono).unwrap()
     );
 }

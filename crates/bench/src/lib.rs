@@ -192,6 +192,8 @@ pub struct BenchReport {
     pub peak_rss: Option<u64>,
     /// Which compilation of the sweep ran: "avx512", "avx2" or "portable".
     pub kernels: &'static str,
+    /// Whether the sweep for discs all alike ran (else the general one).
+    pub monodisperse: bool,
     /// FNV-1a hash of the bits of every disc's position, velocity, angle and angular velocity
     /// at the end: two runs with equal hashes ended in bit-identical states.
     pub state_hash: u64,
@@ -222,20 +224,23 @@ pub fn run(
     threads: usize,
     steps: Option<u64>,
 ) -> Result<BenchReport, String> {
-    run_with(case, particles, threads, steps, Kernels::best())
+    run_with(case, particles, threads, steps, Kernels::best(), true)
 }
 
 /// [`run`] with a chosen compilation of the sweep instead of the widest the CPU has (see
-/// [`World::set_kernels`]; the results are the same bits, only the speed differs).
+/// [`World::set_kernels`]), and without the monodisperse sweep if `monodisperse_path` is false
+/// ([`World::set_monodisperse_path`]); the results are the same bits, only the speed differs.
 pub fn run_with(
     case: Case,
     particles: usize,
     threads: usize,
     steps: Option<u64>,
     kernels: Kernels,
+    monodisperse_path: bool,
 ) -> Result<BenchReport, String> {
     let mut world = build(case, particles, threads, 1).map_err(|e| e.to_string())?;
     world.set_kernels(kernels);
+    world.set_monodisperse_path(monodisperse_path);
     let steps = steps.unwrap_or_else(|| default_steps(case, particles));
     let n = world.particles().len();
     // One untimed step builds the neighbour lists and computes the first forces, as LAMMPS's
@@ -267,6 +272,7 @@ pub fn run_with(
         builds: world.builds(),
         peak_rss: peak_rss(),
         kernels: world.kernels().name(),
+        monodisperse: world.monodisperse_path(),
         state_hash: state_hash(world.particles()),
     })
 }
@@ -283,8 +289,15 @@ impl std::fmt::Display for BenchReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
-            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}  kernels: {}",
-            self.case, self.particles, self.steps, self.threads, self.seconds, self.builds, self.kernels
+            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}  kernels: {}  sweep: {}",
+            self.case,
+            self.particles,
+            self.steps,
+            self.threads,
+            self.seconds,
+            self.builds,
+            self.kernels,
+            if self.monodisperse { "monodisperse" } else { "general" }
         )?;
         writeln!(f, "kinetic_energy: {:.6e}", self.kinetic_energy)?;
         writeln!(f, "contacts: {}", self.contacts)?;

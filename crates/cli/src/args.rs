@@ -130,6 +130,10 @@ pub struct BenchArgs {
     /// portable. All give the same results; one the CPU lacks falls back to the next below it.
     #[arg(long, value_enum, default_value_t = KernelsArg::Best)]
     pub kernels: KernelsArg,
+    /// Run the general sweep even though the case's discs are all alike (the monodisperse
+    /// sweep reads one radius and mass instead of each disc's; same results).
+    #[arg(long)]
+    pub general_sweep: bool,
 }
 
 /// `--kernels` of `dem2d bench`.

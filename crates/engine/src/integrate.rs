@@ -20,12 +20,40 @@ pub fn factors(alpha: f64, dt: f64) -> (f64, f64) {
     ((1.0 - h) / (1.0 + h), dt / (1.0 + h))
 }
 
-/// Advances disc `i` under its total force (N) and torque (N·m), adding to its chunk's sums.
+/// A disc's mass terms as the leapfrog uses them.
+pub(crate) struct DiscMass {
+    /// m (kg).
+    pub m: f64,
+    /// 1/I (1/(kg m²)).
+    pub inv_inertia: f64,
+    /// Δt/(1 + αΔt/2) × 1/m (s/kg).
+    pub kick_m: f64,
+    /// Δt/(1 + αΔt/2) × 1/I (s/(kg m²)).
+    pub kick_i: f64,
+}
+
+impl DiscMass {
+    /// Disc `i`'s, from the per-disc arrays.
+    #[inline(always)]
+    pub fn of(inp: &SweepInput, i: usize) -> Self {
+        let inv_inertia = inp.inv_inertia[i];
+        Self {
+            m: inp.mass[i],
+            inv_inertia,
+            kick_m: inp.kick * inp.inv_mass[i],
+            kick_i: inp.kick * inv_inertia,
+        }
+    }
+}
+
+/// Advances disc `i` (mass terms `b`) under its total force (N) and torque (N·m), adding to
+/// its chunk's sums.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn advance<const WANT: bool>(
     inp: &SweepInput,
     i: usize,
+    b: &DiscMass,
     force: Vec2,
     torque: f64,
     x: &mut Vec2,
@@ -36,14 +64,14 @@ pub(crate) fn advance<const WANT: bool>(
 ) {
     let v_old = *v;
     let w_old = *omega;
-    let v_new = v_old * inp.keep + force * (inp.kick * inp.inv_mass[i]); // (P18, P33)
-    let w_new = w_old * inp.keep + torque * (inp.kick * inp.inv_inertia[i]); // (P19, P34)
+    let v_new = v_old * inp.keep + force * b.kick_m; // (P18, P33)
+    let w_new = w_old * inp.keep + torque * b.kick_i; // (P19, P34)
     if WANT {
-        let m = inp.mass[i];
+        let m = b.m;
         let v_mid = 0.5 * (v_old + v_new); // (P28)
         let w_mid = 0.5 * (w_old + w_new);
         st.kinetic += 0.5 * m * v_mid.length_squared();
-        st.rotational += 0.5 * w_mid * w_mid / inp.inv_inertia[i];
+        st.rotational += 0.5 * w_mid * w_mid / b.inv_inertia;
         st.potential -= m * inp.gravity.dot(*x);
     }
     let x_new = *x + v_new * inp.dt; // (P20)

@@ -25,7 +25,7 @@ use crate::contact::cundall_strack::{
 };
 use crate::contact::geometry::{closest_point_on_segment, tangent};
 use crate::contact::store::{side_of, ContactState};
-use crate::integrate::advance;
+use crate::integrate::{advance, DiscMass};
 use crate::material::MaterialTable;
 use crate::math::{fmin, Vec2};
 use crate::stats::ChunkStats;
@@ -80,6 +80,8 @@ pub(crate) struct SweepInput<'a> {
     pub overlap_floor: f64,
     /// The disc–disc coefficients when they are the same for every pair.
     pub uniform: Option<ContactCoeffs>,
+    /// The discs' shared size and mass when they are all alike (and `uniform` is set).
+    pub mono: Option<Mono>,
     pub gravity: Vec2,
     /// (1 − αΔt/2)/(1 + αΔt/2)
     pub keep: f64,
@@ -96,6 +98,54 @@ pub(crate) struct BlockPlan {
     /// First row of the block that has a pair reaching a later block (`discs.end` if none).
     pub cross_from: usize,
 }
+
+/// What every disc shares when all are alike (one radius, one mass, one material): the sweep
+/// then reads these instead of the per-disc arrays. Each value is the one the general sweep
+/// computes per disc, so both give the same bits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Mono {
+    /// Radius R (m).
+    pub r: f64,
+    /// Mass m (kg).
+    pub m: f64,
+    /// 1/I (1/(kg m²)).
+    pub inv_inertia: f64,
+    /// Material index.
+    pub mat: u16,
+    /// Δt/(1 + αΔt/2) × 1/m (s/kg), the leapfrog's factor on the force.
+    pub kick_m: f64,
+    /// Δt/(1 + αΔt/2) × 1/I (s/(kg m²)), its factor on the torque.
+    pub kick_i: f64,
+    /// m g (N).
+    pub weight: Vec2,
+}
+
+impl Mono {
+    /// The shared values for discs of radius `r`, mass `m`, inverse mass and inertia
+    /// `inv_m`, `inv_i` and material `mat`, with the leapfrog factor `kick` and gravity `g`.
+    pub fn new(r: f64, m: f64, inv_m: f64, inv_i: f64, mat: u16, kick: f64, g: Vec2) -> Self {
+        Self {
+            r,
+            m,
+            inv_inertia: inv_i,
+            mat,
+            kick_m: kick * inv_m,
+            kick_i: kick * inv_i,
+            weight: g * m,
+        }
+    }
+}
+
+/// Placeholder where the discs are not all alike (never read).
+const NO_MONO: Mono = Mono {
+    r: 0.0,
+    m: 0.0,
+    inv_inertia: 0.0,
+    mat: 0,
+    kick_m: 0.0,
+    kick_i: 0.0,
+    weight: Vec2::ZERO,
+};
 
 /// Relative cost of the sweep's parts, in units of a candidate pair that does not touch
 /// (about 20 instructions): a disc (row set-up, walls, leapfrog, about 100 instructions) and
@@ -556,15 +606,25 @@ fn sweep_block_avx2(inp: &SweepInput, b: BlockMut, want: bool) {
 /// The sweep for the instruction set the crate was compiled for.
 #[inline(always)]
 fn sweep_block_portable(inp: &SweepInput, b: BlockMut, want: bool) {
-    match (want, !b.pair_f_n.is_empty(), inp.uniform.is_some()) {
-        (false, false, false) => sweep::<false, false, false>(inp, b),
-        (false, false, true) => sweep::<false, false, true>(inp, b),
-        (false, true, false) => sweep::<false, true, false>(inp, b),
-        (false, true, true) => sweep::<false, true, true>(inp, b),
-        (true, false, false) => sweep::<true, false, false>(inp, b),
-        (true, false, true) => sweep::<true, false, true>(inp, b),
-        (true, true, false) => sweep::<true, true, false>(inp, b),
-        (true, true, true) => sweep::<true, true, true>(inp, b),
+    // The monodisperse case only exists with shared coefficients (one material).
+    let shape = match (inp.uniform.is_some(), inp.mono.is_some()) {
+        (false, _) => 0,
+        (true, false) => 1,
+        (true, true) => 2,
+    };
+    match (want, !b.pair_f_n.is_empty(), shape) {
+        (false, false, 0) => sweep::<false, false, false, false>(inp, b),
+        (false, false, 1) => sweep::<false, false, true, false>(inp, b),
+        (false, false, _) => sweep::<false, false, true, true>(inp, b),
+        (false, true, 0) => sweep::<false, true, false, false>(inp, b),
+        (false, true, 1) => sweep::<false, true, true, false>(inp, b),
+        (false, true, _) => sweep::<false, true, true, true>(inp, b),
+        (true, false, 0) => sweep::<true, false, false, false>(inp, b),
+        (true, false, 1) => sweep::<true, false, true, false>(inp, b),
+        (true, false, _) => sweep::<true, false, true, true>(inp, b),
+        (true, true, 0) => sweep::<true, true, false, false>(inp, b),
+        (true, true, 1) => sweep::<true, true, true, false>(inp, b),
+        (true, true, _) => sweep::<true, true, true, true>(inp, b),
     }
 }
 
@@ -579,8 +639,13 @@ fn in_block(js: &[u32], cross_row: bool, end: usize) -> usize {
     }
 }
 
+/// `UNI`: shared contact coefficients (`inp.uniform`); `MONO`: discs all alike (`inp.mono`,
+/// only with `UNI`), so no per-disc radius, mass or material is read.
 #[inline(always)]
-fn sweep<const WANT: bool, const INC: bool, const UNI: bool>(inp: &SweepInput, b: BlockMut) {
+fn sweep<const WANT: bool, const INC: bool, const UNI: bool, const MONO: bool>(
+    inp: &SweepInput,
+    b: BlockMut,
+) {
     let Range { start: i0, end: i1 } = b.plan.discs.clone();
     let nd = i1 - i0;
     // Block-local views of exactly `nd` discs: one bounds check then covers them all.
@@ -598,19 +663,21 @@ fn sweep<const WANT: bool, const INC: bool, const UNI: bool>(inp: &SweepInput, b
     let mut next_cross = 0usize;
     let mut dummy = 0.0;
     let uni = inp.uniform.unwrap_or(NO_COEFFS);
+    let mono = inp.mono.unwrap_or(NO_MONO);
+    let radius_of = |l: usize| if MONO { mono.r } else { radius[l] };
     for (c, out) in b.stats.iter_mut().enumerate() {
         let (c0, c1) = (c * DISC_CHUNK, ((c + 1) * DISC_CHUNK).min(nd));
         let mut st = SweepStats::default();
         for li in c0..c1 {
             let i = i0 + li;
-            let r = radius[li];
+            let r = radius_of(li);
             let a = Body {
                 x: x[li],
                 v: v[li],
                 w_r: omega[li] * r,
                 r,
-                m: mass[li],
-                mat: material[li],
+                m: if MONO { mono.m } else { mass[li] },
+                mat: if MONO { mono.mat } else { material[li] },
             };
             // Row i: forces summed in the row's order, their reactions added to acc[j].
             let (mut f_row, mut t_row) = (Vec2::ZERO, 0.0);
@@ -629,7 +696,7 @@ fn sweep<const WANT: bool, const INC: bool, const UNI: bool>(inp: &SweepInput, b
             for (k, (&j, s)) in in_js.iter().zip(in_states.iter_mut()).enumerate() {
                 let j = j as usize;
                 let lj = j - i0;
-                let (x_b, v_b, w_b, r_b) = (x[lj], v[lj], omega[lj], radius[lj]);
+                let (x_b, v_b, w_b, r_b) = (x[lj], v[lj], omega[lj], radius_of(lj));
                 let f_n = if INC { &mut f_ns[k] } else { &mut dummy };
                 let overlap = pair_law::<INC, UNI>(inp, &uni, &a, x_b, v_b, w_b, r_b, j, s, f_n);
                 if overlap >= 0.0 {
@@ -647,7 +714,8 @@ fn sweep<const WANT: bool, const INC: bool, const UNI: bool>(inp: &SweepInput, b
                 if overlap >= 0.0 {
                     f_row += s.force;
                     t_row += s.f_t;
-                    let (j, r_b) = (j as usize, inp.radius[j as usize]);
+                    let j = j as usize;
+                    let r_b = if MONO { mono.r } else { inp.radius[j] };
                     pair_stats::<WANT>(inp, &mut st.pairs, &a, j, r_b, overlap, s.f_s, i);
                 }
             }
@@ -664,11 +732,23 @@ fn sweep<const WANT: bool, const INC: bool, const UNI: bool>(inp: &SweepInput, b
             }
             // Every force on disc i is known: advance it.
             let sum = std::mem::take(&mut acc[li]);
-            let force = ((sum.f + f_row) + f_wall) + inp.gravity * a.m;
+            let weight = if MONO { mono.weight } else { inp.gravity * a.m };
+            let force = ((sum.f + f_row) + f_wall) + weight;
             let torque = ((sum.t + t_row) + t_wall) * r; // ΣM = Σ (F_s + D_s) R (P15)
+            let body = if MONO {
+                DiscMass {
+                    m: mono.m,
+                    inv_inertia: mono.inv_inertia,
+                    kick_m: mono.kick_m,
+                    kick_i: mono.kick_i,
+                }
+            } else {
+                DiscMass::of(inp, i)
+            };
             advance::<WANT>(
                 inp,
                 i,
+                &body,
                 force,
                 torque,
                 &mut x[li],

@@ -28,7 +28,7 @@ use crate::stats::ChunkStats;
 use crate::summary::StepSummary;
 use crate::sweep::{
     chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut, Kernels,
-    SweepInput, SweepStats, DISC_CHUNK,
+    Mono, SweepInput, SweepStats, DISC_CHUNK,
 };
 use crate::threads::Threads;
 use crate::timestep::critical_time_step;
@@ -120,6 +120,10 @@ pub struct World {
     r_min: f64,
     /// Disc–disc coefficients shared by every pair, if they are (see `uniform_coeffs`).
     uniform: Option<ContactCoeffs>,
+    /// Whether, besides, every disc has the same radius, mass and inertia (see `all_alike`).
+    alike: bool,
+    /// Whether the sweep may use its monodisperse compilation when `alike` (same bits).
+    mono_path: bool,
 }
 
 impl World {
@@ -170,6 +174,8 @@ impl World {
             kernels: Kernels::best(),
             r_min: f64::INFINITY,
             uniform: None,
+            alike: false,
+            mono_path: true,
         })
     }
 
@@ -327,6 +333,18 @@ impl World {
         self.kernels
     }
 
+    /// Whether the sweep may use its compilation for discs that are all alike (one material,
+    /// radius and mass), which reads those once instead of per disc. On by default; it gives
+    /// the same bits as the general sweep, and turning it off is for tests and benchmarks.
+    pub fn set_monodisperse_path(&mut self, on: bool) {
+        self.mono_path = on;
+    }
+
+    /// Whether the last step's sweep used the monodisperse compilation.
+    pub fn monodisperse_path(&self) -> bool {
+        self.alike && self.mono_path
+    }
+
     // ----- the step -----------------------------------------------------------------------
 
     /// Advances one time step.
@@ -434,6 +452,7 @@ impl World {
         if self.needs_rebuild {
             // The disc set may have changed (set-up, sources, sinks, restore).
             self.uniform = self.uniform_coeffs();
+            self.alike = self.all_alike();
         }
         self.needs_rebuild = false;
         self.builds += 1;
@@ -479,6 +498,17 @@ impl World {
         Some(pc.with_beta(beta))
     }
 
+    /// Whether the coefficients are shared and every disc has the radius, mass and inertia of
+    /// the first: the sweep then reads these once. O(N); called when the disc set changes.
+    fn all_alike(&self) -> bool {
+        let p = &self.particles;
+        self.uniform.is_some()
+            && p.radius.iter().all(|&r| r == p.radius[0])
+            && p.mass.iter().all(|&m| m == p.mass[0])
+            && p.inv_mass.iter().all(|&m| m == p.inv_mass[0])
+            && p.inv_inertia.iter().all(|&i| i == p.inv_inertia[0])
+    }
+
     /// Contact law, force sums and leapfrog in one sweep over the discs (see [`crate::sweep`]).
     /// Returns the sums over the pairs, the wall candidates and the discs.
     fn sweep(&mut self, law: LawOptions, want: bool) -> (ChunkStats, ChunkStats, ChunkStats) {
@@ -516,6 +546,18 @@ impl World {
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let p = &mut self.particles;
+        let mono = (self.alike && self.mono_path).then(|| {
+            let g = self.params.gravity;
+            Mono::new(
+                p.radius[0],
+                p.mass[0],
+                p.inv_mass[0],
+                p.inv_inertia[0],
+                p.material[0],
+                kick,
+                g,
+            )
+        });
         let wc = &mut self.wall_contacts;
         let inp = SweepInput {
             radius: &p.radius,
@@ -538,6 +580,7 @@ impl World {
             overlap_limit: self.params.max_overlap_ratio,
             overlap_floor: self.overlap_floor,
             uniform: self.uniform,
+            mono,
             gravity: self.params.gravity,
             keep,
             kick,
@@ -1018,6 +1061,7 @@ impl World {
         world.builds = s.builds;
         world.walls.move_to(world.time(), world.params.dt);
         world.uniform = world.uniform_coeffs();
+        world.alike = world.all_alike();
         Ok(world)
     }
 

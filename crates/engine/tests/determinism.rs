@@ -91,13 +91,16 @@ fn two_runs_are_bit_identical() {
     assert!(a.0 == b.0, "states differ");
 }
 
+/// Polydisperse discs unless `alike` is given: then all of radius R, stepped with the
+/// monodisperse sweep if `alike` is true and the general one if false.
 fn big_run(
     threads: usize,
     nx: usize,
     ny: usize,
     kernels: Kernels,
+    alike: Option<bool>,
 ) -> (StateBits, Vec<StepSummary>) {
-    let (r_min, r_max) = (0.92 * R, R);
+    let (r_min, r_max) = (if alike.is_some() { R } else { 0.92 * R }, R);
     let dt = 0.1 * critical_time_step(disc_mass(r_min), K_N);
     let params = Params {
         dt,
@@ -109,6 +112,7 @@ fn big_run(
         ..Params::default()
     };
     let mut world = World::new(params, table(0.3, 0.45, 0.0)).unwrap();
+    world.set_monodisperse_path(alike.unwrap_or(true));
     let used = world.set_kernels(kernels);
     assert!(
         used == kernels || !kernels.available(),
@@ -138,7 +142,9 @@ fn big_run(
         }
     }
     let mut summaries = Vec::new();
-    for _ in 0..200 {
+    summaries.push(world.step_with_summary().unwrap());
+    assert_eq!(world.monodisperse_path(), alike == Some(true));
+    for _ in 1..200 {
         summaries.push(world.step_with_summary().unwrap());
     }
     assert!(world.pairs().len() > 2 * 8192, "many pairs");
@@ -152,7 +158,7 @@ fn big_run(
 
 #[test]
 fn one_two_and_three_threads_are_bit_identical() {
-    let serial = big_run(1, 120, 100, Kernels::best());
+    let serial = big_run(1, 120, 100, Kernels::best(), None);
     let last = serial.1.last().unwrap();
     println!(
         "{} discs, {} contacts and {} wall contacts at the last step",
@@ -160,7 +166,7 @@ fn one_two_and_three_threads_are_bit_identical() {
     );
     assert!(last.contacts > 10_000);
     for threads in [2, 3] {
-        let parallel = big_run(threads, 120, 100, Kernels::best());
+        let parallel = big_run(threads, 120, 100, Kernels::best(), None);
         assert!(
             serial.1 == parallel.1,
             "summaries differ ({threads} threads)"
@@ -173,8 +179,8 @@ fn one_two_and_three_threads_are_bit_identical() {
 fn pairs_reaching_past_the_next_block_keep_results_bit_identical() {
     // Rows of 3000 discs: blocks of one or two chunks (1024 discs) are thinner than the reach
     // of a disc's pairs along the disc order.
-    let serial = big_run(1, 3000, 4, Kernels::best());
-    let parallel = big_run(7, 3000, 4, Kernels::best());
+    let serial = big_run(1, 3000, 4, Kernels::best(), None);
+    let parallel = big_run(7, 3000, 4, Kernels::best(), None);
     let contacts = serial.1.last().unwrap().contacts;
     println!("{contacts} contacts at the last step");
     assert!(contacts > 2000, "the discs should touch");
@@ -186,11 +192,25 @@ fn pairs_reaching_past_the_next_block_keep_results_bit_identical() {
 fn avx512_avx2_and_portable_sweeps_are_bit_identical() {
     // On a CPU without AVX-512 (or AVX2) those runs fall back to a narrower sweep and their
     // comparison is trivially true; the test prints which ran.
-    let portable = big_run(2, 120, 100, Kernels::Portable);
+    let portable = big_run(2, 120, 100, Kernels::Portable, None);
     for k in [Kernels::Avx2, Kernels::Avx512] {
         println!("{}: available {}", k.name(), k.available());
-        let vector = big_run(2, 120, 100, k);
+        let vector = big_run(2, 120, 100, k, None);
         assert!(vector.1 == portable.1, "{k:?}: summaries differ");
         assert!(vector.0 == portable.0, "{k:?}: states differ");
+    }
+}
+
+#[test]
+fn monodisperse_sweep_gives_the_general_sweeps_bits() {
+    // Discs all of one radius: the sweep's monodisperse compilation (shared radius, mass and
+    // inertia) against the general one, on one and on two threads.
+    let general = big_run(1, 120, 100, Kernels::best(), Some(false));
+    let contacts = general.1.last().unwrap().contacts;
+    assert!(contacts > 10_000, "{contacts} contacts");
+    for threads in [1, 2] {
+        let mono = big_run(threads, 120, 100, Kernels::best(), Some(true));
+        assert!(mono.1 == general.1, "summaries differ ({threads} threads)");
+        assert!(mono.0 == general.0, "states differ ({threads} threads)");
     }
 }

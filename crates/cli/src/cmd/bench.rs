@@ -22,8 +22,15 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         (_, KernelsArg::Avx512) => Kernels::Avx512,
         (_, KernelsArg::Avx2) => Kernels::Avx2,
     };
-    let r = dem2d_bench::run_with(case, a.particles, a.threads, a.steps, kernels)
-        .map_err(|e| Failure::new(ExitCode::PhysicsStop, anyhow::anyhow!(e)))?;
+    let r = dem2d_bench::run_with(
+        case,
+        a.particles,
+        a.threads,
+        a.steps,
+        kernels,
+        !a.general_sweep,
+    )
+    .map_err(|e| Failure::new(ExitCode::PhysicsStop, anyhow::anyhow!(e)))?;
     // The report ends with the line `particle-steps/s: <number>` that scripts read.
     println!("{r}");
     Ok(())
