@@ -97,6 +97,8 @@ pub struct World {
     /// Bounding box of `x_build` (m), computed when first needed after `x_build` changed.
     build_box: Option<(Vec2, Vec2)>,
     wall_p_build: Vec<Vec2>,
+    /// The skin (m) of the last neighbour-list build.
+    build_skin: f64,
     max_disp2: f64,
     needs_rebuild: bool,
     builds: u64,
@@ -159,6 +161,7 @@ impl World {
             x_build: Vec::new(),
             build_box: None,
             wall_p_build: Vec::new(),
+            build_skin: 0.0,
             max_disp2: 0.0,
             needs_rebuild: true,
             builds: 0,
@@ -404,8 +407,8 @@ impl World {
     }
 
     fn update_broad_phase(&mut self) -> Result<(), EngineError> {
-        let skin = self.skin();
-        let half2 = 0.25 * skin * skin;
+        // The skin of the last build (the default skin scans the radii, so only at a build).
+        let half2 = 0.25 * self.build_skin * self.build_skin;
         let linked = matches!(self.params.broad_phase, BroadPhase::LinkedList);
         let walls_moved = (0..self.walls.len())
             .any(|k| (self.walls.p[k] - self.wall_p_build[k]).length_squared() > half2);
@@ -417,6 +420,8 @@ impl World {
         } else {
             CellMethod::Grid
         };
+        let skin = self.skin();
+        self.build_skin = skin;
         if !linked
             && self.params.reorder_interval > 0
             && self.builds % self.params.reorder_interval as u64 == 0
@@ -1062,6 +1067,8 @@ impl World {
         world.walls.move_to(world.time(), world.params.dt);
         world.uniform = world.uniform_coeffs();
         world.alike = world.all_alike();
+        // The discs are those of the last build (any change since sets `needs_rebuild`).
+        world.build_skin = world.skin();
         Ok(world)
     }
 
