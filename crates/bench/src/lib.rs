@@ -194,6 +194,8 @@ pub struct BenchReport {
     pub kernels: &'static str,
     /// Whether the sweep for discs all alike ran (else the general one).
     pub monodisperse: bool,
+    /// Sweeps (of `steps`, and the untimed first) that computed the law in AVX-512 lanes.
+    pub lane_sweeps: u64,
     /// FNV-1a hash of the bits of every disc's position, velocity, angle and angular velocity
     /// at the end: two runs with equal hashes ended in bit-identical states.
     pub state_hash: u64,
@@ -224,23 +226,43 @@ pub fn run(
     threads: usize,
     steps: Option<u64>,
 ) -> Result<BenchReport, String> {
-    run_with(case, particles, threads, steps, Kernels::best(), true)
+    run_with(case, particles, threads, steps, &Sweep::default())
 }
 
-/// [`run`] with a chosen compilation of the sweep instead of the widest the CPU has (see
-/// [`World::set_kernels`]), and without the monodisperse sweep if `monodisperse_path` is false
-/// ([`World::set_monodisperse_path`]); the results are the same bits, only the speed differs.
+/// Which of the sweep's compilations a benchmark may use; all give the same bits, only the
+/// speed differs.
+#[derive(Debug, Clone, Copy)]
+pub struct Sweep {
+    /// The instruction set ([`World::set_kernels`]; default the widest the CPU has).
+    pub kernels: Kernels,
+    /// Whether the sweep for discs all alike may run ([`World::set_monodisperse_path`]).
+    pub monodisperse: bool,
+    /// Whether the law may run in AVX-512 lanes ([`World::set_lanes`]).
+    pub lanes: Lanes,
+}
+
+impl Default for Sweep {
+    fn default() -> Self {
+        Self {
+            kernels: Kernels::best(),
+            monodisperse: true,
+            lanes: Lanes::Auto,
+        }
+    }
+}
+
+/// [`run`] with the sweep's compilations chosen by `sweep` instead of the defaults.
 pub fn run_with(
     case: Case,
     particles: usize,
     threads: usize,
     steps: Option<u64>,
-    kernels: Kernels,
-    monodisperse_path: bool,
+    sweep: &Sweep,
 ) -> Result<BenchReport, String> {
     let mut world = build(case, particles, threads, 1).map_err(|e| e.to_string())?;
-    world.set_kernels(kernels);
-    world.set_monodisperse_path(monodisperse_path);
+    world.set_kernels(sweep.kernels);
+    world.set_monodisperse_path(sweep.monodisperse);
+    world.set_lanes(sweep.lanes);
     let steps = steps.unwrap_or_else(|| default_steps(case, particles));
     let n = world.particles().len();
     // One untimed step builds the neighbour lists and computes the first forces, as LAMMPS's
@@ -273,6 +295,7 @@ pub fn run_with(
         peak_rss: peak_rss(),
         kernels: world.kernels().name(),
         monodisperse: world.monodisperse_path(),
+        lane_sweeps: world.lane_sweeps(),
         state_hash: state_hash(world.particles()),
     })
 }
@@ -289,7 +312,7 @@ impl std::fmt::Display for BenchReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
-            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}  kernels: {}  sweep: {}",
+            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}  kernels: {}  sweep: {}  lane_sweeps: {}",
             self.case,
             self.particles,
             self.steps,
@@ -297,7 +320,8 @@ impl std::fmt::Display for BenchReport {
             self.seconds,
             self.builds,
             self.kernels,
-            if self.monodisperse { "monodisperse" } else { "general" }
+            if self.monodisperse { "monodisperse" } else { "general" },
+            self.lane_sweeps
         )?;
         writeln!(f, "kinetic_energy: {:.6e}", self.kinetic_energy)?;
         writeln!(f, "contacts: {}", self.contacts)?;

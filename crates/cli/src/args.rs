@@ -134,6 +134,22 @@ pub struct BenchArgs {
     /// sweep reads one radius and mass instead of each disc's; same results).
     #[arg(long)]
     pub general_sweep: bool,
+    /// Whether the contact law may run eight pairs at a time in AVX-512 lanes (discs all
+    /// alike, AVX-512 kernels): auto (time both ways every 100 steps, keep the faster), never or
+    /// always. Same results.
+    #[arg(long, value_enum, default_value_t = LanesArg::Auto)]
+    pub lanes: LanesArg,
+}
+
+/// `--lanes` of `dem2d bench`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LanesArg {
+    /// Time both ways now and then and keep the faster.
+    Auto,
+    /// Pair by pair.
+    Never,
+    /// In lanes wherever they apply.
+    Always,
 }
 
 /// `--kernels` of `dem2d bench`.

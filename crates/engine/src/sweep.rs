@@ -26,6 +26,7 @@ use crate::contact::cundall_strack::{
 use crate::contact::geometry::{closest_point_on_segment, tangent};
 use crate::contact::store::{side_of, ContactState};
 use crate::integrate::{advance, DiscMass};
+use crate::lanes::LaneLaw;
 use crate::material::MaterialTable;
 use crate::math::{fmin, Vec2};
 use crate::stats::ChunkStats;
@@ -82,6 +83,9 @@ pub(crate) struct SweepInput<'a> {
     pub uniform: Option<ContactCoeffs>,
     /// The discs' shared size and mass when they are all alike (and `uniform` is set).
     pub mono: Option<Mono>,
+    /// Whether the AVX-512 compilation may compute the law in eight-lane groups where it
+    /// applies ([`crate::lanes`]; same bits either way).
+    pub lanes: bool,
     pub gravity: Vec2,
     /// (1 − αΔt/2)/(1 + αΔt/2)
     pub keep: f64,
@@ -322,14 +326,10 @@ fn pair_stats<const WANT: bool>(
     f_s: f64,
     disc: usize,
 ) {
-    // Overlap beyond the diagnosis limit, or every overlap when a summary is wanted.
-    if WANT || overlap > inp.overlap_floor {
-        let r_min = fmin(a.r, r_b);
-        let ratio = overlap / r_min;
-        if ratio > st.max_overlap_ratio && (WANT || overlap > inp.overlap_limit * r_min) {
-            st.max_overlap_ratio = ratio;
-            st.worst = disc;
-        }
+    if WANT {
+        overlap_record_all(st, a.r, r_b, overlap, disc);
+    } else {
+        overlap_record(inp, st, a.r, r_b, overlap, disc);
     }
     if WANT {
         let (k_n, k_s) = match inp.uniform {
@@ -341,6 +341,37 @@ fn pair_stats<const WANT: bool>(
         };
         st.contacts += 1;
         st.elastic += elastic_energy(overlap, f_s, k_n, k_s);
+    }
+}
+
+/// Records a pair's overlap ratio (discs of radii `r_a`, `r_b`; `disc` the first) if it is past
+/// the diagnosis limit and the largest so far.
+#[inline(always)]
+fn overlap_record(
+    inp: &SweepInput,
+    st: &mut ChunkStats,
+    r_a: f64,
+    r_b: f64,
+    overlap: f64,
+    disc: usize,
+) {
+    if overlap > inp.overlap_floor {
+        let r_min = fmin(r_a, r_b);
+        let ratio = overlap / r_min;
+        if ratio > st.max_overlap_ratio && overlap > inp.overlap_limit * r_min {
+            st.max_overlap_ratio = ratio;
+            st.worst = disc;
+        }
+    }
+}
+
+/// Records a pair's overlap ratio if it is the largest so far (summary steps).
+#[inline(always)]
+fn overlap_record_all(st: &mut ChunkStats, r_a: f64, r_b: f64, overlap: f64, disc: usize) {
+    let ratio = overlap / fmin(r_a, r_b);
+    if ratio > st.max_overlap_ratio {
+        st.max_overlap_ratio = ratio;
+        st.worst = disc;
     }
 }
 
@@ -589,23 +620,34 @@ pub(crate) fn sweep_block(inp: &SweepInput, b: BlockMut, want: bool, kernels: Ke
     }
 }
 
-/// [`sweep_block_portable`] compiled with AVX-512 F and VL enabled.
+/// [`sweep_block_portable`] compiled with AVX-512 F and VL enabled, with the eight-lane law
+/// where it applies.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl")]
 fn sweep_block_avx512(inp: &SweepInput, b: BlockMut, want: bool) {
-    sweep_block_portable(inp, b, want);
+    if inp.lanes {
+        sweep_block_generic::<true>(inp, b, want);
+    } else {
+        sweep_block_generic::<false>(inp, b, want);
+    }
 }
 
 /// [`sweep_block_portable`] compiled with AVX2 enabled.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn sweep_block_avx2(inp: &SweepInput, b: BlockMut, want: bool) {
-    sweep_block_portable(inp, b, want);
+    sweep_block_generic::<false>(inp, b, want);
 }
 
 /// The sweep for the instruction set the crate was compiled for.
 #[inline(always)]
 fn sweep_block_portable(inp: &SweepInput, b: BlockMut, want: bool) {
+    sweep_block_generic::<false>(inp, b, want);
+}
+
+/// The sweep's compile-time cases; `LANES` only from [`sweep_block_avx512`].
+#[inline(always)]
+fn sweep_block_generic<const LANES: bool>(inp: &SweepInput, b: BlockMut, want: bool) {
     // The monodisperse case only exists with shared coefficients (one material).
     let shape = match (inp.uniform.is_some(), inp.mono.is_some()) {
         (false, _) => 0,
@@ -613,18 +655,18 @@ fn sweep_block_portable(inp: &SweepInput, b: BlockMut, want: bool) {
         (true, true) => 2,
     };
     match (want, !b.pair_f_n.is_empty(), shape) {
-        (false, false, 0) => sweep::<false, false, false, false>(inp, b),
-        (false, false, 1) => sweep::<false, false, true, false>(inp, b),
-        (false, false, _) => sweep::<false, false, true, true>(inp, b),
-        (false, true, 0) => sweep::<false, true, false, false>(inp, b),
-        (false, true, 1) => sweep::<false, true, true, false>(inp, b),
-        (false, true, _) => sweep::<false, true, true, true>(inp, b),
-        (true, false, 0) => sweep::<true, false, false, false>(inp, b),
-        (true, false, 1) => sweep::<true, false, true, false>(inp, b),
-        (true, false, _) => sweep::<true, false, true, true>(inp, b),
-        (true, true, 0) => sweep::<true, true, false, false>(inp, b),
-        (true, true, 1) => sweep::<true, true, true, false>(inp, b),
-        (true, true, _) => sweep::<true, true, true, true>(inp, b),
+        (false, false, 0) => sweep::<false, false, false, false, false>(inp, b),
+        (false, false, 1) => sweep::<false, false, true, false, false>(inp, b),
+        (false, false, _) => sweep::<false, false, true, true, LANES>(inp, b),
+        (false, true, 0) => sweep::<false, true, false, false, false>(inp, b),
+        (false, true, 1) => sweep::<false, true, true, false, false>(inp, b),
+        (false, true, _) => sweep::<false, true, true, true, false>(inp, b),
+        (true, false, 0) => sweep::<true, false, false, false, false>(inp, b),
+        (true, false, 1) => sweep::<true, false, true, false, false>(inp, b),
+        (true, false, _) => sweep::<true, false, true, true, false>(inp, b),
+        (true, true, 0) => sweep::<true, true, false, false, false>(inp, b),
+        (true, true, 1) => sweep::<true, true, true, false, false>(inp, b),
+        (true, true, _) => sweep::<true, true, true, true, false>(inp, b),
     }
 }
 
@@ -639,10 +681,24 @@ fn in_block(js: &[u32], cross_row: bool, end: usize) -> usize {
     }
 }
 
+/// Discs per group of the eight-lane sweep, and the most pairs such a group may have.
+const GROUP: usize = 32;
+const GROUP_PAIRS: usize = 256;
+/// The most pairs a row of such a group may have.
+const ROW_PAIRS: usize = 16;
+
 /// `UNI`: shared contact coefficients (`inp.uniform`); `MONO`: discs all alike (`inp.mono`,
-/// only with `UNI`), so no per-disc radius, mass or material is read.
+/// only with `UNI`), so no per-disc radius, mass or material is read. `LANES`: groups of
+/// [`GROUP`] rows have their pairs' law computed eight at a time ([`crate::lanes`]); only in
+/// the AVX-512 compilation, with `UNI`, `MONO`, not `INC` and not `WANT`.
 #[inline(always)]
-fn sweep<const WANT: bool, const INC: bool, const UNI: bool, const MONO: bool>(
+fn sweep<
+    const WANT: bool,
+    const INC: bool,
+    const UNI: bool,
+    const MONO: bool,
+    const LANES: bool,
+>(
     inp: &SweepInput,
     b: BlockMut,
 ) {
@@ -665,10 +721,142 @@ fn sweep<const WANT: bool, const INC: bool, const UNI: bool, const MONO: bool>(
     let uni = inp.uniform.unwrap_or(NO_COEFFS);
     let mono = inp.mono.unwrap_or(NO_MONO);
     let radius_of = |l: usize| if MONO { mono.r } else { radius[l] };
+    let mass_of = |l: usize| {
+        if MONO {
+            DiscMass {
+                m: mono.m,
+                inv_inertia: mono.inv_inertia,
+                kick_m: mono.kick_m,
+                kick_i: mono.kick_i,
+            }
+        } else {
+            DiscMass::of(inp, i0 + l)
+        }
+    };
+    let lane_law = LaneLaw {
+        r: mono.r,
+        touch: mono.r + mono.r,
+        touch2: (mono.r + mono.r) * (mono.r + mono.r),
+        k_n: uni.k_n,
+        c_n: uni.c_n,
+        ks_dt: uni.k_s * inp.dt,
+        c_s: uni.c_s,
+        friction: uni.friction,
+        cohesion: uni.cohesion,
+        no_tension: inp.law.no_tension,
+        overlap_floor: inp.overlap_floor,
+    };
+    let lanes = LANES && UNI && MONO && !INC && !WANT;
+    let mut rows = [0u32; GROUP_PAIRS + ROW_PAIRS];
+    let mut overlaps = [0.0f64; GROUP_PAIRS];
+    let (mut out_x, mut out_y, mut out_t) =
+        ([0.0; GROUP_PAIRS], [0.0; GROUP_PAIRS], [0.0; GROUP_PAIRS]);
     for (c, out) in b.stats.iter_mut().enumerate() {
         let (c0, c1) = (c * DISC_CHUNK, ((c + 1) * DISC_CHUNK).min(nd));
         let mut st = SweepStats::default();
-        for li in c0..c1 {
+        let mut li = c0;
+        while li < c1 {
+            // A group of rows without cross pairs whose pairs fit the buffers: the law for all
+            // its pairs in lanes, then the sums and the leapfrog disc by disc.
+            if lanes && li + GROUP <= c1 && li + GROUP <= cross_from {
+                let (p0, p1) = (first[li] as usize, first[li + GROUP] as usize);
+                let longest = first[li..=li + GROUP]
+                    .windows(2)
+                    .fold(0, |l, w| l.max(w[1] - w[0]));
+                if p1 - p0 <= GROUP_PAIRS && longest as usize <= ROW_PAIRS {
+                    let np = p1 - p0;
+                    // Pair k's first disc: each row writes its index over ROW_PAIRS slots from
+                    // its first pair on; the next row overwrites the slots past its own pairs.
+                    for g in 0..GROUP {
+                        let at = first[li + g] as usize - p0;
+                        rows[at..at + ROW_PAIRS].fill((li + g) as u32);
+                    }
+                    let js = &inp.j[p0..p1];
+                    let states = &mut b.pairs[p0 - p_base..p1 - p_base];
+                    #[cfg(target_arch = "x86_64")]
+                    // SAFETY: `lanes` is only true in the LANES compilation, which only
+                    // `sweep_block_avx512` calls, and that only once AVX-512 F and VL were
+                    // detected on this CPU (see `sweep_block`).
+                    let past_floor = unsafe {
+                        crate::lanes::pairs(
+                            &lane_law,
+                            x,
+                            v,
+                            omega,
+                            js,
+                            &rows[..np],
+                            i0,
+                            states,
+                            &mut overlaps[..np],
+                            [&mut out_x[..np], &mut out_y[..np], &mut out_t[..np]],
+                        )
+                    };
+                    #[cfg(not(target_arch = "x86_64"))]
+                    let past_floor = true; // never reached: `LANES` is x86-64 only
+                                           // Row sums and reactions in pair (= row) order, as the scalar sweep adds
+                                           // them. A pair not touching has a zero force, and adding +0 changes no sum
+                                           // here: each starts at +0, so none is ever −0 (x + y and x − y give −0 in
+                                           // round-to-nearest only from −0 and ∓0), and s + 0 = s for every other s.
+                    let mut f_rows = [Vec2::ZERO; GROUP];
+                    let mut t_rows = [0.0f64; GROUP];
+                    for k in 0..np {
+                        let g = rows[k] as usize - li;
+                        let f = Vec2::new(out_x[k], out_y[k]);
+                        f_rows[g] += f;
+                        t_rows[g] += out_t[k];
+                        let a = &mut acc[js[k] as usize - i0];
+                        a.f -= f;
+                        a.t += out_t[k];
+                    }
+                    if past_floor {
+                        for (&row, &overlap) in rows[..np].iter().zip(&overlaps[..np]) {
+                            let i = i0 + row as usize;
+                            overlap_record(inp, &mut st.pairs, mono.r, mono.r, overlap, i);
+                        }
+                    }
+                    for g in 0..GROUP {
+                        let l = li + g;
+                        let r = mono.r;
+                        let a = Body {
+                            x: x[l],
+                            v: v[l],
+                            w_r: omega[l] * r,
+                            r,
+                            m: mono.m,
+                            mat: mono.mat,
+                        };
+                        let walls =
+                            wall_first[l] as usize - w_base..wall_first[l + 1] as usize - w_base;
+                        let (f_wall, t_wall) = disc_walls::<WANT, INC>(
+                            inp,
+                            &mut st.walls,
+                            &a,
+                            i0 + l,
+                            walls,
+                            w_base,
+                            b.walls,
+                            b.wall_f_n,
+                        );
+                        let sum = std::mem::take(&mut acc[l]);
+                        let force = ((sum.f + f_rows[g]) + f_wall) + mono.weight;
+                        let torque = ((sum.t + t_rows[g]) + t_wall) * r; // (P15)
+                        advance::<WANT>(
+                            inp,
+                            i0 + l,
+                            &mass_of(l),
+                            force,
+                            torque,
+                            &mut x[l],
+                            &mut v[l],
+                            &mut theta[l],
+                            &mut omega[l],
+                            &mut st.discs,
+                        );
+                    }
+                    li += GROUP;
+                    continue;
+                }
+            }
             let i = i0 + li;
             let r = radius_of(li);
             let a = Body {
@@ -720,35 +908,26 @@ fn sweep<const WANT: bool, const INC: bool, const UNI: bool, const MONO: bool>(
                 }
             }
             // Disc i's wall candidates.
-            let (mut f_wall, mut t_wall) = (Vec2::ZERO, 0.0);
-            for q in wall_first[li] as usize..wall_first[li + 1] as usize {
-                let lq = q - w_base;
-                let f_n = if INC { &mut b.wall_f_n[lq] } else { &mut dummy };
-                let s = &mut b.walls[lq];
-                if let Some((f, t)) = wall_law::<WANT, INC>(inp, &mut st.walls, &a, i, q, s, f_n) {
-                    f_wall += f;
-                    t_wall += t;
-                }
-            }
+            let walls = wall_first[li] as usize - w_base..wall_first[li + 1] as usize - w_base;
+            let (f_wall, t_wall) = disc_walls::<WANT, INC>(
+                inp,
+                &mut st.walls,
+                &a,
+                i,
+                walls,
+                w_base,
+                b.walls,
+                b.wall_f_n,
+            );
             // Every force on disc i is known: advance it.
             let sum = std::mem::take(&mut acc[li]);
             let weight = if MONO { mono.weight } else { inp.gravity * a.m };
             let force = ((sum.f + f_row) + f_wall) + weight;
             let torque = ((sum.t + t_row) + t_wall) * r; // ΣM = Σ (F_s + D_s) R (P15)
-            let body = if MONO {
-                DiscMass {
-                    m: mono.m,
-                    inv_inertia: mono.inv_inertia,
-                    kick_m: mono.kick_m,
-                    kick_i: mono.kick_i,
-                }
-            } else {
-                DiscMass::of(inp, i)
-            };
             advance::<WANT>(
                 inp,
                 i,
-                &body,
+                &mass_of(li),
                 force,
                 torque,
                 &mut x[li],
@@ -757,9 +936,37 @@ fn sweep<const WANT: bool, const INC: bool, const UNI: bool, const MONO: bool>(
                 &mut omega[li],
                 &mut st.discs,
             );
+            li += 1;
         }
         *out = st;
     }
+}
+
+/// Disc `i`'s wall candidates (`walls`, block-local; `w_base` the block's first): their forces
+/// and F_s + D_s summed in order.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn disc_walls<const WANT: bool, const INC: bool>(
+    inp: &SweepInput,
+    st: &mut ChunkStats,
+    a: &Body,
+    i: usize,
+    walls: Range<usize>,
+    w_base: usize,
+    states: &mut [ContactState],
+    f_ns: &mut [f64],
+) -> (Vec2, f64) {
+    let (mut f_wall, mut t_wall) = (Vec2::ZERO, 0.0);
+    let mut dummy = 0.0;
+    for lq in walls {
+        let f_n = if INC { &mut f_ns[lq] } else { &mut dummy };
+        let s = &mut states[lq];
+        if let Some((f, t)) = wall_law::<WANT, INC>(inp, st, a, i, lq + w_base, s, f_n) {
+            f_wall += f;
+            t_wall += t;
+        }
+    }
+    (f_wall, t_wall)
 }
 
 #[cfg(test)]

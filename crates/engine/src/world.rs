@@ -32,8 +32,10 @@ use crate::sweep::{
 };
 use crate::threads::Threads;
 use crate::timestep::critical_time_step;
+use crate::tuner::{Lanes, Tuner};
 use crate::walls::{Wall, Walls};
 use std::sync::Mutex;
+use std::time::Instant;
 
 /// Below this many chunks the sweep runs on the calling thread: waking the pool costs more than
 /// it saves (measured: the paper's 1692-disc collapse ran 14 % slower on 2 threads). The
@@ -126,6 +128,9 @@ pub struct World {
     alike: bool,
     /// Whether the sweep may use its monodisperse compilation when `alike` (same bits).
     mono_path: bool,
+    /// Whether the law runs in eight-lane groups where it can, and the timing behind `Auto`.
+    lanes: Lanes,
+    tuner: Tuner,
 }
 
 impl World {
@@ -179,6 +184,8 @@ impl World {
             uniform: None,
             alike: false,
             mono_path: true,
+            lanes: Lanes::Auto,
+            tuner: Tuner::default(),
         })
     }
 
@@ -343,6 +350,20 @@ impl World {
         self.mono_path = on;
     }
 
+    /// Whether the sweep computes the disc–disc law eight pairs at a time in AVX-512 lanes
+    /// where it can (discs all alike, shared coefficients, normal force from the overlap, an
+    /// AVX-512 CPU and the AVX-512 [`Kernels`]): [`Lanes::Auto`] (the default) times both ways
+    /// every 100 sweeps and keeps the faster. Every choice gives the same bits; this only sets
+    /// the speed, for tests and benchmarks.
+    pub fn set_lanes(&mut self, lanes: Lanes) {
+        self.lanes = lanes;
+    }
+
+    /// How many sweeps so far computed the law in lanes.
+    pub fn lane_sweeps(&self) -> u64 {
+        self.tuner.lane_sweeps
+    }
+
     /// Whether the last step's sweep used the monodisperse compilation.
     pub fn monodisperse_path(&self) -> bool {
         self.alike && self.mono_path
@@ -424,7 +445,9 @@ impl World {
         self.build_skin = skin;
         if !linked
             && self.params.reorder_interval > 0
-            && self.builds % self.params.reorder_interval as u64 == 0
+            && self
+                .builds
+                .is_multiple_of(self.params.reorder_interval as u64)
             && self.particles.len() > DISC_CHUNK
         {
             self.reorder_by_cell(skin);
@@ -586,6 +609,7 @@ impl World {
             overlap_floor: self.overlap_floor,
             uniform: self.uniform,
             mono,
+            lanes: false,
             gravity: self.params.gravity,
             keep,
             kick,
@@ -593,6 +617,11 @@ impl World {
         };
         let incremental = self.pairs.incremental;
         let kernels = self.kernels;
+        let lanes_apply = kernels == Kernels::Avx512 && inp.mono.is_some() && !incremental && !want;
+        let inp = SweepInput {
+            lanes: lanes_apply && self.tuner.next(self.lanes),
+            ..inp
+        };
         cross_pairs(
             &inp,
             &self.plan[..self.plan.len() - 1],
@@ -643,6 +672,7 @@ impl World {
                 stats: take_front(&mut stats, d.len().div_ceil(DISC_CHUNK)),
             });
         }
+        let started = Instant::now();
         match &self.pool {
             Some(pool) if work.len() > 1 => {
                 // Each block is taken once, so its slot is full and its lock free.
@@ -658,6 +688,10 @@ impl World {
             _ => work
                 .into_iter()
                 .for_each(|b| sweep_block(&inp, b, want, kernels)),
+        }
+        if lanes_apply {
+            let seconds = started.elapsed().as_secs_f64();
+            self.tuner.record(self.lanes, inp.lanes, seconds);
         }
         let mut total = SweepStats::default();
         for s in &self.stats {

@@ -100,6 +100,19 @@ fn big_run(
     kernels: Kernels,
     alike: Option<bool>,
 ) -> (StateBits, Vec<StepSummary>) {
+    big_run_lanes(threads, nx, ny, kernels, alike, Lanes::Auto).0
+}
+
+/// [`big_run`] with the law in AVX-512 lanes as `lanes` says; also returns the sweeps that
+/// ran in lanes.
+fn big_run_lanes(
+    threads: usize,
+    nx: usize,
+    ny: usize,
+    kernels: Kernels,
+    alike: Option<bool>,
+    lanes: Lanes,
+) -> ((StateBits, Vec<StepSummary>), u64) {
     let (r_min, r_max) = (if alike.is_some() { R } else { 0.92 * R }, R);
     let dt = 0.1 * critical_time_step(disc_mass(r_min), K_N);
     let params = Params {
@@ -113,6 +126,7 @@ fn big_run(
     };
     let mut world = World::new(params, table(0.3, 0.45, 0.0)).unwrap();
     world.set_monodisperse_path(alike.unwrap_or(true));
+    world.set_lanes(lanes);
     let used = world.set_kernels(kernels);
     assert!(
         used == kernels || !kernels.available(),
@@ -144,8 +158,14 @@ fn big_run(
     let mut summaries = Vec::new();
     summaries.push(world.step_with_summary().unwrap());
     assert_eq!(world.monodisperse_path(), alike == Some(true));
-    for _ in 1..200 {
-        summaries.push(world.step_with_summary().unwrap());
+    // Summaries every 5th step only: the others take the sweep's fastest paths (the law in
+    // lanes is only for steps without one).
+    for k in 1..200 {
+        if k % 5 == 0 {
+            summaries.push(world.step_with_summary().unwrap());
+        } else {
+            world.step().unwrap();
+        }
     }
     assert!(world.pairs().len() > 2 * 8192, "many pairs");
     let ids = &world.particles().id;
@@ -153,7 +173,7 @@ fn big_run(
         ids.windows(2).any(|w| w[0] > w[1]),
         "the discs should have been reordered along the cells"
     );
-    (state_bits(&world), summaries)
+    ((state_bits(&world), summaries), world.lane_sweeps())
 }
 
 #[test]
@@ -212,5 +232,33 @@ fn monodisperse_sweep_gives_the_general_sweeps_bits() {
         let mono = big_run(threads, 120, 100, Kernels::best(), Some(true));
         assert!(mono.1 == general.1, "summaries differ ({threads} threads)");
         assert!(mono.0 == general.0, "states differ ({threads} threads)");
+    }
+}
+
+#[test]
+fn law_in_avx512_lanes_gives_the_pairwise_bits() {
+    // Discs all alike on an AVX-512 CPU: the law eight pairs at a time against pair by pair
+    // (and the portable sweep), on one and on two threads. Elsewhere the lanes never run and the
+    // comparison is trivially true; the test prints which ran.
+    let pairs = big_run_lanes(1, 120, 100, Kernels::Portable, Some(true), Lanes::Never);
+    assert_eq!(pairs.1, 0);
+    for threads in [1, 2] {
+        let (lanes, ran) = big_run_lanes(
+            threads,
+            120,
+            100,
+            Kernels::Avx512,
+            Some(true),
+            Lanes::Always,
+        );
+        println!("{threads} threads: {ran} sweeps in lanes");
+        if Kernels::Avx512.available() {
+            assert!(ran >= 150, "{ran} sweeps in lanes");
+        }
+        assert!(
+            lanes.1 == pairs.0 .1,
+            "summaries differ ({threads} threads)"
+        );
+        assert!(lanes.0 == pairs.0 .0, "states differ ({threads} threads)");
     }
 }

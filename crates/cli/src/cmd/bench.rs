@@ -1,8 +1,8 @@
 //! `dem2d bench`: times one of the standard cases of `dem2d-bench`.
 
-use crate::args::{BenchArgs, KernelsArg};
+use crate::args::{BenchArgs, KernelsArg, LanesArg};
 use crate::{ExitCode, Failure};
-use dem2d_engine::Kernels;
+use dem2d_engine::{Kernels, Lanes};
 
 /// Runs the benchmark and prints its report.
 pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
@@ -22,15 +22,17 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         (_, KernelsArg::Avx512) => Kernels::Avx512,
         (_, KernelsArg::Avx2) => Kernels::Avx2,
     };
-    let r = dem2d_bench::run_with(
-        case,
-        a.particles,
-        a.threads,
-        a.steps,
+    let sweep = dem2d_bench::Sweep {
         kernels,
-        !a.general_sweep,
-    )
-    .map_err(|e| Failure::new(ExitCode::PhysicsStop, anyhow::anyhow!(e)))?;
+        monodisperse: !a.general_sweep,
+        lanes: match a.lanes {
+            LanesArg::Auto => Lanes::Auto,
+            LanesArg::Never => Lanes::Never,
+            LanesArg::Always => Lanes::Always,
+        },
+    };
+    let r = dem2d_bench::run_with(case, a.particles, a.threads, a.steps, &sweep)
+        .map_err(|e| Failure::new(ExitCode::PhysicsStop, anyhow::anyhow!(e)))?;
     // The report ends with the line `particle-steps/s: <number>` that scripts read.
     println!("{r}");
     Ok(())

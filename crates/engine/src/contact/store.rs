@@ -11,8 +11,10 @@
 
 use crate::math::Vec2;
 
-/// History and last-step force of one candidate contact.
+/// History and last-step force of one candidate contact. `repr(C)`: the AVX-512 law
+/// (`crate::lanes`) addresses the fields by their offsets.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C)]
 pub struct ContactState {
     /// Tangential spring force F_s along +t (N): the contact's history, 0 while not touching.
     pub f_s: f64,
