@@ -48,8 +48,8 @@ pub(crate) struct LaneLaw {
 /// and its overlap δ (m, or −1 when not touching) into `overlap[k]`; `out` receives the force
 /// on the first disc and F_s + D_s again, pair by pair in three arrays (x, y, F_s + D_s; zero
 /// when not touching), for the sums that follow (read back element by element, which vector
-/// stores forward to and scatters do not). Returns whether an overlap exceeds
-/// `law.overlap_floor`.
+/// stores forward to and scatters do not). Returns whether any pair touches, and whether an
+/// overlap exceeds `law.overlap_floor`.
 ///
 /// Panics if a disc index is outside the block (the neighbour list guarantees it is not), if
 /// the slices disagree in length, or if the block has 2²⁹ discs or more.
@@ -67,7 +67,7 @@ pub(crate) fn pairs(
     states: &mut [ContactState],
     overlap: &mut [f64],
     out: [&mut [f64]; 3],
-) -> bool {
+) -> (bool, bool) {
     let (n, np) = (x.len(), js.len());
     assert!(v.len() == n && omega.len() == n && n < 1 << 29);
     assert!(rows.len() >= np && states.len() == np && overlap.len() >= np);
@@ -91,7 +91,7 @@ pub(crate) fn pairs(
     let base = _mm256_set1_epi32(i0 as i32);
     let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     let floor = set(law.overlap_floor);
-    let mut past: __mmask8 = 0;
+    let (mut past, mut touching): (__mmask8, __mmask8) = (0, 0);
     let neg = |a: __m512d| _mm512_castsi512_pd(_mm512_xor_epi64(_mm512_castpd_si512(a), sign));
     for k in (0..np).step_by(8) {
         let m: __mmask8 = if np - k >= 8 {
@@ -126,6 +126,7 @@ pub(crate) fn pairs(
         let (dx, dy) = (_mm512_sub_pd(xbx, xax), _mm512_sub_pd(xby, xay));
         let dist2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
         let t = m & _mm512_cmp_pd_mask::<_CMP_NGE_UQ>(dist2, touch2);
+        touching |= t;
         if t == 0 {
             // No pair of these eight touches (most of them while discs fall): all cleared.
             unsafe {
@@ -222,7 +223,7 @@ pub(crate) fn pairs(
             _mm512_mask_storeu_pd(out_t.as_mut_ptr().add(k), m, tang);
         }
     }
-    past != 0
+    (touching != 0, past != 0)
 }
 
 /// Four vectors a, b, c, d of eight lanes as eight rows (a_k, b_k, c_k, d_k), two per vector.

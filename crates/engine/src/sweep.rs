@@ -777,7 +777,7 @@ fn sweep<
                     // SAFETY: `lanes` is only true in the LANES compilation, which only
                     // `sweep_block_avx512` calls, and that only once AVX-512 F and VL were
                     // detected on this CPU (see `sweep_block`).
-                    let past_floor = unsafe {
+                    let (touching, past_floor) = unsafe {
                         crate::lanes::pairs(
                             &lane_law,
                             x,
@@ -791,22 +791,26 @@ fn sweep<
                             [&mut out_x[..np], &mut out_y[..np], &mut out_t[..np]],
                         )
                     };
+                    // Never reached: `LANES` is x86-64 only.
                     #[cfg(not(target_arch = "x86_64"))]
-                    let past_floor = true; // never reached: `LANES` is x86-64 only
-                                           // Row sums and reactions in pair (= row) order, as the scalar sweep adds
-                                           // them. A pair not touching has a zero force, and adding +0 changes no sum
-                                           // here: each starts at +0, so none is ever −0 (x + y and x − y give −0 in
-                                           // round-to-nearest only from −0 and ∓0), and s + 0 = s for every other s.
+                    let (touching, past_floor) = (true, true);
+                    // Row sums and reactions in pair (= row) order, as the scalar sweep adds
+                    // them. A pair not touching has a zero force, and adding +0 changes no sum
+                    // here: each starts at +0, so none is ever −0 (x + y and x − y give −0 in
+                    // round-to-nearest only from −0 and ∓0), and s + 0 = s for every other s. So
+                    // without a touching pair in the group there is nothing to add.
                     let mut f_rows = [Vec2::ZERO; GROUP];
                     let mut t_rows = [0.0f64; GROUP];
-                    for k in 0..np {
-                        let g = rows[k] as usize - li;
-                        let f = Vec2::new(out_x[k], out_y[k]);
-                        f_rows[g] += f;
-                        t_rows[g] += out_t[k];
-                        let a = &mut acc[js[k] as usize - i0];
-                        a.f -= f;
-                        a.t += out_t[k];
+                    if touching {
+                        for k in 0..np {
+                            let g = rows[k] as usize - li;
+                            let f = Vec2::new(out_x[k], out_y[k]);
+                            f_rows[g] += f;
+                            t_rows[g] += out_t[k];
+                            let a = &mut acc[js[k] as usize - i0];
+                            a.f -= f;
+                            a.t += out_t[k];
+                        }
                     }
                     if past_floor {
                         for (&row, &overlap) in rows[..np].iter().zip(&overlaps[..np]) {
