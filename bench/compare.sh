@@ -5,7 +5,9 @@
 #   - a markdown table of particle-steps/s per core and the ratios dem2d / LAMMPS (the faster
 #     LAMMPS pair style), and dem2d's 2-thread speed-up;
 #   - the physics cross-check: contacts and kinetic energy after the settling, runout of the
-#     collapse (flowing), for both codes.
+#     collapse (flowing), for both codes;
+#   - before and after, how fast each core runs with both busy against one alone (the
+#     `cores` example: arithmetic only), which bounds any program's 2-thread speed-up here.
 # quick: reduced step counts (a few minutes); full (default): the issue's step counts.
 # NATIVE=1: also a dem2d built with -C target-cpu=native (column "native").
 # Raw output goes to $OUT (default bench/results/compare_<date>.txt).
@@ -16,8 +18,9 @@ mode="${1:-full}"
 mkdir -p "$here/results"
 out="${OUT:-$here/results/compare_$(date +%Y%m%d_%H%M%S).txt}"
 : > "$out"
-(cd "$root" && cargo build --release -p dem2d-cli --quiet)
+(cd "$root" && cargo build --release -p dem2d-cli --quiet && cargo build --release -p dem2d-bench --example cores --quiet)
 dem2d="$root/target/release/dem2d"
+cores="$root/target/release/examples/cores"
 # NATIVE=1 also builds and runs dem2d for this CPU (-C target-cpu=native, the opt-in build for
 # users; CI and the default build stay portable). Results are the same bits either way.
 if [ "${NATIVE:-0}" = 1 ]; then
@@ -36,6 +39,8 @@ fi
   echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
   echo "dem2d: $(cd "$root" && git rev-parse --short HEAD 2>/dev/null || echo unknown)  lammps: $(lmp -h 2>/dev/null | grep -m1 'LAMMPS (' | xargs)"
 } | tee -a "$out"
+# How fast each core runs with both busy, before and after (a machine limit on 2 threads).
+echo "cores before: $("$cores" 2)" | tee -a "$out"
 for r in "${runs[@]}"; do
   set -- $r
   for t in 1 2; do
@@ -51,4 +56,6 @@ for r in "${runs[@]}"; do
     done
   done
 done
+echo "cores after: $("$cores" 2)" | tee -a "$out"
 python3 "$here/table.py" "$out" | tee "${out%.txt}.md"
+grep '^cores ' "$out" | sed 's/^/- /' | tee -a "${out%.txt}.md"
