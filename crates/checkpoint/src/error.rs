@@ -26,10 +26,11 @@ pub enum CheckpointError {
     },
     /// The file is a checkpoint of another format version.
     #[error(
-        "{}: checkpoint format version {found}{}, this dem2d ({}) reads {expected}",
+        "{}: checkpoint format version {found}{}, this dem2d ({}) reads versions {} to {expected}",
         .path.display(),
         .writer.as_ref().map(|w| format!(" (written by dem2d {w})")).unwrap_or_default(),
-        crate::DEM2D_VERSION
+        crate::DEM2D_VERSION,
+        crate::format::OLDEST_FORMAT_VERSION
     )]
     Version {
         /// The file.

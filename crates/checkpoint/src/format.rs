@@ -27,7 +27,13 @@ use std::path::Path;
 pub const MAGIC: &[u8; 8] = b"DEM2DCKP";
 
 /// Version of the layout written by this build; a file of another version is refused.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
+
+/// The oldest format version this build still reads. Version 2 added, after the fields of
+/// version 1, the periodic boundaries (periodic axes, shear rate), the pairs across a periodic
+/// seam and the step of the last neighbour-list build; a version-1 file reads as an open
+/// domain.
+pub const OLDEST_FORMAT_VERSION: u32 = 1;
 
 /// Version of dem2d recorded in the files this build writes.
 pub const DEM2D_VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -120,6 +126,8 @@ fn write_state(w: &mut Writer, s: &WorldState) {
         max_disp2,
         needs_rebuild,
         builds,
+        images,
+        build_step,
     } = s;
     write_params(w, params);
     w.seq(materials, write_material);
@@ -137,6 +145,53 @@ fn write_state(w: &mut Writer, s: &WorldState) {
     w.f64(*max_disp2);
     w.bool(*needs_rebuild);
     w.u64(*builds);
+    // Version 2.
+    let p = &params.periodic;
+    w.bool(p.x);
+    w.bool(p.y);
+    w.f64(p.shear_rate);
+    write_images(w, images);
+    w.u64(*build_step);
+}
+
+fn write_images(w: &mut Writer, p: &ImagePairs) {
+    let ImagePairs {
+        i,
+        j,
+        image,
+        state,
+        f_n,
+    } = p;
+    w.seq(i, |w, &x| w.u32(x));
+    w.seq(j, |w, &x| w.u32(x));
+    w.seq(image, |w, &[a, b]| {
+        w.u8(a as u8);
+        w.u8(b as u8);
+    });
+    w.seq(state, write_contact_state);
+    w.seq(f_n, |w, &x| w.f64(x));
+}
+
+fn read_images(r: &mut Reader) -> DecodeResult<ImagePairs> {
+    Ok(ImagePairs {
+        i: r.seq(4, "images.i", |r| r.u32("images.i"))?,
+        j: r.seq(4, "images.j", |r| r.u32("images.j"))?,
+        image: r.seq(2, "images.image", |r| {
+            let at = r.pos;
+            let a = r.u8("images.image")? as i8;
+            let b = r.u8("images.image")? as i8;
+            if a.abs() > 8 || b.abs() > 8 {
+                return Err(format!(
+                    "images.image at byte {at}: ({a}, {b}) is not an image"
+                ));
+            }
+            Ok([a, b])
+        })?,
+        state: r.seq(32, "images.state", |r| {
+            read_contact_state(r, "images.state")
+        })?,
+        f_n: r.seq(8, "images.f_n", |r| r.f64("images.f_n"))?,
+    })
 }
 
 fn write_params(w: &mut Writer, p: &Params) {
@@ -152,6 +207,7 @@ fn write_params(w: &mut Writer, p: &Params) {
         seed,
         max_overlap_ratio,
         domain,
+        periodic: _, // written after the version-1 fields (see write_state)
         reorder_interval,
     } = p;
     w.f64(*dt);
@@ -580,7 +636,7 @@ pub fn decode_state(bytes: &[u8], path: &Path) -> Result<WorldState, CheckpointE
     // The dem2d version string that follows the format version is part of every version's
     // header, as is the CRC-32 of everything before the last 4 bytes.
     let writer = read_version_string(&mut r);
-    if version != FORMAT_VERSION {
+    if !(OLDEST_FORMAT_VERSION..=FORMAT_VERSION).contains(&version) {
         let crc_ok = bytes.len() >= 16 && {
             let (data, tail) = bytes.split_at(bytes.len() - 4);
             crc32(data).to_le_bytes() == tail
@@ -643,7 +699,7 @@ pub fn decode_state(bytes: &[u8], path: &Path) -> Result<WorldState, CheckpointE
         buf: data,
         pos: r.pos,
     };
-    let state = read_state(&mut body).map_err(malformed)?;
+    let state = read_state(&mut body, version).map_err(malformed)?;
     if body.remaining() != 0 {
         return Err(malformed(format!(
             "{} unread bytes after the last field",
@@ -712,8 +768,8 @@ fn check_state(s: &WorldState) -> DecodeResult<()> {
     Ok(())
 }
 
-fn read_state(r: &mut Reader) -> DecodeResult<WorldState> {
-    let params = read_params(r)?;
+fn read_state(r: &mut Reader, version: u32) -> DecodeResult<WorldState> {
+    let mut params = read_params(r)?;
     let materials = r.seq(57, "materials", read_material)?;
     let particles = read_particles(r)?;
     let walls = r.seq(49, "walls", read_wall)?;
@@ -729,6 +785,16 @@ fn read_state(r: &mut Reader) -> DecodeResult<WorldState> {
     let max_disp2 = r.f64("max_disp2")?;
     let needs_rebuild = r.bool("needs_rebuild")?;
     let builds = r.u64("builds")?;
+    let (images, build_step) = if version >= 2 {
+        params.periodic = Periodicity {
+            x: r.bool("params.periodic.x")?,
+            y: r.bool("params.periodic.y")?,
+            shear_rate: r.f64("params.periodic.shear_rate")?,
+        };
+        (read_images(r)?, r.u64("build_step")?)
+    } else {
+        (ImagePairs::default(), 0)
+    };
     Ok(WorldState {
         params,
         materials,
@@ -746,6 +812,8 @@ fn read_state(r: &mut Reader) -> DecodeResult<WorldState> {
         max_disp2,
         needs_rebuild,
         builds,
+        images,
+        build_step,
     })
 }
 
@@ -794,6 +862,7 @@ fn read_params(r: &mut Reader) -> DecodeResult<Params> {
         seed,
         max_overlap_ratio,
         domain,
+        periodic: Periodicity::default(), // read after the version-1 fields (read_state)
         reorder_interval,
     })
 }

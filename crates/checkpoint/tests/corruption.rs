@@ -24,10 +24,33 @@ fn body_offset(bytes: &[u8]) -> usize {
 fn valid_file_reads_back() {
     let bytes = small_checkpoint();
     assert_eq!(&bytes[..8], b"DEM2DCKP");
-    assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 1);
+    assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 2);
     let s = decode_state(&bytes, &fake_path()).unwrap();
     assert_eq!(s.step, 3000);
     assert!(encode_state(&s) == bytes);
+}
+
+#[test]
+fn a_version_1_file_reads_as_an_open_domain() {
+    // Version 2 appended, after the fields of version 1: periodic x, y (1 byte each), the
+    // shear rate (8), the five arrays of the image pairs (an 8-byte length each, empty here)
+    // and the build step (8): 58 bytes. Without them, and marked version 1, the same state.
+    let v2 = small_checkpoint();
+    let s2 = decode_state(&v2, &fake_path()).unwrap();
+    assert!(s2.images.is_empty() && !s2.params.periodic.any());
+    let tail = 2 + 8 + 5 * 8 + 8;
+    let body_len_at = body_offset(&v2) - 8;
+    let body_len = u64::from_le_bytes(v2[body_len_at..body_len_at + 8].try_into().unwrap());
+    let mut v1 = v2[..v2.len() - 4 - tail].to_vec();
+    v1[8..12].copy_from_slice(&1u32.to_le_bytes());
+    v1[body_len_at..body_len_at + 8].copy_from_slice(&(body_len - tail as u64).to_le_bytes());
+    v1.extend_from_slice(&[0; 4]);
+    fix_crc(&mut v1);
+    let s1 = decode_state(&v1, &fake_path()).unwrap();
+    assert_eq!(s1.step, s2.step);
+    assert_eq!(s1.particles.position, s2.particles.position);
+    assert_eq!(s1.params, s2.params);
+    assert_eq!(s1.build_step, 0);
 }
 
 #[test]
@@ -124,7 +147,7 @@ fn other_format_version_is_refused() {
             err,
             CheckpointError::Version {
                 found: 7,
-                expected: 1,
+                expected: 2,
                 ..
             }
         ),
@@ -136,15 +159,15 @@ fn other_format_version_is_refused() {
         )),
         "{msg}"
     );
-    assert!(msg.ends_with("reads 1"), "{msg}");
+    assert!(msg.ends_with("reads versions 1 to 2"), "{msg}");
     // A future version whose header is only magic + version + CRC.
     let mut tiny = b"DEM2DCKP".to_vec();
-    tiny.extend_from_slice(&2u32.to_le_bytes());
+    tiny.extend_from_slice(&3u32.to_le_bytes());
     tiny.extend_from_slice(&[0; 4]);
     fix_crc(&mut tiny);
     let msg = decode_state(&tiny, &fake_path()).unwrap_err().to_string();
     assert!(
-        msg.contains("checkpoint format version 2, this dem2d"),
+        msg.contains("checkpoint format version 3, this dem2d"),
         "{msg}"
     );
 }

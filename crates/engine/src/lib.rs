@@ -1,7 +1,7 @@
 //! # dem2d-engine
 //!
 //! The physics of dem2d: the soft-disc Discrete Element Method of Choi & Sah ("Calculation of
-//! granular flow with DEM"), restated in `shared/spec/model.md`, for discs of any radii in a
+//! granular flow with DEM"), restated in the repository's `docs/model.md`, for discs of any radii in a
 //! plane. Equation numbers (P*n*) refer to the paper.
 //!
 //! The engine knows no files: it is set up through [`World`]'s methods and read through its
@@ -25,7 +25,9 @@
 
 #![warn(missing_docs)]
 
+pub mod boundary;
 pub mod broad_phase;
+pub mod cell_stress;
 pub mod contact;
 pub mod diagnose;
 pub mod error;
@@ -41,14 +43,17 @@ pub mod state;
 mod stats;
 pub mod summary;
 mod sweep;
+mod sweep_images;
 pub mod threads;
 pub mod timestep;
 pub mod tuner;
 pub mod walls;
 pub mod world;
 
+pub use boundary::{Boundary, Image, Periodicity};
 pub use broad_phase::BroadPhase;
-pub use contact::{LawOptions, NormalForceMode};
+pub use cell_stress::CellStress;
+pub use contact::{ImagePairs, LawOptions, NormalForceMode};
 pub use diagnose::EnergyWatch;
 pub use error::{BlowUpKind, Diagnosis, EngineError};
 pub use material::{Damping, Material, MaterialTable, PairCoeffs};

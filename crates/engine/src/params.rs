@@ -1,5 +1,6 @@
 //! Run-wide parameters of the engine.
 
+use crate::boundary::Periodicity;
 use crate::broad_phase::BroadPhase;
 use crate::contact::NormalForceMode;
 use crate::math::{Aabb, Vec2};
@@ -28,8 +29,11 @@ pub struct Params {
     pub seed: u64,
     /// A run stops when an overlap exceeds this fraction of the smaller radius.
     pub max_overlap_ratio: f64,
-    /// A run stops when a disc centre leaves this box (m); `None`: no check.
+    /// A run stops when a disc centre leaves this box (m); `None`: no check. Along a periodic
+    /// axis it is the periodic cell instead.
     pub domain: Option<Aabb>,
+    /// Periodic axes of the domain and the Lees–Edwards shear rate ([`crate::boundary`]).
+    pub periodic: Periodicity,
     /// Discs are reordered along the cells every this many neighbour-list builds (0: never),
     /// for memory locality. Changes the order of the arrays, never the physics.
     pub reorder_interval: u32,
@@ -49,6 +53,7 @@ impl Default for Params {
             seed: 0,
             max_overlap_ratio: 0.5,
             domain: None,
+            periodic: Periodicity::default(),
             reorder_interval: 20,
         }
     }
@@ -97,6 +102,7 @@ impl Params {
                 self.max_overlap_ratio
             ));
         }
+        self.periodic.validate(self.domain.as_ref())?;
         Ok(())
     }
 }

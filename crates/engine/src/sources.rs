@@ -174,7 +174,8 @@ pub struct Sink {
     pub removed: u64,
 }
 
-/// Whether a disc of radius `r` at `p` would overlap any disc or wall.
+/// Whether a disc of radius `r` at `p` would overlap any disc or wall; `near(p, x)` is the
+/// separation x − p (the nearest image on a periodic cell).
 pub(crate) fn is_free(
     p: Vec2,
     r: f64,
@@ -182,10 +183,11 @@ pub(crate) fn is_free(
     radius: &[f64],
     wall_p: &[Vec2],
     wall_q: &[Vec2],
+    near: impl Fn(Vec2, Vec2) -> Vec2,
 ) -> bool {
     let discs_clear = positions.iter().zip(radius).all(|(&x, &rx)| {
         let c = r + rx;
-        (x - p).length_squared() >= c * c
+        near(p, x).length_squared() >= c * c
     });
     discs_clear
         && wall_p

@@ -7,6 +7,7 @@
 //! bit-identical to one that never stopped. The outer layers serialise it; the engine knows no
 //! files.
 
+use crate::contact::image_pairs::ImagePairs;
 use crate::contact::store::{PairList, WallContactList};
 use crate::material::Material;
 use crate::math::Vec2;
@@ -51,6 +52,11 @@ pub struct WorldState {
     pub needs_rebuild: bool,
     /// Number of builds so far (drives the reordering schedule).
     pub builds: u64,
+    /// Pairs across a periodic seam with their images and history (empty without one).
+    pub images: ImagePairs,
+    /// The step of the last neighbour-list build (it fixes the Lees–Edwards offset of the
+    /// images until the next build).
+    pub build_step: u64,
 }
 
 /// FNV-1a, 64 bit: a fixed, documented hash (std's `DefaultHasher` may change between Rust
@@ -122,6 +128,17 @@ impl World {
                 h.u64(wc.disc[k] as u64);
                 h.u64(wc.wall[k] as u64);
                 h.f64(wc.state[k].f_s);
+                h.f64(f_n);
+            }
+        }
+        // Pairs across a periodic seam (none in an open domain, whose hashes stay as they were).
+        let im = self.images();
+        for k in 0..im.len() {
+            let f_n = im.f_n.get(k).copied().unwrap_or(0.0);
+            if im.state[k].f_s != 0.0 || f_n != 0.0 {
+                h.u64(im.i[k] as u64);
+                h.u64(im.j[k] as u64);
+                h.f64(im.state[k].f_s);
                 h.f64(f_n);
             }
         }

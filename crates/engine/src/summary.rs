@@ -25,6 +25,12 @@ pub struct StepSummary {
     pub potential_energy: f64,
     /// Largest overlap over the smaller radius of the pair (dimensionless).
     pub max_overlap_ratio: f64,
+    /// The domain's mean stress σ_xx, σ_xy, σ_yy (N/m, tension positive; contact virial plus
+    /// kinetic part, at the end of the step; `None` without a domain box, and on steps taken
+    /// without a summary): see [`crate::cell_stress`].
+    pub stress: Option<[f64; 3]>,
+    /// Granular temperature ⟨|v − u(y)|²⟩/2 per disc (m²/s²), u the Lees–Edwards profile.
+    pub granular_temperature: f64,
 }
 
 impl StepSummary {

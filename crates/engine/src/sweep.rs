@@ -229,14 +229,14 @@ pub(crate) fn plan_blocks(
 
 /// A disc as the law sees it.
 #[derive(Clone, Copy)]
-struct Body {
-    x: Vec2,
-    v: Vec2,
+pub(crate) struct Body {
+    pub x: Vec2,
+    pub v: Vec2,
     /// ω R (m/s).
-    w_r: f64,
-    r: f64,
-    m: f64,
-    mat: u16,
+    pub w_r: f64,
+    pub r: f64,
+    pub m: f64,
+    pub mat: u16,
 }
 
 /// The disc–disc law (P2–P15, P23–P25) for one candidate, a first and b (radius `r_b`) second;
@@ -245,7 +245,7 @@ struct Body {
 /// `uni` for every pair (`inp.uniform`).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_law<const INC: bool, const UNI: bool>(
+pub(crate) fn pair_law<const INC: bool, const UNI: bool>(
     inp: &SweepInput,
     uni: &ContactCoeffs,
     a: &Body,
@@ -316,7 +316,7 @@ fn distance(dist2: f64) -> [f64; 2] {
 /// Adds a touching pair (b of radius `r_b` second) to its chunk's sums.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_stats<const WANT: bool>(
+pub(crate) fn pair_stats<const WANT: bool>(
     inp: &SweepInput,
     st: &mut ChunkStats,
     a: &Body,
@@ -376,7 +376,7 @@ fn overlap_record_all(st: &mut ChunkStats, r_a: f64, r_b: f64, overlap: f64, dis
 }
 
 /// Placeholder coefficients where none are shared (never used for a force).
-const NO_COEFFS: ContactCoeffs = ContactCoeffs {
+pub(crate) const NO_COEFFS: ContactCoeffs = ContactCoeffs {
     k_n: 0.0,
     k_s: 0.0,
     c_n: 0.0,

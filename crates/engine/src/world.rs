@@ -10,9 +10,12 @@
 //! 4. `sum_wall_forces`, clock, diagnosis (non-finite state, overlap beyond the limit).
 //! 5. `apply_sinks`, `apply_sources`: remove and insert discs between steps.
 
+use crate::boundary::Boundary;
 use crate::broad_phase::neighbors::{CellMethod, NeighborBuilder};
+use crate::broad_phase::periodic::PeriodicBuilder;
 use crate::broad_phase::BroadPhase;
 use crate::contact::cundall_strack::ContactCoeffs;
+use crate::contact::image_pairs::ImagePairs;
 use crate::contact::store::{PairList, WallContactList};
 use crate::contact::{LawOptions, NormalForceMode};
 use crate::error::{BlowUpKind, Diagnosis, EngineError};
@@ -30,6 +33,7 @@ use crate::sweep::{
     chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut, Kernels,
     Mono, SweepInput, SweepStats, DISC_CHUNK,
 };
+use crate::sweep_images::{image_pairs, ImageInput};
 use crate::threads::Threads;
 use crate::timestep::critical_time_step;
 use crate::tuner::{Lanes, Tuner};
@@ -79,6 +83,9 @@ pub struct ContactView {
     pub overlap: f64,
     /// Force on a during the last step (N); b receives −force.
     pub force: Vec2,
+    /// Where b is seen from a (m): b's centre plus this is the image that touches a. Zero but
+    /// across a periodic seam ([`crate::boundary`]).
+    pub shift: Vec2,
 }
 
 /// The simulated system.
@@ -131,6 +138,20 @@ pub struct World {
     /// Whether the law runs in eight-lane groups where it can, and the timing behind `Auto`.
     lanes: Lanes,
     tuner: Tuner,
+    /// The periodic cell, when an axis is periodic ([`crate::boundary`]).
+    boundary: Option<Boundary>,
+    /// Pairs across a periodic seam, with their images and history.
+    images: ImagePairs,
+    periodic_builder: PeriodicBuilder,
+    /// The step of the last neighbour-list build, and the Lees–Edwards offset s then (m, in
+    /// [0, L_x)); the images use s + γ̇ L_y (t − t_build) until the next build.
+    build_step: u64,
+    build_offset: f64,
+    /// Per wall: whether it spans the periodic cell along x, along y (it is then an infinite
+    /// line along that axis), and the end points the contact law and the broad phase use.
+    wall_span: Vec<[bool; 2]>,
+    wall_p_eff: Vec<Vec2>,
+    wall_q_eff: Vec<Vec2>,
 }
 
 impl World {
@@ -144,6 +165,7 @@ impl World {
         };
         let pool = Threads::new(threads).map_err(EngineError::InvalidInput)?;
         let incremental = params.normal_force == NormalForceMode::Incremental;
+        let boundary = Boundary::new(&params.periodic, params.domain.as_ref());
         Ok(Self {
             params,
             materials,
@@ -186,6 +208,14 @@ impl World {
             mono_path: true,
             lanes: Lanes::Auto,
             tuner: Tuner::default(),
+            boundary,
+            images: ImagePairs::default(),
+            periodic_builder: PeriodicBuilder::default(),
+            build_step: 0,
+            build_offset: 0.0,
+            wall_span: Vec::new(),
+            wall_p_eff: Vec::new(),
+            wall_q_eff: Vec::new(),
         })
     }
 
@@ -252,6 +282,10 @@ impl World {
             )));
         }
         self.check_material(w.material, &format!("wall '{}'", w.name))?;
+        let span = self.boundary.map_or([false; 2], |b| b.spans(w.p, w.q));
+        self.wall_span.push(span);
+        self.wall_p_eff.push(w.p);
+        self.wall_q_eff.push(w.q);
         self.wall_p_build.push(w.p);
         self.walls.push(w);
         self.needs_rebuild = true;
@@ -389,6 +423,7 @@ impl World {
         let dt = self.params.dt;
         let t = self.time();
         self.walls.move_to(t, dt);
+        self.update_wall_ends();
         self.update_broad_phase()?;
         let law = LawOptions {
             normal: self.params.normal_force,
@@ -410,8 +445,19 @@ impl World {
             max_overlap_ratio: pair_stats
                 .max_overlap_ratio
                 .max(wall_stats.max_overlap_ratio),
+            ..StepSummary::default()
         };
         self.step += 1;
+        let cell = if want {
+            self.cell_stress()
+        } else {
+            Default::default()
+        };
+        let summary = StepSummary {
+            stress: cell.stress,
+            granular_temperature: cell.granular_temperature,
+            ..summary
+        };
         self.update_build_box();
         self.diagnose(&pair_stats, &wall_stats, &disc_stats)?;
         self.apply_sinks();
@@ -427,13 +473,58 @@ impl World {
         }
     }
 
+    /// The wall end points the contact law and the broad phase use: the walls' own, but on a
+    /// periodic cell a wall spanning it is stretched past its sides ([`Boundary::stretch`]).
+    fn update_wall_ends(&mut self) {
+        let Some(b) = &self.boundary else {
+            return;
+        };
+        for k in 0..self.walls.len() {
+            let (mut p, mut q) = (self.walls.p[k], self.walls.q[k]);
+            b.stretch(self.wall_span[k], &mut p, &mut q);
+            self.wall_p_eff[k] = p;
+            self.wall_q_eff[k] = q;
+        }
+    }
+
+    /// The end points of the walls as the contact law sees them (m).
+    fn wall_ends(&self) -> (&[Vec2], &[Vec2]) {
+        if self.boundary.is_some() {
+            (&self.wall_p_eff, &self.wall_q_eff)
+        } else {
+            (&self.walls.p, &self.walls.q)
+        }
+    }
+
+    /// The Lees–Edwards offset of the images now (m): the offset of the last build plus its
+    /// drift since, so that no image jumps between builds.
+    fn image_offset(&self) -> f64 {
+        match &self.boundary {
+            Some(b) if b.sheared() => {
+                self.build_offset
+                    + b.shear_speed * ((self.step - self.build_step) as f64 * self.params.dt)
+            }
+            _ => 0.0,
+        }
+    }
+
     fn update_broad_phase(&mut self) -> Result<(), EngineError> {
         // The skin of the last build (the default skin scans the radii, so only at a build).
         let half2 = 0.25 * self.build_skin * self.build_skin;
         let linked = matches!(self.params.broad_phase, BroadPhase::LinkedList);
+        let wall_p = self.wall_ends().0;
         let walls_moved = (0..self.walls.len())
-            .any(|k| (self.walls.p[k] - self.wall_p_build[k]).length_squared() > half2);
-        if !(self.needs_rebuild || linked || self.max_disp2 > half2 || walls_moved) {
+            .any(|k| (wall_p[k] - self.wall_p_build[k]).length_squared() > half2);
+        // Across a sheared seam a pair's separation also changes by the offset's drift: the
+        // lists hold while 2 max|Δx| + |Δs| stays within the skin.
+        let drift = (self.image_offset() - self.build_offset).abs();
+        let moved = if drift > 0.0 {
+            let half = 0.5 * self.build_skin;
+            self.max_disp2.sqrt() + 0.5 * drift > half
+        } else {
+            self.max_disp2 > half2
+        };
+        if !(self.needs_rebuild || linked || moved || walls_moved) {
             return Ok(());
         }
         let method = if linked {
@@ -452,22 +543,55 @@ impl World {
         {
             self.reorder_by_cell(skin);
         }
-        let p = &self.particles;
-        if !self.builder.build_pairs(
-            method,
-            &p.position,
-            &p.radius,
-            skin,
-            &mut self.pairs,
-            self.pool.as_ref(),
-        ) {
-            return Err(self.non_finite_diagnosis());
+        if let Some(b) = self.boundary {
+            // Bring the discs back into the cell with the offset of this build.
+            let s = b.offset_at(self.time());
+            let p = &mut self.particles;
+            for (x, v) in p.position.iter_mut().zip(p.velocity.iter_mut()) {
+                b.wrap(s, x, v);
+            }
+            self.build_offset = s;
+            self.build_step = self.step;
+            let p = &self.particles;
+            if let Err(e) = self.periodic_builder.build(
+                &b,
+                s,
+                &p.position,
+                &p.radius,
+                skin,
+                &mut self.pairs,
+                &mut self.images,
+                self.pool.as_ref(),
+            ) {
+                if p.position.iter().all(|x| x.is_finite()) {
+                    return Err(EngineError::InvalidInput(e));
+                }
+                return Err(self.non_finite_diagnosis());
+            }
+        } else {
+            let p = &self.particles;
+            if !self.builder.build_pairs(
+                method,
+                &p.position,
+                &p.radius,
+                skin,
+                &mut self.pairs,
+                self.pool.as_ref(),
+            ) {
+                return Err(self.non_finite_diagnosis());
+            }
         }
+        let p = &self.particles;
+        let (wall_p, wall_q) = if self.boundary.is_some() {
+            (&self.wall_p_eff, &self.wall_q_eff)
+        } else {
+            (&self.walls.p, &self.walls.q)
+        };
         self.builder.build_walls(
             &p.position,
             &p.radius,
-            &self.walls.p,
-            &self.walls.q,
+            wall_p,
+            wall_q,
             skin,
             &mut self.wall_contacts,
         );
@@ -475,7 +599,12 @@ impl World {
         self.x_build.extend_from_slice(&self.particles.position);
         self.build_box = None;
         self.wall_p_build.clear();
-        self.wall_p_build.extend_from_slice(&self.walls.p);
+        let wall_p = if self.boundary.is_some() {
+            &self.wall_p_eff
+        } else {
+            &self.walls.p
+        };
+        self.wall_p_build.extend_from_slice(wall_p);
         self.max_disp2 = 0.0;
         if self.needs_rebuild {
             // The disc set may have changed (set-up, sources, sinks, restore).
@@ -505,6 +634,7 @@ impl World {
         self.particles.permute(&order);
         self.pairs.remap(&map, order.len());
         self.wall_contacts.remap(&map, order.len());
+        self.images.remap(&map);
     }
 
     /// The disc–disc coefficients when every pair has the same: all discs of one material and,
@@ -573,6 +703,12 @@ impl World {
             self.overlap_floor = self.params.max_overlap_ratio * r_min;
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
+        let offset = self.image_offset();
+        let (wall_p, wall_q) = if self.boundary.is_some() {
+            (&self.wall_p_eff, &self.wall_q_eff)
+        } else {
+            (&self.walls.p, &self.walls.q)
+        };
         let p = &mut self.particles;
         let mono = (self.alike && self.mono_path).then(|| {
             let g = self.params.gravity;
@@ -599,8 +735,8 @@ impl World {
             wall_first: &wc.first,
             wall: &wc.wall,
             wall_side: &wc.side,
-            wall_p: &self.walls.p,
-            wall_q: &self.walls.q,
+            wall_p,
+            wall_q,
             wall_velocity: &self.walls.velocity,
             wall_material: &self.walls.material,
             table: &self.materials,
@@ -622,6 +758,24 @@ impl World {
             lanes: lanes_apply && self.tuner.next(self.lanes),
             ..inp
         };
+        // Pairs across a periodic seam first: their forces start the discs' sums.
+        let mut image_stats = ChunkStats::default();
+        if let Some(b) = &self.boundary {
+            image_pairs(
+                &inp,
+                &ImageInput {
+                    x: &p.position,
+                    v: &p.velocity,
+                    omega: &p.omega,
+                    boundary: b,
+                    offset,
+                },
+                &mut self.images,
+                &mut self.acc,
+                want,
+                &mut image_stats,
+            );
+        }
         cross_pairs(
             &inp,
             &self.plan[..self.plan.len() - 1],
@@ -693,7 +847,10 @@ impl World {
             let seconds = started.elapsed().as_secs_f64();
             self.tuner.record(self.lanes, inp.lanes, seconds);
         }
-        let mut total = SweepStats::default();
+        let mut total = SweepStats {
+            pairs: image_stats,
+            ..SweepStats::default()
+        };
         for s in &self.stats {
             total.pairs = total.pairs.merge(&s.pairs);
             total.walls = total.walls.merge(&s.walls);
@@ -841,19 +998,22 @@ impl World {
                 return false; // not computed: look at each disc
             };
             let m = Vec2::splat(discs.max_disp2.sqrt());
-            d.contains(lo - m) && d.contains(hi + m)
+            match &self.boundary {
+                // Along a periodic axis nothing can leave.
+                Some(b) => !b.outside(lo - m) && !b.outside(hi + m),
+                None => d.contains(lo - m) && d.contains(hi + m),
+            }
         };
         let escaped = self
             .params
             .domain
             .filter(|d| !self.particles.is_empty() && !inside(d));
         if let Some(domain) = escaped {
-            if let Some(i) = self
-                .particles
-                .position
-                .iter()
-                .position(|&x| !domain.contains(x))
-            {
+            let out = |x: Vec2| match &self.boundary {
+                Some(b) => b.outside(x),
+                None => !domain.contains(x),
+            };
+            if let Some(i) = self.particles.position.iter().position(|&x| out(x)) {
                 let p = &self.particles;
                 return Err(EngineError::BlowUp(Box::new(Diagnosis {
                     kind: BlowUpKind::OutsideDomain,
@@ -910,6 +1070,7 @@ impl World {
         self.particles.retain(&keep);
         self.pairs.remap(&map, n as usize);
         self.wall_contacts.remap(&map, n as usize);
+        self.images.remap(&map);
         self.x_build.clear();
         self.x_build.extend_from_slice(&self.particles.position);
         self.build_box = None;
@@ -938,7 +1099,16 @@ impl World {
                         continue;
                     };
                     let p = &self.particles;
-                    if is_free(c, r, &p.position, &p.radius, &self.walls.p, &self.walls.q) {
+                    let (wall_p, wall_q) = if self.boundary.is_some() {
+                        (&self.wall_p_eff, &self.wall_q_eff)
+                    } else {
+                        (&self.walls.p, &self.walls.q)
+                    };
+                    let near = |a: Vec2, b: Vec2| match &self.boundary {
+                        Some(bd) => bd.nearest(a, b, bd.offset_at(t)),
+                        None => b - a,
+                    };
+                    if is_free(c, r, &p.position, &p.radius, wall_p, wall_q, near) {
                         placed = Some(DiscInit {
                             position: c,
                             velocity: s.velocity,
@@ -989,6 +1159,8 @@ impl World {
             max_disp2: self.max_disp2,
             needs_rebuild: self.needs_rebuild,
             builds: self.builds,
+            images: self.images.clone(),
+            build_step: self.build_step,
         }
     }
 
@@ -1098,7 +1270,28 @@ impl World {
         world.max_disp2 = s.max_disp2;
         world.needs_rebuild = s.needs_rebuild;
         world.builds = s.builds;
+        let images_ok = s.images.j.len() == s.images.i.len()
+            && s.images.image.len() == s.images.i.len()
+            && s.images.state.len() == s.images.i.len()
+            && (s.images.f_n.is_empty() || s.images.f_n.len() == s.images.i.len())
+            && s.images
+                .i
+                .iter()
+                .zip(&s.images.j)
+                .all(|(&a, &b)| a < b && (b as usize) < n);
+        if !images_ok || (world.boundary.is_none() && !s.images.is_empty()) {
+            return Err(bad("periodic image pairs"));
+        }
+        if s.build_step > s.step {
+            return Err(bad("build step after the current step"));
+        }
+        world.images = s.images;
+        world.build_step = s.build_step;
+        if let Some(b) = world.boundary {
+            world.build_offset = b.offset_at(s.build_step as f64 * world.params.dt);
+        }
         world.walls.move_to(world.time(), world.params.dt);
+        world.update_wall_ends();
         world.uniform = world.uniform_coeffs();
         world.alike = world.all_alike();
         // The discs are those of the last build (any change since sets `needs_rebuild`).
@@ -1165,6 +1358,22 @@ impl World {
         &self.wall_contacts
     }
 
+    /// Disc–disc candidates across a periodic seam, with their images and history.
+    pub fn images(&self) -> &ImagePairs {
+        &self.images
+    }
+
+    /// The periodic cell, if an axis is periodic.
+    pub fn boundary(&self) -> Option<&Boundary> {
+        self.boundary.as_ref()
+    }
+
+    /// The Lees–Edwards offset s of the images at the current step (m); 0 without shear. It
+    /// equals γ̇ L_y t modulo L_x up to rounding (see [`crate::boundary`]).
+    pub fn lees_edwards_offset(&self) -> f64 {
+        self.image_offset()
+    }
+
     /// Number of neighbour-list builds so far.
     pub fn builds(&self) -> u64 {
         self.builds
@@ -1190,11 +1399,39 @@ impl World {
                         point: p.position[i] + e * p.radius[i],
                         overlap,
                         force: self.pairs.state[k].force,
+                        shift: Vec2::ZERO,
+                    });
+                }
+            }
+        }
+        if let Some(b) = &self.boundary {
+            let s = self.image_offset();
+            let im = &self.images;
+            for k in 0..im.len() {
+                let (i, j) = (im.i[k] as usize, im.j[k] as usize);
+                if i >= p.len() || j >= p.len() {
+                    continue;
+                }
+                let shift = b.shift(im.image[k], s);
+                let d = p.position[j] + shift - p.position[i];
+                let dist = d.length();
+                let overlap = p.radius[i] + p.radius[j] - dist;
+                if overlap > 0.0 && dist > 0.0 {
+                    let e = d / dist;
+                    f(ContactView {
+                        a: i,
+                        b: Partner::Disc(j),
+                        normal: e,
+                        point: p.position[i] + e * p.radius[i],
+                        overlap,
+                        force: im.state[k].force,
+                        shift,
                     });
                 }
             }
         }
         let wc = &self.wall_contacts;
+        let (wall_p, wall_q) = self.wall_ends();
         for k in 0..wc.len() {
             let i = wc.disc[k] as usize;
             let w = wc.wall[k] as usize;
@@ -1203,8 +1440,8 @@ impl World {
             }
             let c = crate::contact::geometry::closest_point_on_segment(
                 p.position[i],
-                self.walls.p[w],
-                self.walls.q[w],
+                wall_p[w],
+                wall_q[w],
             );
             let d = c - p.position[i];
             let dist = d.length();
@@ -1218,6 +1455,7 @@ impl World {
                     point: p.position[i] + e * p.radius[i],
                     overlap,
                     force: wc.state[k].force,
+                    shift: Vec2::ZERO,
                 });
             }
         }

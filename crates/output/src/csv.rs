@@ -8,7 +8,9 @@
 //!
 //! Columns: `time` (s), `step`, `particles`, `contacts`, `wall_contacts`, `kinetic_energy`,
 //! `rotational_energy`, `elastic_energy`, `potential_energy`, `total_energy` (J),
-//! `max_overlap_ratio` (dimensionless), then `force_x_<wall>`, `force_y_<wall>` (N) for each
+//! `max_overlap_ratio` (dimensionless), `stress_xx`, `stress_xy`, `stress_yy` (N/m, the
+//! domain's mean stress, tension positive, NaN without a `[domain]`), `granular_temperature`
+//! (m²/s²; both from [`dem2d_engine::cell_stress`]), then `force_x_<wall>`, `force_y_<wall>` (N) for each
 //! wall, the force the discs exert on it, wall names sanitised by [`sanitize_names`].
 
 use crate::atomic::write_atomic;
@@ -19,7 +21,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 /// The fixed columns, before the wall forces.
-pub const BASE_COLUMNS: [&str; 11] = [
+pub const BASE_COLUMNS: [&str; 15] = [
     "time",
     "step",
     "particles",
@@ -31,6 +33,10 @@ pub const BASE_COLUMNS: [&str; 11] = [
     "potential_energy",
     "total_energy",
     "max_overlap_ratio",
+    "stress_xx",
+    "stress_xy",
+    "stress_yy",
+    "granular_temperature",
 ];
 
 /// Column-safe wall names: ASCII letters, digits and `_` kept, anything else becomes `_`; an
@@ -131,7 +137,7 @@ impl CsvWriter {
             if line.trim().is_empty() {
                 continue;
             }
-            let row = parse_row(path, line, k + 2, 11 + 2 * names.len())?;
+            let row = parse_row(path, line, k + 2, BASE_COLUMNS.len() + 2 * names.len())?;
             if row[0] > time {
                 break;
             }
@@ -173,6 +179,10 @@ impl CsvWriter {
             fmt_f64(s.potential_energy),
             fmt_f64(s.total_energy()),
             fmt_f64(s.max_overlap_ratio),
+            fmt_f64(s.stress.map_or(f64::NAN, |t| t[0])),
+            fmt_f64(s.stress.map_or(f64::NAN, |t| t[1])),
+            fmt_f64(s.stress.map_or(f64::NAN, |t| t[2])),
+            fmt_f64(s.granular_temperature),
         ];
         for f in forces {
             cells.push(fmt_f64(f.x));

@@ -144,7 +144,7 @@ fn snapshots_csv_pvd_and_plots_read_back() {
             "column {col} in {header:?}"
         );
     }
-    assert_eq!(header.len(), 11 + 8);
+    assert_eq!(header.len(), 15 + 8);
     assert_eq!(rows.len(), 3);
     let col = |n: &str| header.iter().position(|h| h == n).unwrap();
     for (row, (s, _, _)) in rows.iter().zip(&expected) {
@@ -158,6 +158,14 @@ fn snapshots_csv_pvd_and_plots_read_back() {
             row[col("total_energy")].to_bits(),
             s.total_energy().to_bits()
         );
+        assert_eq!(
+            row[col("granular_temperature")].to_bits(),
+            s.granular_temperature.to_bits()
+        );
+        let stress = s.stress.unwrap_or([f64::NAN; 3]);
+        for (k, c) in ["stress_xx", "stress_xy", "stress_yy"].iter().enumerate() {
+            assert_eq!(row[col(c)].to_bits(), stress[k].to_bits(), "{c}");
+        }
     }
     assert!(
         rows[0][col("force_y_floor")] < 0.0,

@@ -41,6 +41,7 @@ mod build;
 pub mod error;
 pub mod load;
 pub mod paths;
+mod periodic;
 pub mod schema;
 pub mod validate;
 

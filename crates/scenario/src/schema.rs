@@ -53,7 +53,8 @@ pub struct ScenarioFile {
     pub sinks: Vec<SinkFile>,
 }
 
-/// `[domain]`: the run stops when a disc centre leaves this box.
+/// `[domain]`: the run stops when a disc centre leaves this box; along a periodic axis the box
+/// is the periodic cell.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DomainFile {
@@ -61,6 +62,16 @@ pub struct DomainFile {
     pub min: Pair,
     /// Upper-right corner (m).
     pub max: Pair,
+    /// Periodic axes: `[]` (default), `["x"]`, `["y"]` or `["x", "y"]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub periodic: Option<Vec<String>>,
+    /// Lees–Edwards shear rate γ̇ (1/s) of a doubly periodic cell. Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear_rate: Option<f64>,
+    /// Start the discs on the shear profile u_x = γ̇ (y − y_mid) (added to their velocity).
+    /// Default false.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_profile: Option<bool>,
 }
 
 /// `[[materials]]`.
@@ -341,17 +352,25 @@ pub struct LatticeFile {
     pub nx: u32,
     /// Rows.
     pub ny: u32,
-    /// Centre distance of neighbours (m). Default 2 × radius.
+    /// Centre distance of neighbours (m). Default 2 × radius (required with `size`).
     pub spacing: Option<f64>,
-    /// Radius (m).
-    pub radius: f64,
+    /// Radius (m); excludes `size`.
+    pub radius: Option<f64>,
+    /// Size distribution of the discs on the sites; excludes `radius`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size: Option<SizeFile>,
     /// Material name.
     pub material: String,
     /// Each centre moves by a uniform random amount in [−jitter, jitter] per axis (m). Default 0.
     pub jitter: Option<f64>,
     /// Velocity of every disc (m/s). Default [0, 0].
     pub velocity: Option<Pair>,
-    /// Seed of the jitter (combined with the file's seed). Default: the lattice's index.
+    /// Standard deviation σ of a random Gaussian velocity per component (m/s), made zero-mean
+    /// over the entry after drawing. Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_spread: Option<f64>,
+    /// Seed of the jitter, the sizes and the velocities (combined with the file's seed).
+    /// Default: the lattice's index.
     pub seed: Option<u64>,
 }
 
@@ -373,6 +392,10 @@ pub struct FillFile {
     pub material: String,
     /// Velocity of every disc (m/s). Default [0, 0].
     pub velocity: Option<Pair>,
+    /// Standard deviation σ of a random Gaussian velocity per component (m/s), made zero-mean
+    /// over the entry after drawing. Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_spread: Option<f64>,
     /// Seed (combined with the file's seed). Default: the fill's index.
     pub seed: Option<u64>,
     /// Random placements tried per disc before giving up. Default 1000.

@@ -6,12 +6,13 @@
 
 use crate::error::ScenarioError;
 use crate::load::{did_you_mean, Context};
+use crate::periodic;
 use crate::schema::*;
 use dem2d_engine::contact::geometry::distance_squared_to_segment;
 use dem2d_engine::{
-    critical_time_step, Aabb, BroadPhase, Damping, DiscInit, EngineError, MassModel, Material,
-    MaterialTable, NormalForceMode, Params, Rng, Sink, SizeDistribution, Source, Vec2, Wall,
-    WallMotion,
+    critical_time_step, Aabb, Boundary, BroadPhase, Damping, DiscInit, EngineError, MassModel,
+    Material, MaterialTable, NormalForceMode, Params, Rng, Sink, SizeDistribution, Source, Vec2,
+    Wall, WallMotion,
 };
 use std::collections::HashMap;
 
@@ -302,6 +303,8 @@ impl V<'_> {
 struct Grid {
     cell: f64,
     cells: HashMap<(i64, i64), Vec<u32>>,
+    /// The periodic cell: queries also look at the images of the point.
+    boundary: Option<Boundary>,
 }
 
 impl Grid {
@@ -313,6 +316,14 @@ impl Grid {
                 1.0
             },
             cells: HashMap::new(),
+            boundary: None,
+        }
+    }
+    /// The separation b − a (m): the nearest image on a periodic cell (offset 0 at the start).
+    fn sep(&self, a: Vec2, b: Vec2) -> Vec2 {
+        match &self.boundary {
+            Some(bd) => bd.nearest(a, b, 0.0),
+            None => b - a,
         }
     }
     fn key(&self, p: Vec2) -> (i64, i64) {
@@ -326,6 +337,31 @@ impl Grid {
         self.cells.entry(k).or_default().push(i as u32);
     }
     fn near(&self, p: Vec2, mut f: impl FnMut(usize) -> bool) -> bool {
+        let Some(b) = self.boundary else {
+            return self.near_one(p, &mut f);
+        };
+        // The point and its images (discs are in the cell, so one image along each axis
+        // suffices); each disc is met once per image, and the callers measure by `sep`.
+        let xs = if b.px {
+            vec![-b.l.x, 0.0, b.l.x]
+        } else {
+            vec![0.0]
+        };
+        let ys = if b.py {
+            vec![-b.l.y, 0.0, b.l.y]
+        } else {
+            vec![0.0]
+        };
+        for &dy in &ys {
+            for &dx in &xs {
+                if !self.near_one(p + Vec2::new(dx, dy), &mut f) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+    fn near_one(&self, p: Vec2, f: &mut impl FnMut(usize) -> bool) -> bool {
         let (cx, cy) = self.key(p);
         for dy in -1..=1i64 {
             for dx in -1..=1i64 {
@@ -605,8 +641,11 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     for (i, d) in raw.discs.iter().enumerate() {
         r_max = r_max.max(v.positive(&format!("discs[{i}].radius"), d.radius, "m")?);
     }
+    let mut lattice_sizes = Vec::new();
     for (i, l) in raw.lattices.iter().enumerate() {
-        r_max = r_max.max(v.positive(&format!("lattices[{i}].radius"), l.radius, "m")?);
+        let (dist, _) = v.size(&format!("lattices[{i}]"), l.radius, &l.size)?;
+        r_max = r_max.max(dist.max_radius());
+        lattice_sizes.push(dist);
     }
     let mut fill_sizes = Vec::new();
     for (i, f) in raw.fills.iter().enumerate() {
@@ -653,6 +692,21 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             Some(Aabb { min: lo, max: hi })
         }
     };
+    let periodicity = match (&raw.domain, &domain) {
+        (Some(d), Some(cell)) => periodic::periodicity(&|k, w, a| v.err(k, w, a), d, cell)?,
+        _ => Default::default(),
+    };
+    let boundary = Boundary::new(&periodicity, domain.as_ref());
+    // Along a periodic axis a disc needs only its centre in the cell.
+    let per = boundary.map_or([false; 2], |b| [b.px, b.py]);
+    if let Some(b) = &boundary {
+        periodic::check_walls(&|k, w, a| v.err(k, w, a), b, &walls, &wall_keys)?;
+        let skin = match broad_phase {
+            BroadPhase::VerletCells { skin } => skin.unwrap_or(0.2 * r_max),
+            BroadPhase::LinkedList => 0.0,
+        };
+        periodic::check_cell_size(&|k, w, a| v.err(k, w, a), b, r_max, skin)?;
+    }
     // Discs must lie within this box: the domain if given, else the walls' bounding box when
     // it has an area.
     let bound = domain.or_else(|| {
@@ -711,7 +765,17 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 &format!("at most {MAX_INITIAL_DISCS} initial discs in all"),
             ));
         }
-        let spacing = v.positive(&key("spacing"), l.spacing.unwrap_or(2.0 * l.radius), "m")?;
+        let size = &lattice_sizes[i];
+        let spacing = v.positive(
+            &key("spacing"),
+            l.spacing.unwrap_or(2.0 * size.max_radius()),
+            "m",
+        )?;
+        let spread = v.non_negative(
+            &key("velocity_spread"),
+            l.velocity_spread.unwrap_or(0.0),
+            "m/s",
+        )?;
         let jitter = v.non_negative(&key("jitter"), l.jitter.unwrap_or(0.0), "m")?;
         let velocity = v.pair(&key("velocity"), l.velocity.unwrap_or([0.0, 0.0]))?;
         let material = v.material(&key("material"), &l.material)?;
@@ -724,7 +788,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         };
         // Checked on the nominal centres, allowing for a jitter towards the inside, so that
         // this refuses only lattices the check of every disc below would refuse too.
-        let reach = (l.radius - jitter / (1.0 - OVERLAP_TOLERANCE)).max(0.0);
+        let reach = (size.max_radius() - jitter / (1.0 - OVERLAP_TOLERANCE)).max(0.0);
         let shifted = if l.ny > 1 { shift } else { 0.0 };
         let lo = o;
         let hi = o + Vec2::new(
@@ -732,7 +796,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             (l.ny - 1) as f64 * row,
         );
         if let Some(b) = bound {
-            if !(inside(b, lo, reach) && inside(b, hi, reach)) {
+            if !(inside(b, lo, reach, per) && inside(b, hi, reach, per)) {
                 return Err(v.err(
                     &key("nx"),
                     format!(
@@ -750,6 +814,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         r.velocity = Some([velocity.x, velocity.y]);
         r.seed = Some(lseed);
         let mut rng = Rng::seed_from_u64(mix_seed(seed, lseed, 1 + i as u64));
+        let first = discs.len();
         for jy in 0..l.ny {
             for ix in 0..l.nx {
                 let mut p = o + Vec2::new(
@@ -763,17 +828,24 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                     position: p,
                     velocity,
                     omega: 0.0,
-                    radius: l.radius,
+                    radius: size.sample(&mut rng),
                     material,
                 });
                 origin.push(format!("lattices[{i}]"));
             }
+        }
+        if spread > 0.0 {
+            // A stream of its own, so that the positions do not depend on the spread.
+            let mut vel = Rng::seed_from_u64(mix_seed(seed, lseed, 5000 + i as u64));
+            periodic::add_velocity_spread(&mut discs[first..], spread, &mut vel);
+            res.lattices[i].velocity_spread = Some(spread);
         }
     }
 
     // Overlaps among the discs so far, and with walls, and the bound.
     let cell = 2.0 * r_max.max(f64::MIN_POSITIVE);
     let mut grid = Grid::new(cell);
+    grid.boundary = boundary;
     for k in 0..discs.len() {
         check_disc(&v, &discs, &origin, &grid, k, &walls, bound, bound_name)?;
         grid.insert(k, discs[k].position);
@@ -794,6 +866,12 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             ));
         }
         let fseed = f.seed.unwrap_or(i as u64);
+        let spread = v.non_negative(
+            &key("velocity_spread"),
+            f.velocity_spread.unwrap_or(0.0),
+            "m/s",
+        )?;
+        let first = discs.len();
         let area = region.size().x * region.size().y;
         let (count, target_area) = match (f.count, f.fraction) {
             (Some(_), Some(_)) => {
@@ -875,14 +953,22 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 ));
             }
             let radius = dist.sample(&mut rng);
-            let lo = region.min + Vec2::splat(radius);
-            let hi = region.max - Vec2::splat(radius);
+            let mut lo = region.min + Vec2::splat(radius);
+            let mut hi = region.max - Vec2::splat(radius);
+            // A region spanning a periodic cell has no sides along that axis.
+            if let Some(b) = &boundary {
+                for a in 0..2 {
+                    if per[a] && region.min[a] <= b.lo[a] && region.max[a] >= b.hi[a] {
+                        (lo[a], hi[a]) = (b.lo[a], b.hi[a]);
+                    }
+                }
+            }
             let mut ok = None;
             for _ in 0..attempts {
                 let p = Vec2::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y));
                 let clear_discs = grid.near(p, |j| {
                     let s = discs[j].radius + radius;
-                    (discs[j].position - p).length_squared() >= s * s
+                    grid.sep(p, discs[j].position).length_squared() >= s * s
                 });
                 let clear_walls = walls
                     .iter()
@@ -918,7 +1004,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             });
             origin.push(format!("fills[{i}]"));
             if let Some(b) = bound {
-                if !inside(b, p, radius) {
+                if !inside(b, p, radius, per) {
                     return Err(v.err(
                         &key("region"),
                         format!("the region reaches outside {bound_name}"),
@@ -933,6 +1019,16 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         }
         if count.is_none() {
             res.fills[i].fraction = Some(target_area / area);
+        }
+        if spread > 0.0 {
+            let mut vel = Rng::seed_from_u64(mix_seed(seed, fseed, 6000 + i as u64));
+            periodic::add_velocity_spread(&mut discs[first..], spread, &mut vel);
+            res.fills[i].velocity_spread = Some(spread);
+        }
+    }
+    if let (Some(b), Some(d)) = (&boundary, &raw.domain) {
+        if d.initial_profile == Some(true) {
+            periodic::add_shear_profile(&mut discs, b);
         }
     }
 
@@ -977,7 +1073,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             ));
         }
         if let Some(b) = bound {
-            if !(inside(b, region.min, 0.0) && inside(b, region.max, 0.0)) {
+            if !(inside(b, region.min, 0.0, per) && inside(b, region.max, 0.0, per)) {
                 return Err(v.err(
                     &key("region"),
                     format!("the region reaches outside {bound_name}"),
@@ -1164,6 +1260,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         seed,
         max_overlap_ratio,
         domain,
+        periodic: periodicity,
         ..Params::default()
     };
     params
@@ -1188,13 +1285,16 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     })
 }
 
-fn inside(b: Aabb, p: Vec2, r: f64) -> bool {
+/// Whether a disc at `p` of radius `r` lies inside `b`; along a periodic axis (`per`) only its
+/// centre must.
+fn inside(b: Aabb, p: Vec2, r: f64, per: [bool; 2]) -> bool {
     let m = r * (1.0 - OVERLAP_TOLERANCE);
     let tol = 1e-9 * (b.size().x + b.size().y);
-    p.x - m >= b.min.x - tol
-        && p.x + m <= b.max.x + tol
-        && p.y - m >= b.min.y - tol
-        && p.y + m <= b.max.y + tol
+    let (mx, my) = (if per[0] { 0.0 } else { m }, if per[1] { 0.0 } else { m });
+    p.x - mx >= b.min.x - tol
+        && p.x + mx <= b.max.x + tol
+        && p.y - my >= b.min.y - tol
+        && p.y + my <= b.max.y + tol
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -1241,7 +1341,8 @@ fn check_disc(
         }
     }
     if let Some(b) = bound {
-        if !inside(b, d.position, d.radius) {
+        let per = grid.boundary.map_or([false; 2], |b| [b.px, b.py]);
+        if !inside(b, d.position, d.radius, per) {
             return Err(v.err(
                 &key,
                 format!(
@@ -1262,7 +1363,7 @@ fn check_disc(
     let mut clash = None;
     grid.near(d.position, |j| {
         let o = &discs[j];
-        let overlap = d.radius + o.radius - (d.position - o.position).length();
+        let overlap = d.radius + o.radius - grid.sep(d.position, o.position).length();
         if overlap > OVERLAP_TOLERANCE * d.radius.min(o.radius) {
             clash = Some((j, overlap));
             false

@@ -12,6 +12,7 @@
 pub mod grid;
 pub mod linked_list;
 pub mod neighbors;
+pub mod periodic;
 
 pub use grid::CellGrid;
 pub use linked_list::LinkedCellList;

@@ -3,7 +3,9 @@
 
 pub mod cundall_strack;
 pub mod geometry;
+pub mod image_pairs;
 pub mod store;
 
 pub use cundall_strack::{ContactForce, LawOptions, NormalForceMode};
+pub use image_pairs::ImagePairs;
 pub use store::{PairList, WallContactList};

@@ -1,0 +1,119 @@
+//! Candidate pairs across a periodic seam: (i, j) with i < j and the image of j that lies within
+//! reach of i (see [`crate::boundary`]), each with its history. The image is stored with the
+//! contact when the broad phase finds it, never recomputed from the positions.
+//!
+//! On a periodic cell no more than one image of j can be within R_i + R_j + skin of i (the cell
+//! holds at least two cells of that size across), so a contact is identified by its two discs
+//! alone: the history follows the pair from this list to the ordinary pair list and back when a
+//! disc is brought back into the cell.
+
+use super::store::ContactState;
+use crate::boundary::Image;
+
+/// Pairs with an image offset, sorted by (i, j).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ImagePairs {
+    /// First disc.
+    pub i: Vec<u32>,
+    /// Second disc (> i).
+    pub j: Vec<u32>,
+    /// The image of j seen by i (cells along x, y).
+    pub image: Vec<Image>,
+    /// History and last force (on i).
+    pub state: Vec<ContactState>,
+    /// Normal spring force (N), incremental mode only (else empty).
+    pub f_n: Vec<f64>,
+}
+
+impl ImagePairs {
+    /// Number of pairs.
+    pub fn len(&self) -> usize {
+        self.i.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.i.is_empty()
+    }
+
+    /// Removes every pair.
+    pub fn clear(&mut self) {
+        self.i.clear();
+        self.j.clear();
+        self.image.clear();
+        self.state.clear();
+        self.f_n.clear();
+    }
+
+    /// The index of the pair (a, b), a < b, if listed.
+    pub fn find(&self, a: u32, b: u32) -> Option<usize> {
+        let from = self.i.partition_point(|&x| x < a);
+        let to = from + self.i[from..].partition_point(|&x| x == a);
+        let k = from + self.j[from..to].partition_point(|&x| x < b);
+        (k < to && self.j[k] == b).then_some(k)
+    }
+
+    /// Appends a pair (callers append in (i, j) order).
+    pub fn push(&mut self, i: u32, j: u32, image: Image, state: ContactState, f_n: Option<f64>) {
+        self.i.push(i);
+        self.j.push(j);
+        self.image.push(image);
+        self.state.push(state);
+        if let Some(f) = f_n {
+            self.f_n.push(f);
+        }
+    }
+
+    /// Renumbers discs as [`super::store::PairList::remap`] does (`map[old] = new`, or
+    /// `u32::MAX` for a removed disc); a pair whose order flips gets the opposite image.
+    pub(crate) fn remap(&mut self, map: &[u32]) {
+        let incremental = !self.f_n.is_empty();
+        let mut entries: Vec<(u32, u32, Image, ContactState, f64)> = Vec::with_capacity(self.len());
+        for k in 0..self.len() {
+            let (a, b) = (map[self.i[k] as usize], map[self.j[k] as usize]);
+            if a == u32::MAX || b == u32::MAX {
+                continue;
+            }
+            let f_n = if incremental { self.f_n[k] } else { 0.0 };
+            let s = self.state[k].history();
+            if a < b {
+                entries.push((a, b, self.image[k], s, f_n));
+            } else {
+                let img = self.image[k];
+                entries.push((b, a, [-img[0], -img[1]], s, f_n));
+            }
+        }
+        entries.sort_unstable_by_key(|e| (e.0, e.1));
+        self.clear();
+        for (a, b, img, s, f_n) in entries {
+            self.push(a, b, img, s, incremental.then_some(f_n));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn find_and_remap_keep_order_history_and_flip_images() {
+        let mut p = ImagePairs::default();
+        let s = |f| ContactState {
+            f_s: f,
+            ..ContactState::default()
+        };
+        p.push(0, 3, [1, 0], s(1.0), None);
+        p.push(1, 2, [0, -1], s(2.0), None);
+        p.push(1, 4, [-1, 1], s(3.0), None);
+        assert_eq!(p.find(1, 4), Some(2));
+        assert_eq!(p.find(1, 3), None);
+        assert_eq!(p.find(5, 6), None);
+        // Reverse the order of the discs, removing disc 2.
+        p.remap(&[3, 2, u32::MAX, 1, 0]);
+        assert_eq!(p.i, vec![0, 1]);
+        assert_eq!(p.j, vec![2, 3]);
+        assert_eq!(p.image, vec![[1, -1], [-1, 0]]);
+        assert_eq!(p.state[0].f_s, 3.0);
+        assert_eq!(p.state[1].f_s, 1.0);
+    }
+}
