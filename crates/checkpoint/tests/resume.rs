@@ -180,3 +180,78 @@ fn every_variant_round_trips() {
     assert!(!s.wall_contacts.side.is_empty());
     assert_eq!(back.particles.material, s.particles.material);
 }
+
+/// A dense sheared layer in a Lees–Edwards cell: 12 × 12 discs of 5 mm on a square lattice of
+/// 10.1 mm, jittered along x, frictional, on the shear profile with random velocities.
+fn sheared(threads: usize) -> World {
+    let params = Params {
+        dt: 2e-6,
+        gravity: Vec2::ZERO,
+        threads,
+        domain: Some(Aabb::from_corners(Vec2::ZERO, Vec2::splat(0.1212))),
+        periodic: Periodicity {
+            x: true,
+            y: true,
+            shear_rate: 50.0,
+        },
+        ..Params::default()
+    };
+    let mat = Material {
+        name: "grain".into(),
+        density: 2500.0,
+        k_n: 1e5,
+        k_s: 1e5,
+        friction: 0.5,
+        cohesion: 0.0,
+        damping: Damping::Ratio(0.1),
+    };
+    let mut w = World::new(params, MaterialTable::new(vec![mat]).unwrap()).unwrap();
+    let mut rng = Rng::seed_from_u64(9);
+    for i in 0..12 {
+        for j in 0..12 {
+            let y = 0.00505 + 0.0101 * j as f64;
+            let x = 0.00505 + 0.0101 * i as f64 + rng.range(-5e-5, 5e-5);
+            let v = Vec2::new(
+                50.0 * (y - 0.0606) + rng.range(-0.3, 0.3),
+                rng.range(-0.3, 0.3),
+            );
+            w.add_disc(DiscInit {
+                position: Vec2::new(x, y),
+                velocity: v,
+                omega: 0.0,
+                radius: 0.005,
+                material: 0,
+            })
+            .unwrap();
+        }
+    }
+    w
+}
+
+#[test]
+fn a_sheared_lees_edwards_run_resumes_bit_identically() {
+    let mut straight = sheared(1);
+    for _ in 0..2 * T {
+        straight.step().unwrap();
+    }
+    // The offset has moved on and contacts across the sheared seam carry history.
+    assert!(straight.lees_edwards_offset() > 0.0);
+    let dir = temp_dir();
+    let mut first = sheared(1);
+    for _ in 0..T {
+        first.step().unwrap();
+    }
+    assert!(
+        first.images().state.iter().any(|s| s.f_s != 0.0),
+        "friction history across a seam must cross T"
+    );
+    let path = write_checkpoint(dir.path(), &first, 2).unwrap();
+    for threads in [1, 2] {
+        let mut resumed = load_world(&path, threads).unwrap();
+        assert_eq!(resumed.images(), first.images());
+        for _ in 0..T {
+            resumed.step().unwrap();
+        }
+        assert_same(&straight, &resumed);
+    }
+}
