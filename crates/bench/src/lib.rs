@@ -9,7 +9,10 @@
 //! - `dense`: a touching hexagonal lattice at rest on the floor between two side walls;
 //! - `settling`: the same lattice with spacing 1.1 d and a seeded jitter of ±0.04 d, falling
 //!   into a bed;
-//! - `flowing`: the dense block against the left wall of a box four times as wide, collapsing.
+//! - `flowing`: the dense block against the left wall of a box four times as wide, collapsing;
+//! - `shear`: the dense lattice (rows rounded up to an even number) filling a doubly periodic
+//!   Lees–Edwards cell sheared at γ̇ = 1 1/s from the linear profile, without walls, gravity or
+//!   global damping: the cost of the periodic cell against the same packing in the dense box.
 
 use dem2d_engine::*;
 use std::time::Instant;
@@ -26,7 +29,12 @@ pub enum Case {
     Settling,
     /// Collapsing column flowing along the floor.
     Flowing,
+    /// The dense lattice in a sheared Lees–Edwards cell.
+    Shear,
 }
+
+/// Shear rate of the `shear` case (1/s).
+pub const SHEAR_RATE: f64 = 1.0;
 
 impl std::str::FromStr for Case {
     type Err = String;
@@ -35,8 +43,9 @@ impl std::str::FromStr for Case {
             "dense" => Ok(Case::Dense),
             "settling" => Ok(Case::Settling),
             "flowing" => Ok(Case::Flowing),
+            "shear" => Ok(Case::Shear),
             _ => Err(format!(
-                "unknown case '{s}': allowed are dense, settling, flowing"
+                "unknown case '{s}': allowed are dense, settling, flowing, shear"
             )),
         }
     }
@@ -49,6 +58,7 @@ impl Case {
             Case::Dense => "dense",
             Case::Settling => "settling",
             Case::Flowing => "flowing",
+            Case::Shear => "shear",
         }
     }
 }
@@ -106,6 +116,9 @@ pub fn build(
     seed: u64,
 ) -> Result<World, EngineError> {
     let (nx, nrows) = lattice_size(particles);
+    if case == Case::Shear {
+        return build_shear(nx, nrows + nrows % 2, threads, seed);
+    }
     let d = DIAMETER;
     let r = 0.5 * d;
     let s = if case == Case::Settling { 1.1 * d } else { d };
@@ -158,6 +171,46 @@ pub fn build(
                 );
             }
             world.add_disc(DiscInit::at_rest(p, r, 0))?;
+        }
+    }
+    Ok(world)
+}
+
+/// The `shear` case: `nx` × `nrows` (even) touching discs on the hexagonal lattice, which
+/// tiles the periodic cell nx d × nrows d √3/2 exactly.
+fn build_shear(nx: usize, nrows: usize, threads: usize, seed: u64) -> Result<World, EngineError> {
+    let d = DIAMETER;
+    let row_height = d * 3f64.sqrt() / 2.0;
+    let size = Vec2::new(nx as f64 * d, nrows as f64 * row_height);
+    let params = Params {
+        dt: 1.6e-5,
+        gravity: Vec2::ZERO,
+        global_damping: 0.0,
+        mass_model: MassModel::SphereMassDiscInertia,
+        threads,
+        seed,
+        domain: Some(Aabb::from_corners(Vec2::ZERO, size)),
+        periodic: Periodicity {
+            x: true,
+            y: true,
+            shear_rate: SHEAR_RATE,
+        },
+        ..Params::default()
+    };
+    let mut world = World::new(params, materials())?;
+    world.reserve_discs(nx * nrows);
+    let y_mid = 0.5 * size.y;
+    for j in 0..nrows {
+        for i in 0..nx {
+            let p = Vec2::new(
+                0.25 * d + i as f64 * d + if j % 2 == 1 { 0.5 * d } else { 0.0 },
+                0.5 * row_height + j as f64 * row_height,
+            );
+            let v = Vec2::new(SHEAR_RATE * (p.y - y_mid), 0.0);
+            world.add_disc(DiscInit {
+                velocity: v,
+                ..DiscInit::at_rest(p, 0.5 * d, 0)
+            })?;
         }
     }
     Ok(world)

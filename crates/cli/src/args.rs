@@ -25,7 +25,7 @@ pub enum Command {
     Check(CheckArgs),
     /// Turn a run's output folder into PNG frames and an animated GIF (MP4 with ffmpeg).
     Render(RenderArgs),
-    /// Time a standard benchmark case (dense, settling, flowing).
+    /// Time a standard benchmark case (dense, settling, flowing, shear).
     Bench(BenchArgs),
     /// Coarse-grain a finished run into continuum fields (.vti, CSV profiles, PNG maps).
     Fields(FieldsArgs),
@@ -111,7 +111,7 @@ pub struct RenderArgs {
 /// `dem2d bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Case: dense, settling or flowing.
+    /// Case: dense, settling, flowing or shear (the dense lattice in a Lees–Edwards cell).
     #[arg(long, default_value = "dense")]
     pub case: String,
     /// Number of discs (1e4, 1e5, 1e6 give the lattices; `1e5` and `100000` both work).

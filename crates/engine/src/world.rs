@@ -147,6 +147,8 @@ pub struct World {
     /// [0, L_x)); the images use s + γ̇ L_y (t − t_build) until the next build.
     build_step: u64,
     build_offset: f64,
+    /// 2 R_max + skin at the last build (m): the reach of a candidate pair.
+    build_reach: f64,
     /// Per wall: whether it spans the periodic cell along x, along y (it is then an infinite
     /// line along that axis), and the end points the contact law and the broad phase use.
     wall_span: Vec<[bool; 2]>,
@@ -213,6 +215,7 @@ impl World {
             periodic_builder: PeriodicBuilder::default(),
             build_step: 0,
             build_offset: 0.0,
+            build_reach: 0.0,
             wall_span: Vec::new(),
             wall_p_eff: Vec::new(),
             wall_q_eff: Vec::new(),
@@ -515,14 +518,17 @@ impl World {
         let wall_p = self.wall_ends().0;
         let walls_moved = (0..self.walls.len())
             .any(|k| (wall_p[k] - self.wall_p_build[k]).length_squared() > half2);
-        // Across a sheared seam a pair's separation also changes by the offset's drift: the
-        // lists hold while 2 max|Δx| + |Δs| stays within the skin.
-        let drift = (self.image_offset() - self.build_offset).abs();
-        let moved = if drift > 0.0 {
-            let half = 0.5 * self.build_skin;
-            self.max_disp2.sqrt() + 0.5 * drift > half
-        } else {
-            self.max_disp2 > half2
+        // In a sheared cell the displacements are measured from the affine flow, which moves
+        // two discs within reach (|Δy| ≤ 2 R_max + skin) apart by at most γ̇ (2 R_max + skin) t;
+        // across the seam the images move with the same flow. The lists hold while
+        // 2 max|δx| + γ̇ (2 R_max + skin) t stays within the skin.
+        let moved = match &self.boundary {
+            Some(b) if b.sheared() => {
+                let t = (self.step - self.build_step) as f64 * self.params.dt;
+                2.0 * self.max_disp2.sqrt() + b.shear_rate.abs() * self.build_reach * t
+                    > self.build_skin
+            }
+            _ => self.max_disp2 > half2,
         };
         if !(self.needs_rebuild || linked || moved || walls_moved) {
             return Ok(());
@@ -552,6 +558,7 @@ impl World {
             }
             self.build_offset = s;
             self.build_step = self.step;
+            self.build_reach = 2.0 * self.particles.max_radius() + skin;
             let p = &self.particles;
             if let Err(e) = self.periodic_builder.build(
                 &b,
@@ -704,6 +711,13 @@ impl World {
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let offset = self.image_offset();
+        let (affine, affine_y_mid) = match &self.boundary {
+            Some(b) if b.sheared() => (
+                b.shear_rate * ((self.step + 1 - self.build_step) as f64 * self.params.dt),
+                0.5 * (b.lo.y + b.hi.y),
+            ),
+            _ => (0.0, 0.0),
+        };
         let (wall_p, wall_q) = if self.boundary.is_some() {
             (&self.wall_p_eff, &self.wall_q_eff)
         } else {
@@ -730,6 +744,8 @@ impl World {
             inv_inertia: &p.inv_inertia,
             material: &p.material,
             x_build: &self.x_build,
+            affine,
+            affine_y_mid,
             first: &self.pairs.first,
             j: &self.pairs.j,
             wall_first: &wc.first,
@@ -1296,6 +1312,7 @@ impl World {
         world.alike = world.all_alike();
         // The discs are those of the last build (any change since sets `needs_rebuild`).
         world.build_skin = world.skin();
+        world.build_reach = 2.0 * world.particles.max_radius() + world.build_skin;
         Ok(world)
     }
 

@@ -301,3 +301,48 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_sheared_cell_with_the_affine_skin_test_misses_no_contact() {
+    // A dense layer sheared fast (γ̇ L_y = 5 m/s) with random velocities: at every step, the
+    // touching pairs found by an all-pairs minimum-image search are exactly those the lists
+    // report (the skin test measures displacements from the affine flow).
+    let dt = 2e-6;
+    let gamma = 50.0;
+    let mut w = World::new(periodic_params(dt, true, true, gamma), table(0.1, 0.5, 0.0)).unwrap();
+    let mut rng = Rng::seed_from_u64(5);
+    for i in 0..9 {
+        for j in 0..9 {
+            let p = Vec2::new(0.0056 + 0.0111 * i as f64, 0.0056 + 0.0111 * j as f64);
+            let v = Vec2::new(
+                gamma * (p.y - 0.05) + rng.range(-0.5, 0.5),
+                rng.range(-0.5, 0.5),
+            );
+            w.add_disc(disc(p, v, R)).unwrap();
+        }
+    }
+    let mut touching_steps = 0;
+    for _ in 0..3000 {
+        w.step().unwrap();
+        let b = *w.boundary().unwrap();
+        let s = w.lees_edwards_offset();
+        let p = w.particles();
+        let mut brute = 0;
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                if b.nearest(p.position[i], p.position[j], s).length() < 2.0 * R {
+                    brute += 1;
+                }
+            }
+        }
+        let mut listed = 0;
+        w.for_each_contact(|c| listed += matches!(c.b, Partner::Disc(_)) as usize);
+        assert_eq!(listed, brute, "step {}", w.step_count());
+        touching_steps += brute;
+    }
+    assert!(
+        touching_steps > 1000,
+        "the discs collided ({touching_steps} contact-steps)"
+    );
+    assert!(w.builds() > 3);
+}
