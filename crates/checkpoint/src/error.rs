@@ -26,17 +26,18 @@ pub enum CheckpointError {
     },
     /// The file is a checkpoint of another format version.
     #[error(
-        "{}: checkpoint format version {found}{}, this dem2d ({}) reads {expected}",
+        "{}: checkpoint format version {found}{}, this dem2d ({}) reads versions {} to {expected}",
         .path.display(),
         .writer.as_ref().map(|w| format!(" (written by dem2d {w})")).unwrap_or_default(),
-        crate::DEM2D_VERSION
+        crate::DEM2D_VERSION,
+        crate::format::OLDEST_READABLE_VERSION
     )]
     Version {
         /// The file.
         path: PathBuf,
         /// Format version in the file.
         found: u32,
-        /// Format version this build reads.
+        /// Newest format version this build reads.
         expected: u32,
         /// Version of dem2d that wrote the file, when it can be read.
         writer: Option<String>,

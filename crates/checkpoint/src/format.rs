@@ -26,8 +26,12 @@ use std::path::Path;
 /// The first 8 bytes of every checkpoint.
 pub const MAGIC: &[u8; 8] = b"DEM2DCKP";
 
-/// Version of the layout written by this build; a file of another version is refused.
-pub const FORMAT_VERSION: u32 = 1;
+/// Version of the layout written by this build. Version 1 (no rotating or servo walls, no
+/// `wall_q_build`) is still read; any other version is refused.
+pub const FORMAT_VERSION: u32 = 2;
+
+/// The oldest format version this build reads.
+pub const OLDEST_READABLE_VERSION: u32 = 1;
 
 /// Version of dem2d recorded in the files this build writes.
 pub const DEM2D_VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -86,13 +90,19 @@ impl Writer {
 
 /// Encodes a complete checkpoint file: header, body and CRC-32.
 pub fn encode_state(state: &WorldState) -> Vec<u8> {
+    encode_state_version(state, FORMAT_VERSION)
+}
+
+/// Encodes in format `version` (this one, or 1 for a state without rotating or servo walls:
+/// the tests' way to make files of the older layout).
+fn encode_state_version(state: &WorldState, version: u32) -> Vec<u8> {
     let mut body = Writer { buf: Vec::new() };
-    write_state(&mut body, state);
+    write_state(&mut body, state, version);
     let mut w = Writer {
         buf: Vec::with_capacity(body.buf.len() + 64),
     };
     w.buf.extend_from_slice(MAGIC);
-    w.u32(FORMAT_VERSION);
+    w.u32(version);
     w.u32(DEM2D_VERSION.len() as u32);
     w.buf.extend_from_slice(DEM2D_VERSION.as_bytes());
     w.u64(body.buf.len() as u64);
@@ -102,7 +112,7 @@ pub fn encode_state(state: &WorldState) -> Vec<u8> {
     w.buf
 }
 
-fn write_state(w: &mut Writer, s: &WorldState) {
+fn write_state(w: &mut Writer, s: &WorldState, version: u32) {
     let WorldState {
         params,
         materials,
@@ -117,6 +127,7 @@ fn write_state(w: &mut Writer, s: &WorldState) {
         next_id,
         x_build,
         wall_p_build,
+        wall_q_build,
         max_disp2,
         needs_rebuild,
         builds,
@@ -134,6 +145,9 @@ fn write_state(w: &mut Writer, s: &WorldState) {
     w.u32(*next_id);
     w.seq(x_build, |w, &v| w.vec2(v));
     w.seq(wall_p_build, |w, &v| w.vec2(v));
+    if version >= 2 {
+        w.seq(wall_q_build, |w, &v| w.vec2(v));
+    }
     w.f64(*max_disp2);
     w.bool(*needs_rebuild);
     w.u64(*builds);
@@ -261,6 +275,10 @@ fn write_wall(w: &mut Writer, wall: &Wall) {
     w.vec2(*p);
     w.vec2(*q);
     w.usize(*material);
+    write_motion(w, motion);
+}
+
+fn write_motion(w: &mut Writer, motion: &WallMotion) {
     match motion {
         WallMotion::Fixed => w.u8(0),
         WallMotion::Constant(v) => {
@@ -283,6 +301,34 @@ fn write_wall(w: &mut Writer, wall: &Wall) {
             w.vec2(*amplitude);
             w.f64(*frequency);
             w.f64(*phase);
+        }
+        WallMotion::Rotation {
+            centre,
+            omega,
+            translation,
+        } => {
+            w.u8(4);
+            w.vec2(*centre);
+            w.f64(*omega);
+            write_motion(w, translation);
+        }
+        WallMotion::Servo(Servo {
+            pressure,
+            direction,
+            gain,
+            max_speed,
+            tangential,
+            displacement,
+            speed,
+        }) => {
+            w.u8(5);
+            w.f64(*pressure);
+            w.vec2(*direction);
+            w.f64(*gain);
+            w.f64(*max_speed);
+            w.vec2(*tangential);
+            w.f64(*displacement);
+            w.f64(*speed);
         }
     }
 }
@@ -580,7 +626,7 @@ pub fn decode_state(bytes: &[u8], path: &Path) -> Result<WorldState, CheckpointE
     // The dem2d version string that follows the format version is part of every version's
     // header, as is the CRC-32 of everything before the last 4 bytes.
     let writer = read_version_string(&mut r);
-    if version != FORMAT_VERSION {
+    if !(OLDEST_READABLE_VERSION..=FORMAT_VERSION).contains(&version) {
         let crc_ok = bytes.len() >= 16 && {
             let (data, tail) = bytes.split_at(bytes.len() - 4);
             crc32(data).to_le_bytes() == tail
@@ -643,7 +689,7 @@ pub fn decode_state(bytes: &[u8], path: &Path) -> Result<WorldState, CheckpointE
         buf: data,
         pos: r.pos,
     };
-    let state = read_state(&mut body).map_err(malformed)?;
+    let state = read_state(&mut body, version).map_err(malformed)?;
     if body.remaining() != 0 {
         return Err(malformed(format!(
             "{} unread bytes after the last field",
@@ -712,11 +758,11 @@ fn check_state(s: &WorldState) -> DecodeResult<()> {
     Ok(())
 }
 
-fn read_state(r: &mut Reader) -> DecodeResult<WorldState> {
+fn read_state(r: &mut Reader, version: u32) -> DecodeResult<WorldState> {
     let params = read_params(r)?;
     let materials = r.seq(57, "materials", read_material)?;
     let particles = read_particles(r)?;
-    let walls = r.seq(49, "walls", read_wall)?;
+    let walls = r.seq(49, "walls", |r| read_wall(r, version))?;
     let pairs = read_pairs(r)?;
     let wall_contacts = read_wall_contacts(r)?;
     let sources = r.seq(122, "sources", read_source)?;
@@ -726,6 +772,14 @@ fn read_state(r: &mut Reader) -> DecodeResult<WorldState> {
     let next_id = r.u32("next_id")?;
     let x_build = r.seq(16, "x_build", |r| r.vec2("x_build"))?;
     let wall_p_build = r.seq(16, "wall_p_build", |r| r.vec2("wall_p_build"))?;
+    let wall_q_build = if version >= 2 {
+        r.seq(16, "wall_q_build", |r| r.vec2("wall_q_build"))?
+    } else {
+        // Version 1 walls only translate: the end keeps its offset from the start.
+        (wall_p_build.iter().zip(&walls))
+            .map(|(&p, w)| p + (w.q - w.p))
+            .collect()
+    };
     let max_disp2 = r.f64("max_disp2")?;
     let needs_rebuild = r.bool("needs_rebuild")?;
     let builds = r.u64("builds")?;
@@ -743,6 +797,7 @@ fn read_state(r: &mut Reader) -> DecodeResult<WorldState> {
         next_id,
         x_build,
         wall_p_build,
+        wall_q_build,
         max_disp2,
         needs_rebuild,
         builds,
@@ -837,12 +892,25 @@ fn read_particles(r: &mut Reader) -> DecodeResult<Particles> {
     })
 }
 
-fn read_wall(r: &mut Reader) -> DecodeResult<Wall> {
+fn read_wall(r: &mut Reader, version: u32) -> DecodeResult<Wall> {
     let name = r.string("wall.name")?;
     let p = r.vec2("wall.p")?;
     let q = r.vec2("wall.q")?;
     let material = r.usize("wall.material")?;
-    let motion = match r.tag(4, "wall.motion")? {
+    let motion = read_motion(r, version, true)?;
+    Ok(Wall {
+        name,
+        p,
+        q,
+        material,
+        motion,
+    })
+}
+
+/// A wall's motion; rotations and servos from version 2 on, and not inside a rotation.
+fn read_motion(r: &mut Reader, version: u32, outer: bool) -> DecodeResult<WallMotion> {
+    let tags = if version >= 2 && outer { 6 } else { 4 };
+    Ok(match r.tag(tags, "wall.motion")? {
         0 => WallMotion::Fixed,
         1 => WallMotion::Constant(r.vec2("wall.motion.velocity")?),
         2 => WallMotion::Piecewise(r.seq(24, "wall.motion.segments", |r| {
@@ -851,18 +919,25 @@ fn read_wall(r: &mut Reader) -> DecodeResult<Wall> {
                 r.vec2("wall.motion.velocity")?,
             ))
         })?),
-        _ => WallMotion::Periodic {
+        3 => WallMotion::Periodic {
             amplitude: r.vec2("wall.motion.amplitude")?,
             frequency: r.f64("wall.motion.frequency")?,
             phase: r.f64("wall.motion.phase")?,
         },
-    };
-    Ok(Wall {
-        name,
-        p,
-        q,
-        material,
-        motion,
+        4 => WallMotion::Rotation {
+            centre: r.vec2("wall.motion.centre")?,
+            omega: r.f64("wall.motion.omega")?,
+            translation: Box::new(read_motion(r, version, false)?),
+        },
+        _ => WallMotion::Servo(Servo {
+            pressure: r.f64("wall.motion.pressure")?,
+            direction: r.vec2("wall.motion.direction")?,
+            gain: r.f64("wall.motion.gain")?,
+            max_speed: r.f64("wall.motion.max_speed")?,
+            tangential: r.vec2("wall.motion.tangential")?,
+            displacement: r.f64("wall.motion.displacement")?,
+            speed: r.f64("wall.motion.speed")?,
+        }),
     })
 }
 
@@ -979,4 +1054,86 @@ fn read_sink(r: &mut Reader) -> DecodeResult<Sink> {
         region: r.aabb("sink.region")?,
         removed: r.u64("sink.removed")?,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A world with a fixed and a translating wall and discs touching them, stepped a little.
+    fn translating_world() -> World {
+        let m = Material {
+            name: "m".into(),
+            density: 2500.0,
+            k_n: 1e5,
+            k_s: 1e5,
+            friction: 0.4,
+            cohesion: 0.0,
+            damping: Damping::Ratio(0.2),
+        };
+        let params = Params {
+            dt: 1e-5,
+            threads: 1,
+            ..Params::default()
+        };
+        let mut w = World::new(params, MaterialTable::new(vec![m]).unwrap()).unwrap();
+        let floor = Wall::fixed("floor", Vec2::new(-0.1, 0.0), Vec2::new(0.1, 0.0), 0);
+        w.add_wall(floor).unwrap();
+        let mut paddle = Wall::fixed("paddle", Vec2::new(0.05, 0.0), Vec2::new(0.05, 0.05), 0);
+        paddle.motion = WallMotion::Constant(Vec2::new(-0.1, 0.0));
+        w.add_wall(paddle).unwrap();
+        for k in 0..8 {
+            let x = Vec2::new(-0.035 + 0.01 * k as f64, 0.0049);
+            w.add_disc(DiscInit::at_rest(x, 0.005, 0)).unwrap();
+        }
+        for _ in 0..300 {
+            w.step().unwrap();
+        }
+        w
+    }
+
+    #[test]
+    fn version_1_files_are_read_and_resume_the_same() {
+        let world = translating_world();
+        let state = world.to_state();
+        let path = Path::new("v1.bin");
+        let v1 = encode_state_version(&state, 1);
+        assert_eq!(u32::from_le_bytes([v1[8], v1[9], v1[10], v1[11]]), 1);
+        let read = decode_state(&v1, path).unwrap();
+        // The end points at the last build follow from the start points for translations.
+        assert_eq!(read.wall_q_build, state.wall_q_build);
+        let (mut a, mut b) = (
+            World::from_state(state).unwrap(),
+            World::from_state(read).unwrap(),
+        );
+        for _ in 0..300 {
+            a.step().unwrap();
+            b.step().unwrap();
+        }
+        assert_eq!(a.state_hash(), b.state_hash());
+        // Version 2 is what this build writes.
+        let v2 = encode_state(&a.to_state());
+        assert_eq!(u32::from_le_bytes([v2[8], v2[9], v2[10], v2[11]]), 2);
+    }
+
+    #[test]
+    fn version_1_has_no_rotation_or_servo_tags() {
+        let mut world = translating_world().to_state();
+        world.walls[1].motion = WallMotion::Rotation {
+            centre: Vec2::ZERO,
+            omega: 1.0,
+            translation: Box::new(WallMotion::Fixed),
+        };
+        let v1 = encode_state_version(&world, 1);
+        let e = decode_state(&v1, Path::new("x.bin"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("wall.motion") && e.contains("unknown variant tag 4"),
+            "{e}"
+        );
+        let v2 = encode_state(&world);
+        let back = decode_state(&v2, Path::new("x.bin")).unwrap();
+        assert_eq!(back.walls[1].motion, world.walls[1].motion);
+    }
 }

@@ -63,5 +63,5 @@ pub use sweep::Kernels;
 pub use threads::Threads;
 pub use timestep::critical_time_step;
 pub use tuner::Lanes;
-pub use walls::{Wall, WallMotion, Walls};
+pub use walls::{Servo, Wall, WallMotion, Walls};
 pub use world::{ContactView, Partner, World};

@@ -45,6 +45,8 @@ pub struct WorldState {
     pub x_build: Vec<Vec2>,
     /// Wall start points at the last build (m).
     pub wall_p_build: Vec<Vec2>,
+    /// Wall end points at the last build (m).
+    pub wall_q_build: Vec<Vec2>,
     /// Largest squared displacement since the last build (m²).
     pub max_disp2: f64,
     /// Whether the next step must rebuild the lists.
@@ -134,6 +136,13 @@ impl World {
         }
         for s in self.sinks() {
             h.u64(s.removed);
+        }
+        // Servo walls only, so that the hash of a run without one is unchanged.
+        for w in &self.walls().walls {
+            if let crate::walls::WallMotion::Servo(s) = &w.motion {
+                h.f64(s.displacement);
+                h.f64(s.speed);
+            }
         }
         h.finish()
     }

@@ -71,6 +71,9 @@ pub(crate) struct SweepInput<'a> {
     pub wall_p: &'a [Vec2],
     pub wall_q: &'a [Vec2],
     pub wall_velocity: &'a [Vec2],
+    /// Angular velocity (rad/s) and centre of rotation (m) of each wall (see `walls.rs`).
+    pub wall_omega: &'a [f64],
+    pub wall_centre: &'a [Vec2],
     pub wall_material: &'a [u16],
     pub table: &'a MaterialTable,
     pub law: LawOptions,
@@ -385,8 +388,8 @@ const NO_COEFFS: ContactCoeffs = ContactCoeffs {
     cohesion: 0.0,
 };
 
-/// The disc–wall law for candidate `q` of disc `i`: the wall is body b with its velocity, no
-/// rotation and infinite mass (spec §3, "Decision — walls"). Returns the force on the disc and
+/// The disc–wall law for candidate `q` of disc `i`: the wall is body b with its velocity (plus
+/// ω × r at the contact point for a rotating wall) and infinite mass (spec §3, "Decision — walls"). Returns the force on the disc and
 /// F_s + D_s when touching.
 #[inline(always)]
 fn wall_law<const WANT: bool, const INC: bool>(
@@ -436,7 +439,12 @@ fn wall_law<const WANT: bool, const INC: bool>(
     }
     let e = d / dist; // from the disc towards the wall
     let t = tangent(e);
-    let dv = a.v - inp.wall_velocity[w];
+    let mut v_wall = inp.wall_velocity[w];
+    if inp.wall_omega[w] != 0.0 {
+        // A rotating wall: ω × r at the contact point a.x + d, the closest point of the wall.
+        v_wall += inp.wall_omega[w] * (a.x + d - inp.wall_centre[w]).perp();
+    }
+    let dv = a.v - v_wall;
     let v_n = dv.dot(e);
     let v_s = dv.dot(t) - a.w_r;
     let pc = inp

@@ -1,13 +1,17 @@
-//! Straight walls: segments P→Q with a material and a prescribed rigid translation (spec §2,
+//! Straight walls: segments P→Q with a material and a prescribed rigid motion (spec §2,
 //! §3 "Decision — walls").
 //!
-//! A wall's end points at time t are P₀ + d(t), Q₀ + d(t), where d is the displacement of its
-//! motion. The contact law uses the wall's velocity at the half step t − Δt/2, the same instant
-//! as the discs' velocities. The engine sums the force each wall receives from the discs.
+//! A translating wall's end points at time t are P₀ + d(t), Q₀ + d(t), where d is the
+//! displacement of its motion. A rotating wall ([`WallMotion::Rotation`]) turns rigidly at ω
+//! about a centre that itself translates by d(t): X(t) = C₀ + d(t) + R(ωt)(X₀ − C₀). A servo
+//! wall ([`WallMotion::Servo`]) moves along a direction so as to hold a pressure, from the force
+//! of the step before. The contact law uses the wall's velocity at the half step t − Δt/2, the
+//! same instant as the discs' velocities; at a contact point x the wall's velocity is
+//! v + ω × (x − C(t)). The engine sums the force each wall receives from the discs.
 
 use crate::math::Vec2;
 
-/// A prescribed rigid translation of a wall.
+/// A prescribed rigid motion of a wall.
 #[derive(Debug, Clone, PartialEq)]
 pub enum WallMotion {
     /// The wall does not move.
@@ -26,10 +30,85 @@ pub enum WallMotion {
         /// Phase φ (rad).
         phase: f64,
     },
+    /// Rigid rotation at a constant angular velocity about a centre, the centre carried by a
+    /// translation: X(t) = C₀ + d(t) + R(ωt)(X₀ − C₀).
+    Rotation {
+        /// Centre of rotation C₀ at t = 0 (m).
+        centre: Vec2,
+        /// Angular velocity ω (rad/s), counter-clockwise positive.
+        omega: f64,
+        /// Translation of the centre (any motion but a rotation or a servo).
+        translation: Box<WallMotion>,
+    },
+    /// Pressure-controlled motion along a direction (see [`Servo`]).
+    Servo(Servo),
+}
+
+/// A servo-controlled wall: it advances along `direction` (into the bed) at the speed
+///
+/// v = clamp(g (P − p), −v_max, v_max),   p = −F·u / L,
+///
+/// where F is the force the discs exerted on the wall in the step before (N), u the unit
+/// `direction`, L the wall's length across u (m) and p the pressure it measures (N/m); and
+/// besides at the constant `tangential` velocity. Explicit in time: the speed of the half step
+/// t_N + Δt/2 follows from the force computed at t_N.
+///
+/// Stability. While the discs under the wall hold still (the stiffest response a bed can
+/// give), n_c touching discs with contact stiffness k_n and dashpot c_n = β k_n make the wall
+/// force f_n = K x_n + C v_n (K = n_c k_n, C = n_c c_n; x_n the wall's advance, v_n the speed
+/// of the step before). With v_{n+1} = −(g/L) e_n for the force error e_n, the error obeys
+/// e_{n+1} = (1 − a − b) e_n + b e_{n−1}, a = g K Δt / L, b = g C / L, which is stable (Jury's
+/// conditions) for a + 2b < 2 and b < 1, and does not ring for a + 2b ≤ 1. At most
+/// L / (2 r_min) discs fit side by side along the wall, hence the limit
+///
+/// g ≤ g_max = 2 r_min / (k_n (Δt + 2β))   ([`Servo::max_gain`]),
+///
+/// with k_n and β the stiffest and most damped disc–wall contact, at which a + 2b ≤ 1 against
+/// any bed; a bed that yields (discs that move, a deeper packing in series) responds more
+/// softly and is more stable still. The dashpot term matters: at Δt = 0.1 Δt_critical and
+/// ζ = 0.3, 2β = 6 Δt. Smaller gains are stable but slower: the error decays as exp(−t / τ)
+/// with τ ≈ L / (g K_bed), K_bed the stiffness of the whole bed as the wall sees it (N/m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Servo {
+    /// Target pressure P, force per unit length (N/m), > 0.
+    pub pressure: f64,
+    /// Unit vector u: the direction in which the wall advances into the bed.
+    pub direction: Vec2,
+    /// Gain g (m²/(N·s)): wall speed per unit pressure error.
+    pub gain: f64,
+    /// Largest servo speed v_max (m/s).
+    pub max_speed: f64,
+    /// Constant velocity added to the servo's (m/s), normally along the wall (plane shear).
+    pub tangential: Vec2,
+    /// State: displacement along u since t = 0 (m).
+    pub displacement: f64,
+    /// State: servo speed of the last half step (m/s).
+    pub speed: f64,
+}
+
+impl Servo {
+    /// The largest gain of the documented stable range, g_max = 2 r_min / (k_n (Δt + 2β))
+    /// (m²/(N·s)), for the smallest disc radius r_min (m), the stiffest disc–wall normal
+    /// stiffness k_n (N/m), the largest damping time β = c_n / k_n of a disc–wall contact (s)
+    /// and the time step Δt (s). See [`Servo`].
+    pub fn max_gain(k_n: f64, beta: f64, r_min: f64, dt: f64) -> f64 {
+        2.0 * r_min / (k_n * (dt + 2.0 * beta))
+    }
+
+    /// The wall's length across `direction` for end points `p`, `q` (m).
+    pub fn length(&self, p: Vec2, q: Vec2) -> f64 {
+        (q - p).perp_dot(self.direction).abs()
+    }
+
+    /// The pressure (N/m) that force `f` (N, on the wall) exerts on a wall from `p` to `q`.
+    pub fn pressure_of(&self, f: Vec2, p: Vec2, q: Vec2) -> f64 {
+        -f.dot(self.direction) / self.length(p, q)
+    }
 }
 
 impl WallMotion {
-    /// Displacement d(t) from the initial position (m).
+    /// Displacement d(t) from the initial position (m): of the centre for a rotation; for a
+    /// servo, its current state (whatever `t`) plus the tangential part at `t`.
     pub fn displacement(&self, t: f64) -> Vec2 {
         match self {
             WallMotion::Fixed => Vec2::ZERO,
@@ -53,10 +132,13 @@ impl WallMotion {
                 let w = std::f64::consts::TAU * frequency;
                 *amplitude * ((w * t + phase).sin() - phase.sin())
             }
+            WallMotion::Rotation { translation, .. } => translation.displacement(t),
+            WallMotion::Servo(s) => s.direction * s.displacement + s.tangential * t,
         }
     }
 
-    /// Velocity d'(t) (m/s).
+    /// Velocity d'(t) (m/s): of the centre for a rotation; for a servo, the speed of its last
+    /// half step along its direction plus the tangential velocity.
     pub fn velocity(&self, t: f64) -> Vec2 {
         match self {
             WallMotion::Fixed => Vec2::ZERO,
@@ -73,6 +155,43 @@ impl WallMotion {
             } => {
                 let w = std::f64::consts::TAU * frequency;
                 *amplitude * (w * (w * t + phase).cos())
+            }
+            WallMotion::Rotation { translation, .. } => translation.velocity(t),
+            WallMotion::Servo(s) => s.direction * s.speed + s.tangential,
+        }
+    }
+
+    /// Angular velocity (rad/s) and centre at time `t` (m); (0, 0) for a translation.
+    pub fn spin(&self, t: f64) -> (f64, Vec2) {
+        match self {
+            WallMotion::Rotation {
+                centre,
+                omega,
+                translation,
+            } => (*omega, *centre + translation.displacement(t)),
+            _ => (0.0, Vec2::ZERO),
+        }
+    }
+
+    /// The wall's end points at time `t` for initial end points `p`, `q` (m).
+    pub fn end_points(&self, p: Vec2, q: Vec2, t: f64) -> (Vec2, Vec2) {
+        match self {
+            WallMotion::Rotation {
+                centre,
+                omega,
+                translation,
+            } => {
+                let c = *centre + translation.displacement(t);
+                let (sin, cos) = (omega * t).sin_cos();
+                let turn = |x: Vec2| {
+                    let r = x - *centre;
+                    c + Vec2::new(cos * r.x - sin * r.y, sin * r.x + cos * r.y)
+                };
+                (turn(p), turn(q))
+            }
+            _ => {
+                let d = self.displacement(t);
+                (p + d, q + d)
             }
         }
     }
@@ -120,8 +239,12 @@ pub struct Walls {
     pub p: Vec<Vec2>,
     /// Current end points (m).
     pub q: Vec<Vec2>,
-    /// Velocity at the half step (m/s).
+    /// Velocity at the half step (m/s): of the centre of rotation for a rotating wall.
     pub velocity: Vec<Vec2>,
+    /// Angular velocity (rad/s); 0 for a translating wall.
+    pub omega: Vec<f64>,
+    /// Current centre of rotation (m); unused when `omega` is 0.
+    pub centre: Vec<Vec2>,
     /// Force the discs exert on each wall during the last step (N).
     pub force: Vec<Vec2>,
     /// Material index of each wall.
@@ -143,6 +266,8 @@ impl Walls {
         self.p.push(wall.p);
         self.q.push(wall.q);
         self.velocity.push(Vec2::ZERO);
+        self.omega.push(0.0);
+        self.centre.push(Vec2::ZERO);
         self.force.push(Vec2::ZERO);
         self.material.push(wall.material as u16);
         self.walls.push(wall);
@@ -151,11 +276,78 @@ impl Walls {
     /// Places every wall at time `t` with the velocity of the half step before it.
     pub(crate) fn move_to(&mut self, t: f64, dt: f64) {
         for (k, w) in self.walls.iter().enumerate() {
-            let d = w.motion.displacement(t);
-            self.p[k] = w.p + d;
-            self.q[k] = w.q + d;
+            (self.p[k], self.q[k]) = w.motion.end_points(w.p, w.q, t);
             self.velocity[k] = w.motion.velocity(t - 0.5 * dt);
+            (self.omega[k], self.centre[k]) = w.motion.spin(t);
         }
+    }
+
+    /// Advances every servo wall's state by one step from the force of the step just computed
+    /// (see [`Servo`]): its speed for the next half step and its displacement at the next
+    /// step. Called once per step, after the wall forces are summed.
+    pub(crate) fn servo_step(&mut self, dt: f64) {
+        for (k, w) in self.walls.iter_mut().enumerate() {
+            if let WallMotion::Servo(s) = &mut w.motion {
+                let p = s.pressure_of(self.force[k], w.p, w.q);
+                let v = (s.gain * (s.pressure - p)).clamp(-s.max_speed, s.max_speed);
+                s.speed = v;
+                s.displacement += v * dt;
+            }
+        }
+    }
+
+    /// Refuses a servo wall whose gain is above [`Servo::max_gain`] for its stiffest and most
+    /// damped contact with a disc material, or whose geometry or parameters make no sense.
+    /// `r_min` and `m_max` are the smallest radius (m) and the largest mass (kg) of the discs
+    /// that can touch it.
+    pub(crate) fn check_servos(
+        &self,
+        materials: &crate::material::MaterialTable,
+        r_min: f64,
+        m_max: f64,
+        dt: f64,
+    ) -> Result<(), String> {
+        for w in &self.walls {
+            let WallMotion::Servo(s) = &w.motion else {
+                continue;
+            };
+            let name = &w.name;
+            let ok = |x: f64| x.is_finite() && x > 0.0;
+            if !(ok(s.pressure) && ok(s.gain) && ok(s.max_speed) && s.tangential.is_finite()) {
+                return Err(format!(
+                    "servo wall '{name}': pressure, gain and max_speed must be finite and > 0, \
+                     the tangential velocity finite"
+                ));
+            }
+            if !((s.direction.length() - 1.0).abs() < 1e-12 && s.length(w.p, w.q) > 0.0) {
+                return Err(format!(
+                    "servo wall '{name}': the direction must be a unit vector not along the wall"
+                ));
+            }
+            if !r_min.is_finite() {
+                continue;
+            }
+            let pairs = (0..materials.len()).map(|m| materials.pair(m, w.material));
+            let k_n = pairs.clone().map(|c| c.k_n).fold(0.0, f64::max);
+            let beta = pairs.map(|c| c.beta_for(m_max)).fold(0.0, f64::max);
+            let g_max = Servo::max_gain(k_n, beta, r_min, dt);
+            if s.gain > g_max {
+                return Err(format!(
+                    "servo wall '{name}': gain {:e} m²/(N·s) is above the stable limit \
+                     2 r_min / (k_n (Δt + 2β)) = {g_max:e} (r_min = {r_min:e} m, k_n = {k_n:e} \
+                     N/m, β = {beta:e} s, Δt = {dt:e} s)",
+                    s.gain
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether any wall is servo-controlled.
+    pub fn any_servo(&self) -> bool {
+        self.walls
+            .iter()
+            .any(|w| matches!(w.motion, WallMotion::Servo(_)))
     }
 
     /// Whether any wall moves.
@@ -193,5 +385,67 @@ mod tests {
         let fd = (m.displacement(t + h) - m.displacement(t - h)) / (2.0 * h);
         assert!((fd - m.velocity(t)).length() < 1e-6);
         assert_eq!(m.displacement(0.0), Vec2::ZERO);
+    }
+
+    #[test]
+    fn rotation_composes_with_translation() {
+        let (c0, omega) = (Vec2::new(1.0, 2.0), 0.7);
+        let m = WallMotion::Rotation {
+            centre: c0,
+            omega,
+            translation: Box::new(WallMotion::Constant(Vec2::new(0.3, -0.1))),
+        };
+        let (p0, q0) = (Vec2::new(2.0, 2.0), Vec2::new(1.0, 4.0));
+        let t = 1.3;
+        let (p, q) = m.end_points(p0, q0, t);
+        let c = c0 + Vec2::new(0.3, -0.1) * t;
+        let a = omega * t;
+        assert!((p - (c + Vec2::new(a.cos(), a.sin()))).length() < 1e-15);
+        assert!((q - (c + 2.0 * Vec2::new(-a.sin(), a.cos()))).length() < 1e-15);
+        assert_eq!(m.spin(t), (omega, c));
+        // The velocity of a material point, v + ω × (x − C(t)), is the derivative of its path.
+        let h = 1e-6;
+        let path = |t: f64| m.end_points(p0, q0, t).0;
+        let fd = (path(t + h) - path(t - h)) / (2.0 * h);
+        let (w, c) = m.spin(t);
+        let v = m.velocity(t) + w * (p - c).perp();
+        assert!((fd - v).length() < 1e-9, "{fd} against {v}");
+    }
+
+    #[test]
+    fn servo_moves_against_the_pressure_error_within_its_speed_limit() {
+        let servo = Servo {
+            pressure: 100.0,
+            direction: Vec2::new(0.0, -1.0),
+            gain: 1e-3,
+            max_speed: 0.05,
+            tangential: Vec2::new(0.2, 0.0),
+            displacement: 0.0,
+            speed: 0.0,
+        };
+        let lid = Wall {
+            name: "lid".into(),
+            p: Vec2::new(0.0, 1.0),
+            q: Vec2::new(0.5, 1.0),
+            material: 0,
+            motion: WallMotion::Servo(servo),
+        };
+        let mut walls = Walls::default();
+        walls.push(lid);
+        let dt = 1e-4;
+        // Discs push up with 40 N on 0.5 m: 80 N/m, below 100: the lid advances down at
+        // g (P − p) = 0.02 m/s.
+        walls.force[0] = Vec2::new(3.0, 40.0);
+        walls.servo_step(dt);
+        walls.move_to(dt, dt);
+        assert!((walls.velocity[0] - Vec2::new(0.2, -0.02)).length() < 1e-15);
+        assert!((walls.p[0] - Vec2::new(0.2 * dt, 1.0 - 0.02 * dt)).length() < 1e-15);
+        // Far too much force: it retreats at the speed limit.
+        walls.force[0] = Vec2::new(0.0, 1e6);
+        walls.servo_step(dt);
+        walls.move_to(2.0 * dt, dt);
+        assert!((walls.velocity[0] - Vec2::new(0.2, 0.05)).length() < 1e-15);
+        let y = 1.0 - 0.02 * dt + 0.05 * dt;
+        assert!((walls.p[0].y - y).abs() < 1e-15);
     }
 }

@@ -99,6 +99,9 @@ pub struct World {
     /// Bounding box of `x_build` (m), computed when first needed after `x_build` changed.
     build_box: Option<(Vec2, Vec2)>,
     wall_p_build: Vec<Vec2>,
+    /// Wall end points at the last build (m): a rotating wall's far end moves more than its
+    /// start.
+    wall_q_build: Vec<Vec2>,
     /// The skin (m) of the last neighbour-list build.
     build_skin: f64,
     max_disp2: f64,
@@ -166,6 +169,7 @@ impl World {
             x_build: Vec::new(),
             build_box: None,
             wall_p_build: Vec::new(),
+            wall_q_build: Vec::new(),
             build_skin: 0.0,
             max_disp2: 0.0,
             needs_rebuild: true,
@@ -253,8 +257,10 @@ impl World {
         }
         self.check_material(w.material, &format!("wall '{}'", w.name))?;
         self.wall_p_build.push(w.p);
+        self.wall_q_build.push(w.q);
         self.walls.push(w);
         self.needs_rebuild = true;
+        self.dt_checked = false; // a servo's gain is checked with the time step
         Ok(self.walls.len() - 1)
     }
 
@@ -325,8 +331,28 @@ impl World {
                 dt: self.params.dt,
                 critical,
             }),
-            _ => Ok(()),
+            _ => {
+                let (r_min, m_max) = self.radius_mass_range();
+                let dt = self.params.dt;
+                (self.walls.check_servos(&self.materials, r_min, m_max, dt))
+                    .map_err(EngineError::InvalidInput)
+            }
         }
+    }
+
+    /// The smallest radius (m) and the largest mass (kg) of the discs present and of those the
+    /// sources can insert.
+    fn radius_mass_range(&self) -> (f64, f64) {
+        let p = &self.particles;
+        let mut m_max = p.mass.iter().fold(0.0, |a: f64, &m| a.max(m));
+        let mut r_min = self.r_min;
+        for s in &self.sources {
+            let rho = self.materials.materials()[s.material].density;
+            let mass = |r| self.params.mass_model.mass_inertia(r, rho).0;
+            m_max = m_max.max(mass(s.size.max_radius()));
+            r_min = r_min.min(s.size.min_radius());
+        }
+        (r_min, m_max)
     }
 
     /// Chooses the compilation of the sweep: by default the widest the CPU has
@@ -397,6 +423,7 @@ impl World {
         };
         let (pair_stats, wall_stats, disc_stats) = self.sweep(law, want);
         self.sum_wall_forces();
+        self.walls.servo_step(dt);
         let summary = StepSummary {
             step: self.step,
             time: t,
@@ -431,8 +458,10 @@ impl World {
         // The skin of the last build (the default skin scans the radii, so only at a build).
         let half2 = 0.25 * self.build_skin * self.build_skin;
         let linked = matches!(self.params.broad_phase, BroadPhase::LinkedList);
-        let walls_moved = (0..self.walls.len())
-            .any(|k| (self.walls.p[k] - self.wall_p_build[k]).length_squared() > half2);
+        let walls_moved = (0..self.walls.len()).any(|k| {
+            (self.walls.p[k] - self.wall_p_build[k]).length_squared() > half2
+                || (self.walls.q[k] - self.wall_q_build[k]).length_squared() > half2
+        });
         if !(self.needs_rebuild || linked || self.max_disp2 > half2 || walls_moved) {
             return Ok(());
         }
@@ -476,6 +505,8 @@ impl World {
         self.build_box = None;
         self.wall_p_build.clear();
         self.wall_p_build.extend_from_slice(&self.walls.p);
+        self.wall_q_build.clear();
+        self.wall_q_build.extend_from_slice(&self.walls.q);
         self.max_disp2 = 0.0;
         if self.needs_rebuild {
             // The disc set may have changed (set-up, sources, sinks, restore).
@@ -602,6 +633,8 @@ impl World {
             wall_p: &self.walls.p,
             wall_q: &self.walls.q,
             wall_velocity: &self.walls.velocity,
+            wall_omega: &self.walls.omega,
+            wall_centre: &self.walls.centre,
             wall_material: &self.walls.material,
             table: &self.materials,
             law,
@@ -986,6 +1019,7 @@ impl World {
             next_id: self.next_id,
             x_build: self.x_build.clone(),
             wall_p_build: self.wall_p_build.clone(),
+            wall_q_build: self.wall_q_build.clone(),
             max_disp2: self.max_disp2,
             needs_rebuild: self.needs_rebuild,
             builds: self.builds,
@@ -1054,7 +1088,10 @@ impl World {
         if !walls_ok {
             return Err(bad("wall contact list"));
         }
-        if s.source_state.len() != s.sources.len() || s.wall_p_build.len() != s.walls.len() {
+        if s.source_state.len() != s.sources.len()
+            || s.wall_p_build.len() != s.walls.len()
+            || s.wall_q_build.len() != s.walls.len()
+        {
             return Err(bad("sources or walls"));
         }
         for w in s.walls {
@@ -1095,6 +1132,7 @@ impl World {
         world.x_build = s.x_build;
         world.build_box = None;
         world.wall_p_build = s.wall_p_build;
+        world.wall_q_build = s.wall_q_build;
         world.max_disp2 = s.max_disp2;
         world.needs_rebuild = s.needs_rebuild;
         world.builds = s.builds;
