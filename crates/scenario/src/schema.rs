@@ -223,24 +223,82 @@ pub struct FieldsFile {
     pub region: Option<Region>,
 }
 
-/// A wall's prescribed motion (a rigid translation).
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(rename_all = "lowercase", deny_unknown_fields)]
-pub enum MotionFile {
-    /// `{ constant = [vx, vy] }` (m/s).
-    Constant(Pair),
-    /// `{ piecewise = [[t, vx, vy], ...] }`: from t (s) on, velocity (vx, vy) (m/s).
-    Piecewise(Vec<[f64; 3]>),
-    /// `{ periodic = { amplitude = [ax, ay], frequency = f, phase = φ } }`:
+/// A wall's prescribed motion: at most one translation (`constant`, `piecewise`, `periodic`),
+/// optionally with a `rotation` about a centre it carries; or a `servo` alone.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionFile {
+    /// `constant = [vx, vy]` (m/s).
+    pub constant: Option<Pair>,
+    /// `piecewise = [[t, vx, vy], ...]`: from t (s) on, velocity (vx, vy) (m/s).
+    pub piecewise: Option<Vec<[f64; 3]>>,
+    /// `periodic = { amplitude = [ax, ay], frequency = f, phase = φ }`:
     /// d(t) = A (sin(2πft + φ) − sin φ).
-    Periodic {
-        /// Amplitude (m).
-        amplitude: Pair,
-        /// Frequency (Hz).
-        frequency: f64,
-        /// Phase (rad). Default 0.
-        phase: Option<f64>,
-    },
+    pub periodic: Option<PeriodicFile>,
+    /// `rotation = { centre = [x, y], omega = ω }`: rigid rotation about the centre, which
+    /// moves with the translation if one is given.
+    pub rotation: Option<RotationFile>,
+    /// `servo = { pressure, axis, gain | gain_fraction, max_speed, tangential }`: pressure
+    /// control along an axis; excludes every other motion.
+    pub servo: Option<ServoFile>,
+}
+
+/// `periodic = { amplitude = [ax, ay], frequency = f, phase = φ }`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicFile {
+    /// Amplitude (m).
+    pub amplitude: Pair,
+    /// Frequency (Hz).
+    pub frequency: f64,
+    /// Phase (rad). Default 0.
+    pub phase: Option<f64>,
+}
+
+/// `rotation = { centre = [x, y], omega = ω }`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotationFile {
+    /// Centre of rotation at t = 0 (m).
+    pub centre: Pair,
+    /// Angular velocity (rad/s), counter-clockwise positive.
+    pub omega: f64,
+}
+
+/// The direction in which a servo wall advances into the bed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+pub enum AxisFile {
+    /// +x.
+    #[serde(rename = "x", alias = "+x")]
+    PlusX,
+    /// −x.
+    #[serde(rename = "-x")]
+    MinusX,
+    /// +y.
+    #[serde(rename = "y", alias = "+y")]
+    PlusY,
+    /// −y.
+    #[serde(rename = "-y")]
+    MinusY,
+}
+
+/// `servo = { pressure = P, axis = "-y", gain = g, max_speed = v, tangential = u }`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoFile {
+    /// Pressure to hold: force per unit length of the wall (N/m), > 0.
+    pub pressure: f64,
+    /// Direction in which the wall advances into the bed: "x", "-x", "y" or "-y".
+    pub axis: AxisFile,
+    /// Gain g (m²/(N·s)); excludes `gain_fraction`.
+    pub gain: Option<f64>,
+    /// Gain as a fraction of the stable limit g_max, in (0, 1]. Default 0.5 (when `gain` is
+    /// not given).
+    pub gain_fraction: Option<f64>,
+    /// Largest servo speed (m/s), > 0.
+    pub max_speed: f64,
+    /// Constant speed along the wall, from p towards q (m/s). Default 0.
+    pub tangential: Option<f64>,
 }
 
 /// `[[walls]]`: a segment from p to q.

@@ -15,6 +15,8 @@ use dem2d_engine::{
 };
 use std::collections::HashMap;
 
+mod motion;
+
 /// Overlap allowed between initial discs, and between an initial disc and a wall, as a
 /// fraction of the smaller radius.
 pub const OVERLAP_TOLERANCE: f64 = 1e-3;
@@ -508,6 +510,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     // ----- walls and boxes -----
     let mut walls: Vec<Wall> = Vec::new();
     let mut wall_keys: Vec<String> = Vec::new();
+    let mut servos: Vec<motion::PendingServo> = Vec::new();
     for (i, w) in raw.walls.iter().enumerate() {
         let key = |k: &str| format!("walls[{i}].{k}");
         let p = v.pair(&key("p"), w.p)?;
@@ -537,7 +540,23 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 }
             }
             (None, None) => WallMotion::Fixed,
-            (None, Some(m)) => motion(&v, &key("motion"), m)?,
+            (None, Some(m)) => {
+                let mut pending = None;
+                let motion = motion::motion(&v, &key("motion"), m, p, q, &mut pending)?;
+                if let Some((key, fraction)) = pending {
+                    servos.push(motion::PendingServo {
+                        wall: walls.len(),
+                        key,
+                        fraction,
+                    });
+                    let servo = res.walls[i].motion.as_mut().and_then(|m| m.servo.as_mut());
+                    if let Some(s) = servo {
+                        s.gain_fraction = fraction;
+                        s.tangential = Some(s.tangential.unwrap_or(0.0));
+                    }
+                }
+                motion
+            }
         };
         let name = w.name.clone().unwrap_or_else(|| format!("wall{i}"));
         res.walls[i].name = Some(name.clone());
@@ -1026,6 +1045,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
 
     // ----- masses and the time step -----
     let mut m_min = f64::INFINITY;
+    let (mut m_max, mut r_min) = (0.0f64, f64::INFINITY);
     for (k, d) in discs.iter().enumerate() {
         let (m, inertia) = mass_model.mass_inertia(d.radius, materials[d.material].density);
         if !(finite(m) && m > 0.0 && finite(inertia) && inertia > 0.0) {
@@ -1039,6 +1059,8 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             ));
         }
         m_min = m_min.min(m);
+        m_max = m_max.max(m);
+        r_min = r_min.min(d.radius);
     }
     for (i, s) in sources.iter().enumerate() {
         let (m, _) = mass_model.mass_inertia(s.size.min_radius(), materials[s.material].density);
@@ -1050,6 +1072,13 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             ));
         }
         m_min = m_min.min(m);
+        let big = s.size.max_radius();
+        m_max = m_max.max(
+            mass_model
+                .mass_inertia(big, materials[s.material].density)
+                .0,
+        );
+        r_min = r_min.min(s.size.min_radius());
     }
     let k_max = table.max_stiffness();
     let dt_critical = m_min.is_finite().then(|| critical_time_step(m_min, k_max));
@@ -1075,6 +1104,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             ));
         }
     }
+    motion::resolve_servo_gains(&v, &mut walls, &servos, &table, r_min, m_max, dt)?;
     if global_damping * dt >= 2.0 {
         return Err(v.err(
             "contact.global_damping",
@@ -1289,65 +1319,6 @@ fn check_disc(
         ));
     }
     Ok(())
-}
-
-fn motion(v: &V<'_>, key: &str, m: &MotionFile) -> Result<WallMotion, ScenarioError> {
-    Ok(match m {
-        MotionFile::Constant(u) => WallMotion::Constant(v.pair(&format!("{key}.constant"), *u)?),
-        MotionFile::Piecewise(steps) => {
-            let k = format!("{key}.piecewise");
-            if steps.is_empty() {
-                return Err(v.err(
-                    &k,
-                    "no steps".into(),
-                    "[[t, vx, vy], ...] with t increasing",
-                ));
-            }
-            let mut out = Vec::new();
-            for (i, s) in steps.iter().enumerate() {
-                if !s.iter().all(|x| x.is_finite()) {
-                    return Err(v.err(
-                        &format!("{k}[{i}]"),
-                        "not finite".into(),
-                        "[t (s), vx (m/s), vy (m/s)], all finite",
-                    ));
-                }
-                if let Some(&(t0, _)) = out.last() {
-                    if s[0] <= t0 {
-                        return Err(v.err(
-                            &format!("{k}[{i}]"),
-                            format!("t = {} s does not come after {t0} s", s[0]),
-                            "start times strictly increasing",
-                        ));
-                    }
-                }
-                out.push((s[0], Vec2::new(s[1], s[2])));
-            }
-            WallMotion::Piecewise(out)
-        }
-        MotionFile::Periodic {
-            amplitude,
-            frequency,
-            phase,
-        } => {
-            let k = format!("{key}.periodic");
-            WallMotion::Periodic {
-                amplitude: v.pair(&format!("{k}.amplitude"), *amplitude)?,
-                frequency: v.non_negative(&format!("{k}.frequency"), *frequency, "Hz")?,
-                phase: {
-                    let p = phase.unwrap_or(0.0);
-                    if !p.is_finite() {
-                        return Err(v.err(
-                            &format!("{k}.phase"),
-                            format!("{p}"),
-                            "a finite angle (rad)",
-                        ));
-                    }
-                    p
-                },
-            }
-        }
-    })
 }
 
 /// Checks `[fields]` and fills in its defaults; `None` when the section is absent or
