@@ -11,7 +11,8 @@
 //!   and `contacts.pvd`, their collection;
 //! - `walls.vtp`: the walls as VTK XML poly-data lines (and, when a wall moves,
 //!   `walls_NNNNNN.vtp` with `walls.pvd`);
-//! - `energy.png`, `particles.png`: plots of the time series ([`plots`]).
+//! - `energy.png`, `particles.png`: plots of the time series ([`plots`]);
+//! - disc tables as CSV ([`discs_csv`]), written by `dem2d export` and read by imports.
 //!
 //! Every file but the CSV is written to a temporary name and renamed, and the pvd is rewritten
 //! after each snapshot, so a run that stops at any point leaves valid files. The CSV is
@@ -29,6 +30,7 @@
 pub mod atomic;
 pub mod contacts;
 pub mod csv;
+pub mod discs_csv;
 pub mod error;
 pub mod glyphs;
 pub mod plots;
@@ -46,6 +48,7 @@ mod xml;
 pub use contacts::{contact_records, ContactRecord};
 pub use csv::read_timeseries;
 pub use dem2d_engine::Vec2;
+pub use discs_csv::{read_discs_csv, write_discs_csv, CsvError, DiscRow};
 pub use error::OutputError;
 pub use plots::write_plots;
 pub use pvd::read_pvd;

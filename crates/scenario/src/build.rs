@@ -1,7 +1,8 @@
 //! The validated [`Scenario`] → an engine [`World`], and the resolved scenario as TOML.
 
 use crate::error::ScenarioError;
-use crate::validate::Scenario;
+use crate::validate::{ImportHistory, Scenario};
+use dem2d_engine::contact::store::WallContactList;
 use dem2d_engine::{EngineError, MaterialTable, World};
 
 /// Builds the world: materials, walls, initial discs, sources and sinks, and checks Δt against
@@ -38,7 +39,47 @@ pub fn build_world(s: &Scenario) -> Result<World, ScenarioError> {
         world.add_sink(sink.clone());
     }
     world.check_time_step().map_err(|e| engine("time.dt", e))?;
+    if let Some(h) = &s.import_history {
+        world = with_history(world, h).map_err(|e| engine("imports[0]", e))?;
+    }
     Ok(world)
+}
+
+/// The world with the first import's ids, angles and contact history (and, when carried
+/// whole, the broad phase's bookkeeping) put back, through its state.
+fn with_history(world: World, h: &ImportHistory) -> Result<World, EngineError> {
+    let mut st = world.to_state();
+    let n = h.discs;
+    let p = &mut st.particles;
+    p.id[..n].copy_from_slice(&h.id);
+    p.theta[..n].copy_from_slice(&h.theta);
+    // Discs after the import's get ids after the run's.
+    let mut next = h.next_id.max(h.id.iter().max().map_or(0, |&m| m + 1));
+    for id in &mut p.id[n..] {
+        *id = next;
+        next += 1;
+    }
+    st.next_id = next;
+    st.pairs = h.pairs.clone();
+    match &h.carried {
+        Some(c) => {
+            st.wall_contacts = c.wall_contacts.clone();
+            st.x_build = c.x_build.clone();
+            st.wall_p_build = c.wall_p_build.clone();
+            st.wall_q_build = c.wall_q_build.clone();
+            st.max_disp2 = c.max_disp2;
+            st.needs_rebuild = c.needs_rebuild;
+            st.builds = c.builds;
+        }
+        None => {
+            st.wall_contacts = WallContactList {
+                incremental: st.wall_contacts.incremental,
+                ..WallContactList::default()
+            };
+            st.needs_rebuild = true;
+        }
+    }
+    World::from_state(st)
 }
 
 /// The scenario with every default filled in, as TOML (for `run.toml`), after a comment

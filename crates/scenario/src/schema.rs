@@ -51,6 +51,31 @@ pub struct ScenarioFile {
     /// Regions removing the discs that enter them.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub sinks: Vec<SinkFile>,
+    /// Discs taken from an earlier run or a CSV table (before every other initial disc).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub imports: Vec<ImportFile>,
+}
+
+/// `[[imports]]`: the discs of a finished run's final state (`run = "DIR"`) or of a CSV table
+/// (`csv = "FILE"`); paths relative to the working directory.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImportFile {
+    /// A dem2d run's output folder: its newest checkpoint, else its newest snapshot.
+    pub run: Option<String>,
+    /// A CSV table of discs (columns x, y, radius; vx, vy, omega, material, fixed optional).
+    pub csv: Option<String>,
+    /// Displacement added to every imported centre (m). Default [0, 0].
+    pub shift: Option<Pair>,
+    /// Keep only the discs whose centre (after the shift) lies in this rectangle (m).
+    pub region: Option<Region>,
+    /// Set every imported velocity and spin to 0. Default false.
+    pub zero_velocities: Option<bool>,
+    /// Overlap allowed between imported discs, and with walls, as a fraction of the smaller
+    /// radius. Default `contact.max_overlap_ratio`.
+    pub overlap_tolerance: Option<f64>,
+    /// Material of the CSV rows without one. Required when the table has no `material` column.
+    pub material: Option<String>,
 }
 
 /// `[domain]`: the run stops when a disc centre leaves this box.

@@ -15,7 +15,10 @@ use dem2d_engine::{
 };
 use std::collections::HashMap;
 
+mod imports;
 mod motion;
+
+pub use imports::{Carried, ImportHistory};
 
 /// Overlap allowed between initial discs, and between an initial disc and a wall, as a
 /// fraction of the smaller radius.
@@ -94,6 +97,9 @@ pub struct Scenario {
     pub discs: Vec<DiscInit>,
     /// Which entry of the file made each initial disc, e.g. `lattices[0]`.
     pub disc_origin: Vec<String>,
+    /// The contact history carried by the first `[[imports]]` entry from a checkpoint, for
+    /// its discs (the first of `discs`).
+    pub import_history: Option<ImportHistory>,
     /// Sources.
     pub sources: Vec<Source>,
     /// Sinks.
@@ -619,8 +625,21 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         }
     }
 
+    // ----- imported discs (checked once the bound is known) -----
+    let mut imported = Vec::new();
+    for (i, imp) in raw.imports.iter().enumerate() {
+        imported.push(imports::read_import(&v, i, imp, max_overlap_ratio)?);
+        let r = &mut res.imports[i];
+        r.shift = Some(imp.shift.unwrap_or([0.0, 0.0]));
+        r.zero_velocities = Some(imp.zero_velocities.unwrap_or(false));
+        r.overlap_tolerance = Some(imported[i].tolerance);
+    }
+
     // ----- the radii of everything, for thickness, skin and grids -----
     let mut r_max: f64 = 0.0;
+    for d in imported.iter().flat_map(|imp| &imp.discs) {
+        r_max = r_max.max(d.radius);
+    }
     for (i, d) in raw.discs.iter().enumerate() {
         r_max = r_max.max(v.positive(&format!("discs[{i}].radius"), d.radius, "m")?);
     }
@@ -690,6 +709,14 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     // ----- initial discs -----
     let mut discs: Vec<DiscInit> = Vec::new();
     let mut origin: Vec<String> = Vec::new();
+    let mut import_ranges = Vec::new();
+    for (i, imp) in imported.iter().enumerate() {
+        let start = discs.len();
+        discs.extend_from_slice(&imp.discs);
+        origin.resize(discs.len(), format!("imports[{i}]"));
+        import_ranges.push(start..discs.len());
+    }
+    let n_imported = discs.len();
     for (i, d) in raw.discs.iter().enumerate() {
         let key = |k: &str| format!("discs[{i}].{k}");
         let position = v.pair(&key("position"), d.position)?;
@@ -793,7 +820,23 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     // Overlaps among the discs so far, and with walls, and the bound.
     let cell = 2.0 * r_max.max(f64::MIN_POSITIVE);
     let mut grid = Grid::new(cell);
-    for k in 0..discs.len() {
+    for (i, range) in import_ranges.iter().enumerate() {
+        let key = format!("imports[{i}]");
+        let tol = imported[i].tolerance;
+        imports::check_imported(
+            &v,
+            &key,
+            &discs,
+            range.clone(),
+            &imported[i].labels,
+            tol,
+            &mut grid,
+            &walls,
+            bound,
+            bound_name,
+        )?;
+    }
+    for k in n_imported..discs.len() {
         check_disc(&v, &discs, &origin, &grid, k, &walls, bound, bound_name)?;
         grid.insert(k, discs[k].position);
     }
@@ -954,6 +997,15 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             res.fills[i].fraction = Some(target_area / area);
         }
     }
+
+    let import_history = imported.first_mut().and_then(|imp| {
+        let others = discs.len() > imp.discs.len();
+        let mode = match normal_force {
+            NormalForceFile::Overlap => NormalForceMode::Overlap,
+            NormalForceFile::Incremental => NormalForceMode::Incremental,
+        };
+        imports::history(imp, others, &walls, &v.names, mode)
+    });
 
     // ----- sources and sinks -----
     let mut sources = Vec::new();
@@ -1206,6 +1258,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         walls,
         discs,
         disc_origin: origin,
+        import_history,
         sources,
         sinks,
         end_time,
