@@ -29,6 +29,18 @@ pub enum Command {
     Bench(BenchArgs),
     /// Coarse-grain a finished run into continuum fields (.vti, CSV profiles, PNG maps).
     Fields(FieldsArgs),
+    /// Write a finished run's final discs as a CSV table ([[imports]] csv = "FILE" reads it).
+    Export(ExportArgs),
+}
+
+/// `dem2d export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// A run's output folder: its newest checkpoint is read, else its newest snapshot.
+    pub dir: PathBuf,
+    /// The CSV file to write (columns x, y, radius, vx, vy, omega, material).
+    #[arg(long, value_name = "FILE")]
+    pub csv: PathBuf,
 }
 
 /// `dem2d run`.

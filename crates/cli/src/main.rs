@@ -67,6 +67,7 @@ fn main() -> std::process::ExitCode {
         args::Command::Render(a) => cmd::render::render(&a),
         args::Command::Bench(a) => cmd::bench::bench(&a),
         args::Command::Fields(a) => cmd::fields::fields(&a),
+        args::Command::Export(a) => cmd::export::export(&a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

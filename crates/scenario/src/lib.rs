@@ -47,7 +47,9 @@ pub mod validate;
 pub use build::{build_world, resolved_toml};
 pub use error::{Origin, ScenarioError};
 pub use schema::ScenarioFile;
-pub use validate::{FieldsSettings, OutputSettings, Scenario, OVERLAP_TOLERANCE};
+pub use validate::{
+    read_final_state, FieldsSettings, FinalState, OutputSettings, Scenario, OVERLAP_TOLERANCE,
+};
 
 use std::path::Path;
 

@@ -18,7 +18,7 @@ use std::collections::HashMap;
 mod imports;
 mod motion;
 
-pub use imports::{Carried, ImportHistory};
+pub use imports::{read_final_state, Carried, FinalState, ImportHistory};
 
 /// Overlap allowed between initial discs, and between an initial disc and a wall, as a
 /// fraction of the smaller radius.

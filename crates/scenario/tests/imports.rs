@@ -124,10 +124,7 @@ fn run_continued_from_its_checkpoint_is_bit_identical() {
     steps(&mut continued, N);
     // Every 20th build reorders the discs: one comes in the continued part.
     let after = continued.builds();
-    assert!(
-        after / 20 > before / 20,
-        "{before} → {after}"
-    );
+    assert!(after / 20 > before / 20, "{before} → {after}");
     assert_eq!(continued.particles().len(), 1100);
     assert!(
         bits(&continued) == bits(&straight),

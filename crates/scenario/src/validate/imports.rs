@@ -171,74 +171,109 @@ pub(crate) fn read_import(
 /// The discs of a run's final state: its newest checkpoint, else its newest snapshot.
 type RunDiscs = (Vec<DiscInit>, Vec<String>, Option<WorldState>);
 
+/// The final state of a finished dem2d run, as [`read_final_state`] finds it.
+#[derive(Debug, Clone)]
+pub struct FinalState {
+    /// The file read: the newest checkpoint, else the newest snapshot.
+    pub source: std::path::PathBuf,
+    /// The run's material names, in index order.
+    pub materials: Vec<String>,
+    /// The discs, their materials as indices into `materials`, with their ids.
+    pub discs: Vec<(u32, DiscInit)>,
+    /// The complete state, when read from a checkpoint.
+    pub state: Option<WorldState>,
+}
+
+/// The final state of the run in output folder `dir`: its newest checkpoint
+/// (`checkpoints/`), else its newest snapshot (`particles_NNNNNN.vtu`, with the material
+/// names of `run.toml`). Fails with a message naming the file and what was wrong.
+pub fn read_final_state(dir: &Path) -> Result<FinalState, String> {
+    if !dir.is_dir() {
+        return Err(format!("`{}` is not a directory", dir.display()));
+    }
+    let ck_dir = dir.join("checkpoints");
+    let newest = if ck_dir.is_dir() {
+        latest_checkpoint(&ck_dir).map_err(|e| e.to_string())?
+    } else {
+        None
+    };
+    if let Some(path) = newest {
+        let state = read_checkpoint(&path).map_err(|e| e.to_string())?;
+        let p = &state.particles;
+        let discs = (0..p.len())
+            .map(|k| {
+                let d = DiscInit {
+                    position: p.position[k],
+                    velocity: p.velocity[k],
+                    omega: p.omega[k],
+                    radius: p.radius[k],
+                    material: p.material[k] as usize,
+                };
+                (p.id[k], d)
+            })
+            .collect();
+        return Ok(FinalState {
+            source: path,
+            materials: state.materials.iter().map(|m| m.name.clone()).collect(),
+            discs,
+            state: Some(state),
+        });
+    }
+    let snapshot = newest_snapshot(dir).ok_or_else(|| {
+        format!(
+            "`{}` has neither a checkpoint (checkpoints/) nor a snapshot (particles_*.vtu)",
+            dir.display()
+        )
+    })?;
+    let s = dem2d_output::read_snapshot(&snapshot).map_err(|e| e.to_string())?;
+    let materials = run_material_names(&dir.join("run.toml"))?;
+    let mut discs = Vec::with_capacity(s.len());
+    for k in 0..s.len() {
+        let m = s.material[k] as usize;
+        if m >= materials.len() {
+            return Err(format!(
+                "{}: disc {} has material index {m}, but run.toml names {} materials",
+                snapshot.display(),
+                s.id[k],
+                materials.len()
+            ));
+        }
+        let d = DiscInit {
+            position: s.position[k],
+            velocity: s.velocity[k],
+            omega: s.omega[k],
+            radius: s.radius[k],
+            material: m,
+        };
+        discs.push((s.id[k], d));
+    }
+    Ok(FinalState {
+        source: snapshot,
+        materials,
+        discs,
+        state: None,
+    })
+}
+
 fn read_run(v: &V<'_>, key: &str, dir: &Path) -> Result<RunDiscs, ScenarioError> {
-    let bad = |problem: String| {
+    let f = read_final_state(dir).map_err(|problem| {
         v.err(
             key,
             problem,
             "the output folder of a finished dem2d run (with checkpoints/ or particles_*.vtu)",
         )
-    };
-    if !dir.is_dir() {
-        return Err(bad(format!("`{}` is not a directory", dir.display())));
-    }
-    let ck_dir = dir.join("checkpoints");
-    let newest = if ck_dir.is_dir() {
-        latest_checkpoint(&ck_dir).map_err(|e| bad(e.to_string()))?
-    } else {
-        None
-    };
-    if let Some(path) = newest {
-        let state = read_checkpoint(&path).map_err(|e| bad(e.to_string()))?;
-        let names: Vec<String> = state.materials.iter().map(|m| m.name.clone()).collect();
-        let map = material_map(v, key, &names, &path)?;
-        let p = &state.particles;
-        let discs = (0..p.len())
-            .map(|k| DiscInit {
-                position: p.position[k],
-                velocity: p.velocity[k],
-                omega: p.omega[k],
-                radius: p.radius[k],
-                material: map[p.material[k] as usize],
-            })
-            .collect();
-        let labels = (p.id.iter())
-            .map(|id| format!("disc id {id} of {}", path.display()))
-            .collect();
-        return Ok((discs, labels, Some(state)));
-    }
-    let snapshot = newest_snapshot(dir).ok_or_else(|| {
-        bad(format!(
-            "`{}` has neither a checkpoint (checkpoints/) nor a snapshot (particles_*.vtu)",
-            dir.display()
-        ))
     })?;
-    let s = dem2d_output::read_snapshot(&snapshot).map_err(|e| bad(e.to_string()))?;
-    let names = run_material_names(&dir.join("run.toml")).map_err(bad)?;
-    let map = material_map(v, key, &names, &dir.join("run.toml"))?;
-    let mut discs = Vec::with_capacity(s.len());
-    for k in 0..s.len() {
-        let m = s.material[k] as usize;
-        let material = *map.get(m).ok_or_else(|| {
-            bad(format!(
-                "{}: disc {} has material index {m}, but run.toml names {} materials",
-                snapshot.display(),
-                s.id[k],
-                names.len()
-            ))
-        })?;
+    let map = material_map(v, key, &f.materials, &f.source)?;
+    let mut discs = Vec::with_capacity(f.discs.len());
+    let mut labels = Vec::with_capacity(f.discs.len());
+    for (id, d) in &f.discs {
         discs.push(DiscInit {
-            position: s.position[k],
-            velocity: s.velocity[k],
-            omega: s.omega[k],
-            radius: s.radius[k],
-            material,
+            material: map[d.material],
+            ..*d
         });
+        labels.push(format!("disc id {id} of {}", f.source.display()));
     }
-    let labels = (s.id.iter())
-        .map(|id| format!("disc id {id} of {}", snapshot.display()))
-        .collect();
-    Ok((discs, labels, None))
+    Ok((discs, labels, f.state))
 }
 
 /// The snapshot with the highest number in `dir`.
