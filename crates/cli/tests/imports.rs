@@ -134,6 +134,11 @@ fn settle_then_shear_examples_run_in_turn() {
         "time.end=0.05",
         "--set",
         &format!("imports[0].run=\"{}\"", settle.display()),
+        // After 0.1 s the discs are still falling: the lid starts above them all.
+        "--set",
+        "walls[0].p=[-0.1, 0.21]",
+        "--set",
+        "walls[0].q=[0.3, 0.21]",
     ]);
     ok(&o);
     let run_toml = std::fs::read_to_string(shear.join("run.toml")).unwrap();
