@@ -52,6 +52,24 @@ fn report(s: &Scenario, world: &dem2d_engine::World) -> String {
                 .join(", ")
         ),
     );
+    for w in &s.walls {
+        if let dem2d_engine::WallMotion::Servo(sv) = &w.motion {
+            line(
+                &format!("servo `{}`", w.name),
+                format!(
+                    "P = {} N/m along [{}, {}], gain {:.4e} m²/(N·s), max speed {} m/s, \
+                     tangential [{}, {}] m/s",
+                    sv.pressure,
+                    sv.direction.x,
+                    sv.direction.y,
+                    sv.gain,
+                    sv.max_speed,
+                    sv.tangential.x,
+                    sv.tangential.y
+                ),
+            );
+        }
+    }
     line("materials", s.materials.len().to_string());
     let mass_model = match s.params.mass_model {
         MassModel::Disc { thickness } => format!("disc, thickness {thickness} m (m = ρπR²t)"),

@@ -151,9 +151,9 @@ fn servo_motion(
     let max_speed = v.positive(&format!("{k}.max_speed"), s.max_speed, "m/s")?;
     let direction = match s.axis {
         AxisFile::PlusX => Vec2::X,
-        AxisFile::MinusX => -Vec2::X,
+        AxisFile::MinusX => Vec2::new(-1.0, 0.0),
         AxisFile::PlusY => Vec2::Y,
-        AxisFile::MinusY => -Vec2::Y,
+        AxisFile::MinusY => Vec2::new(0.0, -1.0),
     };
     let along = (q - p).normalize();
     if (q - p).perp_dot(direction).abs() < 1e-9 * (q - p).length() {
