@@ -79,3 +79,37 @@ fn disc_on_a_rotating_floor_moves_at_omega_cross_r() {
         omega * t
     );
 }
+
+/// A wall turning about its own start point moves only at its far end: the neighbour list
+/// must be rebuilt when that end has moved half the skin, or a disc in its path is never a
+/// candidate and the wall passes through it. No gravity: the disc is hit only by the wall.
+#[test]
+fn wall_turning_about_its_start_point_hits_a_disc_in_its_path() {
+    let dt = 1e-5;
+    let params = Params {
+        broad_phase: BroadPhase::VerletCells { skin: None },
+        ..free_params(dt)
+    };
+    let mut world = World::new(params, table(0.3, 0.5, 0.0)).unwrap();
+    // A 5 cm arm along +x turning counter-clockwise at 2 rad/s about its start (the origin);
+    // a disc at rest 3 cm out, 45° up the arm's path.
+    let mut arm = Wall::fixed("arm", Vec2::ZERO, Vec2::new(0.05, 0.0), 0);
+    arm.motion = WallMotion::Rotation {
+        centre: Vec2::ZERO,
+        omega: 2.0,
+        translation: Box::new(WallMotion::Fixed),
+    };
+    world.add_wall(arm).unwrap();
+    let at = Vec2::new(0.03, 0.03);
+    world.add_disc(disc(at, Vec2::ZERO, R)).unwrap();
+    // The arm reaches the disc after (π/4 − R/0.042) / 2 ≈ 0.33 s; run 0.5 s.
+    let mut hit = false;
+    for _ in 0..50_000 {
+        world.step().unwrap();
+        hit |= world.walls().force[0] != Vec2::ZERO;
+    }
+    assert!(hit, "the arm never touched the disc");
+    let v = world.particles().velocity[0];
+    // Pushed along the arm's motion at that point: ω × r, up and to the left.
+    assert!(v.length() > 0.02 && v.x < 0.0 && v.y > 0.0, "{v}");
+}
