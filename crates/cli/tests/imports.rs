@@ -103,6 +103,26 @@ fn export_writes_the_final_state_bit_for_bit() {
         .iter()
         .zip(&s.position)
         .all(|(r, x)| r.x == x.x && r.y == x.y));
+    // Imported from the snapshot (no checkpoint): the same discs, at rest with the velocities
+    // zeroed, materials matched by name.
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    let cut = text.find("[[lattices]]").unwrap();
+    let out = text[cut..].find("[output]").unwrap() + cut;
+    let imported = format!(
+        "{}[[imports]]\nrun = \"{}\"\nzero_velocities = true\n\n{}",
+        &text[..cut],
+        run.display(),
+        &text[out..]
+    );
+    let file = tmp.path().join("imported.toml");
+    std::fs::write(&file, imported).unwrap();
+    let imported = dem2d_scenario::load(&file, &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(imported.discs.len(), s.len());
+    for (k, d) in imported.discs.iter().enumerate() {
+        assert_eq!((d.position, d.radius), (s.position[k], s.radius[k]));
+        assert_eq!(d.material, s.material[k] as usize);
+        assert_eq!((d.velocity, d.omega), (dem2d_engine::Vec2::ZERO, 0.0));
+    }
     // Not a run: refused, exit 2.
     let o = dem2d(&["export", tmp.path().to_str().unwrap(), "--csv", "x.csv"]);
     assert_eq!(o.status.code(), Some(2));
