@@ -30,14 +30,14 @@ pub enum CheckpointError {
         .path.display(),
         .writer.as_ref().map(|w| format!(" (written by dem2d {w})")).unwrap_or_default(),
         crate::DEM2D_VERSION,
-        crate::format::OLDEST_FORMAT_VERSION
+        crate::format::OLDEST_READABLE_VERSION
     )]
     Version {
         /// The file.
         path: PathBuf,
         /// Format version in the file.
         found: u32,
-        /// Format version this build reads.
+        /// Newest format version this build reads.
         expected: u32,
         /// Version of dem2d that wrote the file, when it can be read.
         writer: Option<String>,
