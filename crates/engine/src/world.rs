@@ -37,6 +37,8 @@ use crate::walls::{Wall, Walls};
 use std::sync::Mutex;
 use std::time::Instant;
 
+mod edit;
+
 /// Below this many chunks the sweep runs on the calling thread: waking the pool costs more than
 /// it saves (measured: the paper's 1692-disc collapse ran 14 % slower on 2 threads). The
 /// results are the same either way (see [`crate::sweep`]).
@@ -131,6 +133,8 @@ pub struct World {
     /// Whether the law runs in eight-lane groups where it can, and the timing behind `Auto`.
     lanes: Lanes,
     tuner: Tuner,
+    /// External forces and torques by disc id (see `edit`).
+    external: edit::External,
 }
 
 impl World {
@@ -186,6 +190,7 @@ impl World {
             mono_path: true,
             lanes: Lanes::Auto,
             tuner: Tuner::default(),
+            external: edit::External::default(),
         })
     }
 
@@ -548,6 +553,9 @@ impl World {
         if self.acc.len() != n {
             self.acc.clear();
             self.acc.resize(n, Acc::default());
+        }
+        if self.external.is_active() {
+            self.external.preload(&self.particles, &mut self.acc);
         }
         let n_chunks = n.div_ceil(DISC_CHUNK);
         let blocks = match &self.pool {
