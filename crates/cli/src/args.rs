@@ -50,6 +50,9 @@ pub struct RunArgs {
     /// No progress bar or progress lines.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Let a new run overwrite the output folder of an earlier run (refused otherwise, exit 2).
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
 }
 
 /// `dem2d check`.

@@ -192,10 +192,12 @@ fn resume_refuses_what_it_cannot_do() {
     // A scenario and --resume exclude each other.
     let o = dem2d(&["run", &scenario("smoke.toml"), "--resume", p(&dir)]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    // A corrupted newest checkpoint is reported and an older one used.
+    // A corrupted newest checkpoint is reported and an older one used (a new run into the
+    // folder of the first one: --force).
     let o = smoke_run(
         &dir,
         &[
+            "--force",
             "--set",
             "time.end=0.04",
             "--set",
@@ -441,7 +443,8 @@ fn sigkill_at_random_instants_leaves_every_file_readable() {
             resumed += 1;
             vec!["run", "--resume", p(&dir), "--quiet"]
         } else {
-            let mut a = vec!["run", s.as_str(), "--out", p(&dir)];
+            // A kill before the first checkpoint leaves a run without one: start it again.
+            let mut a = vec!["run", s.as_str(), "--out", p(&dir), "--force"];
             a.extend_from_slice(&common);
             a
         };
@@ -473,7 +476,7 @@ fn sigkill_at_random_instants_leaves_every_file_readable() {
     {
         dem2d(&["run", "--resume", p(&dir), "--quiet"])
     } else {
-        let mut a = vec!["run", s.as_str(), "--out", p(&dir)];
+        let mut a = vec!["run", s.as_str(), "--out", p(&dir), "--force"];
         a.extend_from_slice(&common);
         dem2d(&a)
     };
