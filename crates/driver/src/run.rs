@@ -321,7 +321,7 @@ impl Run {
                     self.ckpt_next = Some((c, k));
                 }
             }
-            if n % PROGRESS_EVERY == 0 {
+            if n.is_multiple_of(PROGRESS_EVERY) {
                 progress.update(n, self.world.time(), self.world.particles().len());
             }
             if stop() {

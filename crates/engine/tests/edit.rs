@@ -155,11 +155,11 @@ fn add_discs_refuses_overlaps_and_changes_nothing() {
     // whole call is refused.
     let free = DiscInit::at_rest(Vec2::new(0.0, 0.5), r, 0);
     let on_disc = DiscInit::at_rest(x0 + Vec2::new(1.5 * r, 0.0), r, 0);
-    let e = w.add_discs(&[free.clone(), on_disc], 1e-3).unwrap_err();
+    let e = w.add_discs(&[free, on_disc], 1e-3).unwrap_err();
     assert!(e.to_string().contains("new disc 1"), "{e}");
     // Two new discs on each other, and one through the floor.
     let twin = DiscInit::at_rest(Vec2::new(0.003, 0.5), r, 0);
-    assert!(w.add_discs(&[free.clone(), twin], 1e-3).is_err());
+    assert!(w.add_discs(&[free, twin], 1e-3).is_err());
     let low = DiscInit::at_rest(Vec2::new(0.5, 0.002), r, 0);
     let e = w.add_discs(&[low], 1e-3).unwrap_err();
     assert!(e.to_string().contains("floor"), "{e}");

@@ -127,7 +127,7 @@ impl World {
         }
         self.check_new_overlaps(discs, tolerance)?;
         self.reserve_discs(discs.len());
-        discs.iter().map(|d| self.add_disc(d.clone())).collect()
+        discs.iter().map(|&d| self.add_disc(d)).collect()
     }
 
     /// The overlap test of [`World::add_discs`]: the new discs hashed in square cells of the
