@@ -1,10 +1,10 @@
 """Angle of repose against the friction coefficient: a heap poured from a narrow source onto a
-floor, for each μ, settled, its surface fitted on both flanks; the angles drawn with
-matplotlib into repose_angle.png.
+floor between two side walls, for each μ, settled, its surface fitted on both flanks;
+the angles drawn with matplotlib into repose_angle.png.
 
     python examples/python/friction_sweep.py [--quick]
 
-Discs without rolling resistance make low heaps (about 10-20 degrees); the point is the
+Discs without rolling resistance make low heaps that spread to the walls; the point is the
 trend with μ and how a sweep is written.
 """
 
@@ -30,17 +30,13 @@ damping_ratio = 0.3
 [contact]
 global_damping = 0.5
 gravity = [0.0, -9.81]
-[[walls]]
-name = "floor"
-p = [-0.5, 0.0]
-q = [0.5, 0.0]
-material = "grain"
+{walls}
 [[sources]]
 name = "hopper"
-region = [[-0.01, 0.30], [0.01, 0.34]]
+region = [[-0.01, 0.22], [0.01, 0.26]]
 rate = {rate}
 initial = 1
-radius = {{ min = 0.0035, max = 0.0045 }}
+size = {{ uniform = {{ min = 0.0035, max = 0.0045 }} }}
 material = "grain"
 velocity = [0.0, -0.5]
 end = {pour}
@@ -49,33 +45,48 @@ interval = 0.5
 vtu = false
 """
 
+HALF_WIDTH = 0.15  # m: the floor and side walls of the bin, x from -0.15 to 0.15 m
 
-def surface_angle(x, y, r, side):
-    """Angle (degrees) of the heap's flank on `side` (-1 left, +1 right): the top disc of
-    each 1-cm column, fitted by a line between 20 % and 80 % of the flank's reach."""
-    peak = x[np.argmax(y)]
-    sel = (x - peak) * side > 0
-    xs, ys = x[sel], (y + r)[sel]
-    if len(xs) < 10:
+
+def walls():
+    """The bin: a floor and two side walls, as [[walls]] entries."""
+    w = HALF_WIDTH
+    return "\n".join(
+        f"[[walls]]\nname = \"{name}\"\np = [{p[0]}, {p[1]}]\nq = [{q[0]}, {q[1]}]\nmaterial = \"grain\""
+        for name, p, q in (
+            ("floor", (-w, 0.0), (w, 0.0)),
+            ("left", (-w, 0.0), (-w, 0.3)),
+            ("right", (w, 0.0), (w, 0.3)),
+        )
+    )
+
+
+def surface_angle(x, top, side):
+    """Angle (degrees) of the heap's flank on `side` (-1 left, +1 right): the top of each
+    1-cm column (disc centre + radius) from the peak to the wall, fitted by a line between
+    20 % and 90 % of the rise from the lowest column to the peak."""
+    cols = np.floor(x / 0.01).astype(int)
+    heights = {c: top[cols == c].max() for c in np.unique(cols)}
+    peak = max(heights, key=heights.get)
+    flank = [(c, h) for c, h in heights.items() if (c - peak) * side >= 0]
+    low = min(h for _, h in flank)
+    rise = heights[peak] - low
+    pts = [((c + 0.5) * 0.01, h) for c, h in flank if 0.2 * rise <= h - low <= 0.9 * rise]
+    if len(pts) < 3:
         return math.nan
-    bins = np.floor(xs / 0.01)
-    tops = [(xs[bins == b].mean(), ys[bins == b].max()) for b in np.unique(bins)]
-    tx, ty = np.array(tops).T
-    reach = np.abs(tx - peak)
-    keep = (reach > 0.2 * reach.max()) & (reach < 0.8 * reach.max())
-    slope = np.polyfit(tx[keep], ty[keep], 1)[0]
-    return math.degrees(math.atan(abs(slope)))
+    px, py = np.array(pts).T
+    return math.degrees(math.atan(abs(np.polyfit(px, py, 1)[0])))
 
 
 def heap_angle(mu, quick):
-    pour, end, rate = (1.5, 2.5, 200.0) if quick else (4.0, 6.0, 250.0)
-    sc = dem2d.Scenario.from_toml(HEAP.format(end=end, pour=pour, rate=rate), "heap.toml")
+    pour, end, rate = (2.0, 3.0, 200.0) if quick else (4.0, 6.0, 250.0)
+    text = HEAP.format(end=end, pour=pour, rate=rate, walls=walls())
+    sc = dem2d.Scenario.from_toml(text, "heap.toml")
     sc.set("materials[0].friction", mu)
     sim = dem2d.Simulation(sc)
     sim.run(progress=True)
     x, y, r = sim.positions[:, 0], sim.positions[:, 1], sim.radii
-    on_floor = y < 0.3
-    angles = [surface_angle(x[on_floor], y[on_floor], r[on_floor], s) for s in (-1, 1)]
+    angles = [surface_angle(x, y + r, s) for s in (-1, 1)]
     return float(np.nanmean(angles)), len(sim)
 
 
