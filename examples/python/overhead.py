@@ -1,8 +1,10 @@
 """What driving dem2d from Python costs (a benchmark, not a test):
 
 1. per step, 1e5 discs: `Simulation.run` against `dem2d run` on the same scenario, each run
-   in turn ROUNDS times (the machine's speed drifts); the CLI's per-step time is taken from
-   two runs of different lengths, so that start-up and world building cancel;
+   in turn ROUNDS times (the machine's speed drifts); each per-step time is taken from two
+   runs of different lengths, so that start-up, world building, the first neighbour build and
+   the records at the start and the end cancel; CPU time (user + system), not wall-clock
+   time, so that other programs on the machine disturb it less;
 2. `sim.positions` on 1e6 discs (the fastest of 20 reads).
 
     python examples/python/overhead.py [--dem2d target/release/dem2d] [--rounds 3]
@@ -13,6 +15,7 @@ Build both in release first: `cargo build --release -p dem2d-cli` and
 
 import argparse
 import pathlib
+import resource
 import subprocess
 import tempfile
 import time
@@ -53,6 +56,13 @@ plots = false
 """
 
 
+def cpu(who):
+    """User + system CPU seconds of this process or of its finished children: less
+    disturbed than wall-clock time by other programs on a shared machine."""
+    r = resource.getrusage(who)
+    return r.ru_utime + r.ru_stime
+
+
 def toml(n, steps):
     side = 0.0021 * n + 0.004
     return LATTICE.format(end=steps * 2e-6, n=n, w=side, h=side)
@@ -61,17 +71,17 @@ def toml(n, steps):
 def cli_seconds(dem2d_bin, text, tmp):
     path = pathlib.Path(tmp) / "lattice.toml"
     path.write_text(text)
-    t0 = time.perf_counter()
+    c0 = cpu(resource.RUSAGE_CHILDREN)
     subprocess.run([dem2d_bin, "run", str(path), "--out", str(pathlib.Path(tmp) / "cli"),
                     "--quiet", "--force"], check=True, capture_output=True)
-    return time.perf_counter() - t0
+    return cpu(resource.RUSAGE_CHILDREN) - c0
 
 
 def python_seconds(text):
     sim = dem2d.Simulation(dem2d.Scenario.from_toml(text, "lattice.toml"))
-    t0 = time.perf_counter()
+    c0 = cpu(resource.RUSAGE_SELF)
     sim.run()
-    return time.perf_counter() - t0, sim.step_count
+    return cpu(resource.RUSAGE_SELF) - c0, sim.step_count
 
 
 def main():
@@ -88,10 +98,11 @@ def main():
             a = cli_seconds(args.dem2d, toml(n, short), tmp)
             b = cli_seconds(args.dem2d, toml(n, long), tmp)
             cli.append((b - a) / (long - short))
-            s, steps = python_seconds(toml(n, long))
-            py.append(s / steps)
+            sa, na = python_seconds(toml(n, short))
+            sb, nb = python_seconds(toml(n, long))
+            py.append((sb - sa) / (nb - na))
     c, p = min(cli), min(py)
-    print(f"1e5 discs: CLI {c * 1e3:.3f} ms/step, Python {p * 1e3:.3f} ms/step, "
+    print(f"1e5 discs, CPU time per step: CLI {c * 1e3:.3f} ms/step, Python {p * 1e3:.3f} ms/step, "
           f"Python/CLI = {p / c:.4f} (best of {args.rounds}; all CLI "
           f"{[round(x * 1e3, 3) for x in cli]}, Python {[round(x * 1e3, 3) for x in py]})")
     big = dem2d.Simulation(dem2d.Scenario.from_toml(toml(1000, 1), "big.toml"))
