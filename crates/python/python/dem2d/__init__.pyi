@@ -1,6 +1,7 @@
 """Type stubs of the dem2d package. All quantities are SI: m, kg, s, N, N m, J, rad."""
 
 import os
+import pathlib
 from typing import Any, Dict, List, Optional, Tuple, Union
 
 import numpy as np
@@ -87,7 +88,8 @@ class Simulation:
     def end_time(self) -> float:
         """time.end (s)."""
     @property
-    def out(self) -> Optional[str]: ...
+    def out(self) -> Optional[pathlib.Path]:
+        """The output folder, or None."""
     def __len__(self) -> int: ...
     def state_hash(self) -> str:
         """16 hex digits: the `state-hash:` line of `dem2d run`."""
