@@ -20,6 +20,8 @@
 //! reopens a run's directory to continue it from a checkpoint. All quantities are SI (m, s,
 //! kg, N, J, rad).
 //!
+//! [`estimate`] tells the memory and disk a run or a fields job will take, before it starts.
+//!
 //! The readers ([`read_snapshot`], [`read_contacts`], [`read_snapshot_with_contacts`],
 //! [`read_pvd`], [`read_walls`], [`read_timeseries`]) read these files back, for tests,
 //! `dem2d render` and `dem2d fields`.
@@ -30,6 +32,7 @@ pub mod atomic;
 pub mod contacts;
 pub mod csv;
 pub mod error;
+pub mod estimate;
 pub mod glyphs;
 pub mod plots;
 pub mod pngio;

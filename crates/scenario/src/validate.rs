@@ -123,6 +123,41 @@ impl Scenario {
         }
     }
 
+    /// Most discs the run can hold at once: the initial discs plus everything the sources can
+    /// insert before `end_time` (their `max_count`, else `initial` + `rate` × the time they are
+    /// active); sinks are not subtracted. For size estimates
+    /// (`dem2d_output::estimate::run_size`).
+    pub fn most_discs(&self) -> u64 {
+        let mut n = self.discs.len() as f64;
+        for s in &self.sources {
+            let active = (s.end.min(self.end_time) - s.start).max(0.0);
+            let by_rate = s.initial as f64 + (s.rate * active).ceil();
+            n += match s.max_count {
+                Some(m) => by_rate.min(m as f64),
+                None => by_rate,
+            };
+        }
+        if n.is_finite() {
+            n.min(u64::MAX as f64) as u64
+        } else {
+            u64::MAX
+        }
+    }
+
+    /// Particle snapshots the run writes: one at t = 0 and one every `output.interval` up to
+    /// `end_time`, or none when `output.vtu` is off.
+    pub fn snapshots(&self) -> u64 {
+        if !self.output.vtu {
+            return 0;
+        }
+        let n = (self.end_time / self.output.interval).floor() + 1.0;
+        if n.is_finite() && n > 0.0 {
+            n.min(u64::MAX as f64) as u64
+        } else {
+            0
+        }
+    }
+
     /// The scenario file's name as given.
     pub fn file(&self) -> &str {
         &self.ctx.file

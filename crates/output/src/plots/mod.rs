@@ -1,6 +1,6 @@
 //! PNG plots of the time series, drawn with plotters on [`backend::RgbCanvas`]:
-//! - `energy.png`: total energy (top panel) and kinetic, rotational, elastic energy (bottom
-//!   panel, J) against time (s);
+//! - `energy.png`: total energy and its gravitational potential part (top panel), kinetic,
+//!   rotational and elastic energy (bottom panel), in J against time (s);
 //! - `particles.png`: disc count and contact count against time (s).
 
 mod backend;
@@ -28,7 +28,9 @@ pub struct Series {
     pub rotational: Vec<f64>,
     /// Elastic energy (J).
     pub elastic: Vec<f64>,
-    /// Total energy (J).
+    /// Gravitational potential energy −Σ m g·x (J), zero at the origin.
+    pub potential: Vec<f64>,
+    /// Total energy: kinetic + rotational + elastic + potential (J).
     pub total: Vec<f64>,
     /// Disc count.
     pub particles: Vec<f64>,
@@ -43,6 +45,7 @@ impl Series {
         self.kinetic.push(s.kinetic_energy);
         self.rotational.push(s.rotational_energy);
         self.elastic.push(s.elastic_energy);
+        self.potential.push(s.potential_energy);
         self.total.push(s.total_energy());
         self.particles.push(s.particles as f64);
         self.contacts.push((s.contacts + s.wall_contacts) as f64);
@@ -55,13 +58,26 @@ impl Series {
             Some(rows.iter().map(|r| r[k]).collect())
         };
         let contacts = col("contacts")?;
+        let total = col("total_energy")?;
+        // A time series without the column (none is written so) gives the remainder.
+        let (kinetic, rotational, elastic) = (
+            col("kinetic_energy")?,
+            col("rotational_energy")?,
+            col("elastic_energy")?,
+        );
+        let potential = col("potential_energy").unwrap_or_else(|| {
+            (0..total.len())
+                .map(|k| total[k] - kinetic[k] - rotational[k] - elastic[k])
+                .collect()
+        });
         let wall = col("wall_contacts").unwrap_or_else(|| vec![0.0; contacts.len()]);
         Some(Self {
             time: col("time")?,
-            kinetic: col("kinetic_energy")?,
-            rotational: col("rotational_energy")?,
-            elastic: col("elastic_energy")?,
-            total: col("total_energy")?,
+            kinetic,
+            rotational,
+            elastic,
+            potential,
+            total,
             particles: col("particles")?,
             contacts: contacts.iter().zip(&wall).map(|(a, b)| a + b).collect(),
         })
@@ -182,6 +198,7 @@ const BLUE_: RGBColor = RGBColor(31, 119, 180);
 const ORANGE_: RGBColor = RGBColor(255, 127, 14);
 const GREEN_: RGBColor = RGBColor(44, 160, 44);
 const RED_: RGBColor = RGBColor(214, 39, 40);
+const PURPLE_: RGBColor = RGBColor(148, 103, 189);
 
 /// Writes `energy.png`-style plot of `s` to `path`.
 pub fn plot_energy(path: &Path, s: &Series) -> Result<(), OutputError> {
@@ -189,10 +206,13 @@ pub fn plot_energy(path: &Path, s: &Series) -> Result<(), OutputError> {
         let (top, bottom) = root.split_vertically(PLOT_SIZE.1 / 2);
         chart(
             &top,
-            "total energy",
+            "total energy and its gravitational potential part",
             "energy (J)",
             &s.time,
-            &[("total", &s.total, RED_)],
+            &[
+                ("total", &s.total, RED_),
+                ("potential", &s.potential, PURPLE_),
+            ],
         )?;
         chart(
             &bottom,
