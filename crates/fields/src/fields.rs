@@ -74,12 +74,17 @@ impl Fields {
     /// every node of the other direction (see the module docs for how velocity and kinetic
     /// stress are averaged). [`Axis::Y`] gives fields of y averaged along x.
     pub fn profile(&self, axis: Axis) -> Profile {
-        self.profile_within(axis, f64::NEG_INFINITY, f64::INFINITY)
+        self.profile_across(axis, Across::Grid)
     }
 
     /// As [`Fields::profile`], averaging only over the nodes whose other coordinate lies in
     /// [`from`, `to`] (m). Slots with no node in range are zero.
     pub fn profile_within(&self, axis: Axis, from: f64, to: f64) -> Profile {
+        self.profile_across(axis, Across::Nodes { from, to })
+    }
+
+    /// The profile along `axis`, averaged across it as `across` says.
+    pub fn profile_across(&self, axis: Axis, across: Across) -> Profile {
         let g = &self.grid;
         let (slots, grid) = match axis {
             Axis::Y => (
@@ -107,6 +112,10 @@ impl Fields {
                 ),
             ),
         };
+        let (from, to) = match across {
+            Across::Grid | Across::Occupied { .. } => (f64::NEG_INFINITY, f64::INFINITY),
+            Across::Nodes { from, to } => (from, to),
+        };
         let mut m = Moments::new(slots, self);
         for j in 0..g.ny {
             for i in 0..g.nx {
@@ -119,6 +128,17 @@ impl Fields {
                 }
             }
         }
+        if let Across::Occupied { from, to } = across {
+            // Every node summed, divided by the region's width in node spacings: the sum times
+            // the spacing is the integral across the grid, which holds what the kernel spread
+            // past `from` and `to`.
+            let step = match axis {
+                Axis::Y => g.spacing.x,
+                Axis::X => g.spacing.y,
+            };
+            let n = ((to - from) / step).max(f64::MIN_POSITIVE);
+            m.count.iter_mut().for_each(|c| *c = n);
+        }
         let coordinate = match axis {
             Axis::Y => g.ys(),
             Axis::X => g.xs(),
@@ -129,6 +149,7 @@ impl Fields {
             axis,
             coordinate,
             fields,
+            across,
         }
     }
 
@@ -169,9 +190,59 @@ pub struct Profile {
     pub axis: Axis,
     /// Node coordinates along `axis` (m).
     pub coordinate: Vec<f64>,
-    /// The averaged fields on a 1 × ny (or nx × 1) grid whose spacing across is the width
-    /// averaged over.
+    /// The averaged fields on a 1 × ny (or nx × 1) grid whose spacing across is the grid's
+    /// width.
     pub fields: Fields,
+    /// What was averaged over, across `axis`.
+    pub across: Across,
+}
+
+/// What a [`Profile`] averages over, across its axis (along x for a profile in y).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Across {
+    /// Every node of the grid: the mean over the grid's width, which reaches past the discs by
+    /// the kernel's cut-off on each side.
+    Grid,
+    /// The nodes whose other coordinate lies in [`from`, `to`] (m): their mean.
+    Nodes {
+        /// Lower end (m).
+        from: f64,
+        /// Upper end (m).
+        to: f64,
+    },
+    /// The region [`from`, `to`] (m) that holds the discs (the walls' inner box): the integral
+    /// across the whole grid divided by `to − from`, so that what the kernel spread past the
+    /// region's edges is counted in it. This is the mean over the region of the discs'
+    /// unsmoothed fields when no disc reaches outside it (for a bed between side walls,
+    /// −σ_yy is then the weight above per unit width).
+    Occupied {
+        /// Lower end (m).
+        from: f64,
+        /// Upper end (m).
+        to: f64,
+    },
+}
+
+impl Across {
+    /// One line for a file header, e.g. `averaged along x over the discs' region x in
+    /// [0, 0.2] m (integral across the grid / 0.2 m)`.
+    pub fn describe(&self, axis: Axis) -> String {
+        let other = match axis {
+            Axis::Y => "x",
+            Axis::X => "y",
+        };
+        match *self {
+            Across::Grid => format!("averaged along {other} over every node of the grid"),
+            Across::Nodes { from, to } => format!(
+                "averaged along {other} over the nodes with {other} in [{from:e}, {to:e}] m"
+            ),
+            Across::Occupied { from, to } => format!(
+                "averaged along {other} over the region the discs occupy, {other} in \
+                 [{from:e}, {to:e}] m (integral across the grid / {:e} m)",
+                to - from
+            ),
+        }
+    }
 }
 
 /// Running sums of the averaged densities, one slot per output node.

@@ -36,7 +36,7 @@ pub mod vti;
 
 pub use coarse::{CgConfig, Coarse, Fluctuation, Normalisation, Which};
 pub use dem2d_engine::Vec2;
-pub use fields::{Axis, Fields, Profile, TimeAverage};
+pub use fields::{Across, Axis, Fields, Profile, TimeAverage};
 pub use grid::Grid;
 pub use input::{contacts_of_world, CgContact, CgInput, CgPartner, Snapshot};
 pub use kernel::{Kernel, PreparedKernel};

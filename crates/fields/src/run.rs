@@ -9,7 +9,7 @@
 //! - `profile_y.csv`: the profile of the average over every sample of the run.
 
 use crate::coarse::{CgConfig, Coarse};
-use crate::fields::{Axis, Fields, TimeAverage};
+use crate::fields::{Across, Axis, Fields, TimeAverage};
 use crate::input::{CgInput, Snapshot};
 use crate::vti::{join, write_profile_csv, write_vti, Encoding, PvdSeries};
 use crate::CgError;
@@ -30,6 +30,8 @@ pub struct RunConfig {
     /// Write profiles along this axis ([`Axis::Y`]: `profile_y*.csv`, fields of y averaged
     /// along x); `None`: no profiles.
     pub profile: Option<Axis>,
+    /// What the profiles average over across their axis (default [`Across::Grid`]).
+    pub across: Across,
     /// File name prefix of the frames and the `.pvd` (default `fields`).
     pub prefix: String,
 }
@@ -43,6 +45,7 @@ impl RunConfig {
             write_vti: true,
             encoding: Encoding::AppendedRaw,
             profile: Some(Axis::Y),
+            across: Across::Grid,
             prefix: "fields".into(),
         }
     }
@@ -145,7 +148,7 @@ impl FieldsRecorder {
         }
         if let Some(axis) = self.cfg.profile {
             let path = join(&self.dir, &format!("profile_{}_{k:06}.csv", axis.name()));
-            write_profile_csv(&path, &f.profile(axis))?;
+            write_profile_csv(&path, &f.profile_across(axis, self.cfg.across))?;
             self.summary.files.push(path);
         }
         self.summary.frames += 1;
@@ -172,7 +175,7 @@ impl FieldsRecorder {
         }
         if let (Some(axis), Some(f)) = (self.cfg.profile, self.total.mean()) {
             let path = join(&self.dir, &format!("profile_{}.csv", axis.name()));
-            write_profile_csv(&path, &f.profile(axis))?;
+            write_profile_csv(&path, &f.profile_across(axis, self.cfg.across))?;
             self.summary.files.push(path);
         }
         Ok(self.summary)

@@ -234,7 +234,8 @@ fn xml_escape(s: &str) -> String {
 /// `number_density` (1/m²), `density` (kg/m²), `area_fraction`, `vx`, `vy` (m/s), then if
 /// computed the total stress `sxx,sxy,syx,syy` and `pressure` (N/m), the kinetic stress
 /// `kxx,kxy,kyy`, the contact stress `cxx,cxy,cyx,cyy` (N/m), `temperature` (m²/s²),
-/// `coordination`.
+/// `coordination`. The first line, before the column names, is a comment starting with `#`
+/// that says what was averaged over ([`crate::Across::describe`]).
 pub fn profile_csv(p: &Profile) -> String {
     let f = &p.fields;
     let mut cols: Vec<(&str, Vec<f64>)> = vec![
@@ -268,7 +269,11 @@ pub fn profile_csv(p: &Profile) -> String {
     if let Some(z) = &f.coordination {
         cols.push(("coordination", z.clone()));
     }
-    let mut s = String::new();
+    let mut s = format!(
+        "# profile in {}: {}\n",
+        p.axis.name(),
+        p.across.describe(p.axis)
+    );
     let names: Vec<&str> = cols.iter().map(|c| c.0).collect();
     s.push_str(&names.join(","));
     s.push('\n');

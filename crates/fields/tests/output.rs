@@ -129,6 +129,11 @@ fn run_on_snapshots_writes_frames_series_and_profiles() {
     // The run-averaged profile: header and one row per grid row.
     let csv = std::fs::read_to_string(dir.join("profile_y.csv")).unwrap();
     let mut lines = csv.lines();
+    let comment = lines.next().unwrap();
+    assert_eq!(
+        comment,
+        "# profile in y: averaged along x over every node of the grid"
+    );
     let header = lines.next().unwrap();
     assert!(
         header.starts_with("y,number_density,density,area_fraction,vx,vy,sxx,sxy,syx,syy,pressure")
@@ -165,4 +170,32 @@ fn profile_averages_rows() {
     let width = g.nx as f64 * g.spacing.x;
     let m_prof: f64 = p.fields.density.iter().sum::<f64>() * g.spacing.y * width;
     assert!(rel(m_prof, f.integral(&f.density)) < 1e-12);
+}
+
+#[test]
+fn occupied_profile_is_the_integral_over_the_region_width() {
+    let s = sample(0.0, 4);
+    let f = Coarse::from_input(&s.input(), &config()).unwrap();
+    let g = f.grid;
+    let (from, to) = (
+        g.origin.x + 2.0 * g.spacing.x,
+        g.origin.x + 5.5 * g.spacing.x,
+    );
+    let p = f.profile_across(Axis::Y, Across::Occupied { from, to });
+    let j = g.ny / 2;
+    let sum: f64 = (0..g.nx).map(|i| f.density[g.index(i, j)]).sum();
+    let want = sum * g.spacing.x / (to - from);
+    assert!(rel(p.fields.density[j], want) < 1e-12);
+    // the mass per height times the region's width is the mass on the grid
+    let m_prof: f64 = p.fields.density.iter().sum::<f64>() * g.spacing.y * (to - from);
+    assert!(rel(m_prof, f.integral(&f.density)) < 1e-12);
+    // nodes in a band: their plain mean
+    let q = f.profile_across(Axis::Y, Across::Nodes { from, to });
+    let mean: f64 = (2..=5).map(|i| f.density[g.index(i, j)]).sum::<f64>() / 4.0;
+    assert!(rel(q.fields.density[j], mean) < 1e-12);
+    let head = profile_csv(&p);
+    assert!(
+        head.starts_with("# profile in y: averaged along x over the region the discs occupy"),
+        "{head}"
+    );
 }

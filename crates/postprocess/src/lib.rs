@@ -34,9 +34,10 @@
 pub mod maps;
 
 use dem2d_fields::{
-    run_on_snapshots_with, Axis, CgConfig, CgContact, CgError, CgPartner, Encoding, Fields,
+    run_on_snapshots_with, Across, Axis, CgConfig, CgContact, CgError, CgPartner, Encoding, Fields,
     Fluctuation, Grid, Kernel, Normalisation, RunConfig, Vec2, Which,
 };
+use dem2d_output::estimate::{fields_size, Estimate, Room};
 use dem2d_output::{
     names, read_pvd, read_snapshot, read_snapshot_with_contacts, ContactRecord, OutputError,
     Snapshot,
@@ -130,11 +131,26 @@ pub struct PostFieldsConfig {
     /// Nodes whose mass density is below this fraction of the frame's maximum are left blank
     /// in the maps, in [0, 1) (default 0.2).
     pub mask_fraction: f64,
-    /// Fixed pressure scale of the maps (N/m); `None`: per frame, from 0 (or the lowest value)
-    /// to the highest.
+    /// Fixed pressure scale of the maps (N/m); `None`: from 0 (or the lowest value) to the
+    /// highest over every frame (over each frame with `per_frame_range`).
     pub pressure_range: Option<(f64, f64)>,
-    /// Fixed speed scale of the maps (m/s); `None`: per frame, 0 to the highest.
+    /// Fixed speed scale of the maps (m/s); `None`: 0 to the highest over every frame (over
+    /// each frame with `per_frame_range`).
     pub velocity_range: Option<(f64, f64)>,
+    /// Snapshots to use, as numbers in `particles.pvd` (each at most once, in this order);
+    /// `None`: every `every`-th.
+    pub snapshots: Option<Vec<usize>>,
+    /// Range (m) of the other coordinate that profiles average over, as nodes in it; `None`:
+    /// the region the discs occupy (their extent over the chosen snapshots), integrated across
+    /// the grid ([`dem2d_fields::Across::Occupied`]).
+    pub region: Option<(f64, f64)>,
+    /// One colour range per frame instead of one shared by every frame of the run (default
+    /// false: shared, so that frames compare).
+    pub per_frame_range: bool,
+    /// Draw the coarse-grained velocity as arrows over the speed map (default true).
+    pub arrows: bool,
+    /// Go ahead even when the estimated memory or disk exceeds what the machine has free.
+    pub force: bool,
     /// Fail when a snapshot has no contacts file (a run written before contacts were saved);
     /// when false such runs give densities, velocity, kinetic stress and temperature only
     /// (default true).
@@ -159,6 +175,11 @@ impl Default for PostFieldsConfig {
             mask_fraction: 0.2,
             pressure_range: None,
             velocity_range: None,
+            snapshots: None,
+            region: None,
+            per_frame_range: false,
+            arrows: true,
+            force: false,
             require_contacts: true,
         }
     }
@@ -203,6 +224,13 @@ impl PostFieldsConfig {
                         "{name} range {lo}..{hi}: expected finite numbers, lower < upper"
                     ));
                 }
+            }
+        }
+        if let Some((a, b)) = self.region {
+            if !(a.is_finite() && b.is_finite() && b > a) {
+                return bad(format!(
+                    "region {a}..{b} m: expected finite numbers, lower < upper"
+                ));
             }
         }
         Ok(())
@@ -251,6 +279,12 @@ pub struct PostReport {
     pub frames: Vec<FrameReport>,
     /// Every file written (`.vti`, `.pvd`, CSV, PNG), in order.
     pub files: Vec<PathBuf>,
+    /// The memory and disk estimated before starting.
+    pub estimate: Estimate,
+    /// What the profiles averaged over.
+    pub across: Across,
+    /// The colour ranges of the maps (pressure, speed), when shared by every frame.
+    pub shared_ranges: Option<((f64, f64), (f64, f64))>,
 }
 
 /// Converts a snapshot read from a run and its contacts into coarse-graining input: disc ids
@@ -333,7 +367,27 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
     cfg.validate()?;
     let pvd = dir.join(names::PARTICLES_PVD);
     let list = read_pvd(&pvd)?;
-    let chosen: Vec<usize> = (0..list.len()).step_by(cfg.every).collect();
+    let chosen: Vec<usize> = match &cfg.snapshots {
+        Some(pick) => {
+            let mut seen = vec![false; list.len()];
+            let mut v = Vec::with_capacity(pick.len());
+            for &k in pick {
+                if k >= list.len() {
+                    return Err(PostError::Invalid(format!(
+                        "snapshot {k}: {} lists {} (0 to {})",
+                        pvd.display(),
+                        list.len(),
+                        list.len().saturating_sub(1)
+                    )));
+                }
+                if !std::mem::replace(&mut seen[k], true) {
+                    v.push(k);
+                }
+            }
+            v
+        }
+        None => (0..list.len()).step_by(cfg.every).collect(),
+    };
     if chosen.is_empty() {
         return Err(PostError::Invalid(format!(
             "{}: no snapshots to coarse-grain",
@@ -349,6 +403,8 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
         grow_walls(&mut lo, &mut hi, w);
     }
     let (mut diam_sum, mut discs) = (0.0, 0usize);
+    let mut disc_lo = Vec2::splat(f64::INFINITY);
+    let mut disc_hi = Vec2::splat(f64::NEG_INFINITY);
     let mut contacts = true;
     for &k in &chosen {
         let path = &list[k].1;
@@ -360,8 +416,8 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
             )));
         }
         for (p, r) in snap.position.iter().zip(&snap.radius) {
-            lo = lo.min(*p - Vec2::splat(*r));
-            hi = hi.max(*p + Vec2::splat(*r));
+            disc_lo = disc_lo.min(*p - Vec2::splat(*r));
+            disc_hi = disc_hi.max(*p + Vec2::splat(*r));
             diam_sum += 2.0 * r;
             discs += 1;
         }
@@ -378,6 +434,8 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
         }
         contacts &= has;
     }
+    lo = lo.min(disc_lo);
+    hi = hi.max(disc_hi);
     if discs == 0 && cfg.width.is_none() {
         return Err(PostError::Invalid(
             "the chosen snapshots hold no discs: give the kernel width".into(),
@@ -391,7 +449,50 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
     let width = cfg.width.unwrap_or(diam_sum / discs.max(1) as f64);
     let spacing = cfg.spacing.unwrap_or(0.5 * width);
     let c = cfg.kernel.cutoff(width);
+    let window = match cfg.window {
+        Window::Snapshots(n) => n,
+        Window::All => chosen.len(),
+    };
+    let frames = chosen.len().div_ceil(window);
+    // The size before anything is allocated: nodes × (fields kept + files written).
+    let span = hi - lo + Vec2::splat(2.0 * c);
+    let (nx, ny) = (
+        (span.x / spacing).ceil() + 1.0,
+        (span.y / spacing).ceil() + 1.0,
+    );
+    let nodes = nx * ny;
+    let estimate = fields_size(nodes.min(u64::MAX as f64) as u64, frames as u64, cfg.maps);
+    let out_dir = cfg.out_dir.clone().unwrap_or_else(|| dir.join("fields"));
+    let fits_index = nodes < (u32::MAX as f64) * 16.0;
+    let short = Room::of(&out_dir).shortfall(&estimate);
+    if !fits_index || (short.is_some() && !cfg.force) {
+        let why = match (&short, fits_index) {
+            (_, false) => "it has more nodes than one grid can hold (--force does not help)".into(),
+            (Some(s), true) => format!("it {s}"),
+            (None, true) => unreachable!("refused only when too big"),
+        };
+        return Err(PostError::Invalid(format!(
+            "a grid of {nx:.0} × {ny:.0} nodes (spacing {spacing:e} m over {:.4} × {:.4} m) for \
+             {frames} frames: {}; {why}. Give a larger --spacing (the grid shrinks with its \
+             square), fewer frames (--every, --window), --no-maps, or --force to go ahead anyway",
+            span.x,
+            span.y,
+            estimate.describe()
+        )));
+    }
     let grid = Grid::covering(lo - Vec2::splat(c), hi + Vec2::splat(c), spacing);
+    let across = match (cfg.region, cfg.profile) {
+        (Some((from, to)), _) => Across::Nodes { from, to },
+        (None, Some(Axis::X)) if disc_lo.is_finite() => Across::Occupied {
+            from: disc_lo.y,
+            to: disc_hi.y,
+        },
+        (None, _) if disc_lo.is_finite() => Across::Occupied {
+            from: disc_lo.x,
+            to: disc_hi.x,
+        },
+        _ => Across::Grid,
+    };
     let cg = CgConfig {
         fields: Which {
             kinetic_stress: true,
@@ -402,16 +503,12 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
         normalisation: cfg.normalisation,
         ..CgConfig::new(grid, cfg.kernel, width)
     };
-    let window = match cfg.window {
-        Window::Snapshots(n) => n,
-        Window::All => chosen.len(),
-    };
     let run_cfg = RunConfig {
         encoding: cfg.encoding,
         profile: cfg.profile,
+        across,
         ..RunConfig::new(cg, window)
     };
-    let out_dir = cfg.out_dir.clone().unwrap_or_else(|| dir.join("fields"));
     run_cfg.cg.validate()?;
     std::fs::create_dir_all(&out_dir).map_err(|source| CgError::Io {
         path: out_dir.clone(),
@@ -436,7 +533,9 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
     sorted.sort_by(f64::total_cmp);
     let decimals = dem2d_render::time_decimals(&sorted);
     let mut frames: Vec<FrameReport> = Vec::new();
-    let mut map_error: Option<PostError> = None;
+    // What the maps need of each frame, kept until the last frame so that every map can share
+    // one colour range (counted in the estimate).
+    let mut kept: Vec<MapData> = Vec::new();
     let mut on_frame = |k: usize, f: &Fields| {
         let rho_max = f.density.iter().copied().fold(0.0, f64::max);
         let shown: Vec<bool> = f
@@ -455,7 +554,7 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
         };
         let first = k * window;
         let last = ((k + 1) * window).min(chosen.len());
-        let mut frame = FrameReport {
+        frames.push(FrameReport {
             time: f.time,
             snapshots: chosen[first..last].to_vec(),
             mass_on_grid: f.integral(&f.density),
@@ -464,53 +563,76 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
             max_speed: max_over(&speed),
             pressure_png: None,
             velocity_png: None,
-        };
-        if cfg.maps && map_error.is_none() {
-            let result = (|| -> Result<(), PostError> {
-                let w = walls.at(f.time)?;
-                let time = format!("t = {:.*} s", decimals, f.time);
-                let note = format!("{} w={:.3} mm", cfg.kernel.name(), 1e3 * width);
-                for (name, values, title, range) in [
-                    ("pressure", &pressure, "pressure (N/m)", cfg.pressure_range),
-                    ("velocity", &speed, "speed |V| (m/s)", cfg.velocity_range),
-                ] {
-                    let spec = MapSpec {
-                        grid: &f.grid,
-                        values,
-                        shown: &shown,
-                        lo,
-                        hi,
-                        walls: &w,
-                        title,
-                        lines: [&time, &note],
-                        range,
-                        size: cfg.map_size,
-                        time_decimals: decimals,
-                    };
-                    let (pm, _) = draw_map(&spec);
-                    let path = out_dir.join(format!("{name}_{k:06}.png"));
-                    let bytes = pm.encode_png().map_err(|e| RenderError::Encode {
-                        path: path.clone(),
-                        message: e.to_string(),
-                    })?;
-                    dem2d_output::atomic::write_atomic(&path, &bytes)?;
-                    if name == "pressure" {
-                        frame.pressure_png = Some(path);
-                    } else {
-                        frame.velocity_png = Some(path);
-                    }
-                }
-                Ok(())
-            })();
-            if let Err(e) = result {
-                map_error = Some(e);
-            }
+        });
+        if cfg.maps {
+            kept.push(MapData {
+                time: f.time,
+                grid: f.grid,
+                pressure,
+                speed,
+                velocity: f.velocity.clone(),
+                shown,
+            });
         }
-        frames.push(frame);
     };
     let summary = run_on_snapshots_with(snapshots, &run_cfg, &out_dir, &mut on_frame)?;
-    if let Some(e) = map_error {
-        return Err(e);
+    let shared_ranges = (cfg.maps && !cfg.per_frame_range && !kept.is_empty()).then(|| {
+        let (mut p, mut v) = ((0.0_f64, f64::NEG_INFINITY), (0.0_f64, f64::NEG_INFINITY));
+        for d in &kept {
+            let (plo, phi) = maps::auto_range(&d.pressure, &d.shown);
+            let (vlo, vhi) = maps::auto_range(&d.speed, &d.shown);
+            p = (p.0.min(plo), p.1.max(phi));
+            v = (v.0.min(vlo), v.1.max(vhi));
+        }
+        (p, v)
+    });
+    for (k, d) in kept.iter().enumerate() {
+        let w = walls.at(d.time)?;
+        let time = format!("t = {:.*} s", decimals, d.time);
+        let note = format!("{} w={:.3} mm", cfg.kernel.name(), 1e3 * width);
+        for (name, values, title, given, shared) in [
+            (
+                "pressure",
+                &d.pressure,
+                "pressure (N/m)",
+                cfg.pressure_range,
+                shared_ranges.map(|r| r.0),
+            ),
+            (
+                "velocity",
+                &d.speed,
+                "speed |V| (m/s)",
+                cfg.velocity_range,
+                shared_ranges.map(|r| r.1),
+            ),
+        ] {
+            let spec = MapSpec {
+                grid: &d.grid,
+                values,
+                shown: &d.shown,
+                lo,
+                hi,
+                walls: &w,
+                title,
+                lines: [&time, &note],
+                range: given.or(shared),
+                size: cfg.map_size,
+                time_decimals: decimals,
+                arrows: (name == "velocity" && cfg.arrows).then_some(d.velocity.as_slice()),
+            };
+            let (pm, _) = draw_map(&spec);
+            let path = out_dir.join(format!("{name}_{k:06}.png"));
+            let bytes = pm.encode_png().map_err(|e| RenderError::Encode {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+            dem2d_output::atomic::write_atomic(&path, &bytes)?;
+            if name == "pressure" {
+                frames[k].pressure_png = Some(path);
+            } else {
+                frames[k].velocity_png = Some(path);
+            }
+        }
     }
     let mut files = summary.files;
     for f in frames.iter_mut() {
@@ -533,5 +655,18 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
         contacts,
         frames,
         files,
+        estimate,
+        across,
+        shared_ranges,
     })
+}
+
+/// The node values of one frame that its maps draw.
+struct MapData {
+    time: f64,
+    grid: Grid,
+    pressure: Vec<f64>,
+    speed: Vec<f64>,
+    velocity: Vec<Vec2>,
+    shown: Vec<bool>,
 }

@@ -1,13 +1,16 @@
 //! PNG maps of a grid field: each pixel coloured on the viridis scale by the bilinear
-//! interpolation of the node values, nodes with too little material left blank, the walls drawn
-//! on top, and under the scene the strip of `dem2d render` (time, a note, the colour bar).
+//! interpolation of the node values, nodes with too little material left blank, the walls (and
+//! for the speed, velocity arrows) drawn on top, axes with ticks in metres, and under them the
+//! strip of `dem2d render` (time, a note, the colour bar).
 
 use dem2d_fields::{Grid, Vec2};
 use dem2d_output::WallSegment;
 use dem2d_render::colormap::scaled;
-use dem2d_render::frame::{draw_strip, draw_walls, FrameStyle, BACKGROUND};
+use dem2d_render::frame::{draw_strip, draw_walls, with_axes, FrameStyle, BACKGROUND};
 use dem2d_render::view::View;
-use tiny_skia::{Color, Pixmap, PremultipliedColorU8};
+use tiny_skia::{
+    Color, LineCap, Paint, PathBuilder, Pixmap, PremultipliedColorU8, Stroke, Transform,
+};
 
 /// Narrowest scene (px), so that the colour bar stays legible.
 pub const MIN_MAP_WIDTH: u32 = 320;
@@ -37,6 +40,9 @@ pub struct MapSpec<'a> {
     pub size: u32,
     /// Decimals of time stamps (kept for the style; the caller formats `lines`).
     pub time_decimals: usize,
+    /// Velocity per node (m/s), drawn as arrows over the map at nodes about 32 px apart,
+    /// scaled so that the top of the colour range is 0.9 of that distance; `None`: no arrows.
+    pub arrows: Option<&'a [Vec2]>,
 }
 
 /// The colour scale of `values` over the `shown` nodes: (min(0, lowest), highest); a scale
@@ -110,8 +116,9 @@ pub fn draw_map(spec: &MapSpec<'_>) -> (Pixmap, (f64, f64)) {
         range,
         title: spec.title.to_string(),
         time_decimals: spec.time_decimals,
+        axes: true,
     };
-    let (w, h) = style.size();
+    let (w, h) = style.inner_size();
     let mut pm = Pixmap::new(w, h).expect("map size > 0");
     pm.fill(Color::from_rgba8(
         BACKGROUND[0],
@@ -132,8 +139,61 @@ pub fn draw_map(spec: &MapSpec<'_>) -> (Pixmap, (f64, f64)) {
         }
     }
     draw_walls(&mut pm, &view, spec.walls, style.text_scale());
+    if let Some(v) = spec.arrows {
+        draw_arrows(&mut pm, &view, spec, v, range.1, style.text_scale());
+    }
     draw_strip(&mut pm, &style, &spec.lines);
-    (pm, range)
+    (with_axes(&style, pm), range)
+}
+
+/// Arrows of the velocity `v` at the shown nodes of every k-th row and column (k such that
+/// they are about 32 px apart), a speed of `top` (m/s) drawn 0.9 × that distance long.
+fn draw_arrows(pm: &mut Pixmap, view: &View, spec: &MapSpec<'_>, v: &[Vec2], top: f64, s: u32) {
+    let g = spec.grid;
+    let node_px = g.spacing.x * view.scale;
+    if !(node_px > 0.0 && top > 0.0) || v.len() != g.len() {
+        return;
+    }
+    let every = ((32.0 * s as f64 / node_px).ceil() as usize).max(1);
+    let length = 0.9 * every as f64 * node_px / top;
+    let mut paint = Paint::default();
+    paint.set_color_rgba8(255, 255, 255, 230);
+    paint.anti_alias = true;
+    let stroke = Stroke {
+        width: 1.2 * s as f32,
+        line_cap: LineCap::Round,
+        ..Stroke::default()
+    };
+    let half = every / 2;
+    for j in (half..g.ny).step_by(every) {
+        for i in (half..g.nx).step_by(every) {
+            let k = g.index(i, j);
+            if !spec.shown[k] {
+                continue;
+            }
+            let vel = v[k];
+            let len = vel.length() * length;
+            if !(len.is_finite() && len >= 2.0 * s as f64) {
+                continue;
+            }
+            let (x, y) = view.to_px(g.node(i, j));
+            let d = vel / vel.length();
+            let (dx, dy) = ((d.x * len) as f32, (-d.y * len) as f32);
+            let (tx, ty) = (x + 0.5 * dx, y + 0.5 * dy);
+            let (bx, by) = (x - 0.5 * dx, y - 0.5 * dy);
+            let head = (0.35 * len as f32).min(6.0 * s as f32);
+            let (ux, uy) = (dx / len as f32, dy / len as f32);
+            let mut pb = PathBuilder::new();
+            pb.move_to(bx, by);
+            pb.line_to(tx, ty);
+            pb.move_to(tx - head * (ux - 0.5 * uy), ty - head * (uy + 0.5 * ux));
+            pb.line_to(tx, ty);
+            pb.line_to(tx - head * (ux + 0.5 * uy), ty - head * (uy - 0.5 * ux));
+            if let Some(path) = pb.finish() {
+                pm.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -176,14 +236,23 @@ mod tests {
             range: None,
             size: 400,
             time_decimals: 3,
+            arrows: None,
         };
         let (pm, range) = draw_map(&spec);
         assert_eq!(range, (0.0, 0.2));
-        assert_eq!(pm.width(), MIN_MAP_WIDTH);
+        let (left, _) = FrameStyle {
+            view: View::fit(spec.lo, spec.hi, MIN_MAP_WIDTH),
+            range,
+            title: String::new(),
+            time_decimals: 3,
+            axes: true,
+        }
+        .axes_margins();
+        assert_eq!(pm.width(), MIN_MAP_WIDTH + left);
         assert!(pm.height() > 400);
         // top of the scene is the high end of the scale, the bottom the low end
         let at = |x: u32, y: u32| pm.pixel(x, y).unwrap();
-        let mid = pm.width() / 2;
+        let mid = left + MIN_MAP_WIDTH / 2;
         let top = at(mid, 20);
         let bottom = at(mid, 380);
         assert!(top.green() > bottom.green());

@@ -124,7 +124,7 @@ fn png_size(path: &Path) -> (u32, u32) {
 /// Columns of a CSV by name.
 fn csv_columns(path: &Path, names: &[&str]) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let idx: Vec<usize> = names
         .iter()
@@ -246,6 +246,101 @@ fn fields_maps_stress_and_mass_of_a_settled_run() {
     assert!(f.max_pressure > 0.0);
 }
 
+/// Standard normal CDF Φ(z), by the complementary error function's series (|error| < 1.5e-7).
+fn phi(z: f64) -> f64 {
+    // Abramowitz & Stegun 7.1.26 for erf.
+    let x = z.abs() / std::f64::consts::SQRT_2;
+    let t = 1.0 / (1.0 + 0.327_591_1 * x);
+    let poly = t
+        * (0.254_829_592
+            + t * (-0.284_496_736
+                + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
+    let erf = 1.0 - poly * (-x * x).exp();
+    if z >= 0.0 {
+        0.5 * (1.0 + erf)
+    } else {
+        0.5 * (1.0 - erf)
+    }
+}
+
+#[test]
+fn profile_stress_is_the_weight_of_the_discs_above_per_unit_width() {
+    // Between frictionless side walls the floor carries the weight, so −σ_yy(y) averaged over
+    // the width W that the discs occupy is g Σ m_i [y_i > y] / W, smoothed as the kernel
+    // smooths the disc centres: g Σ m_i Φ((y_i − y)/w) / W (Gaussian kernel, σ = w per axis).
+    // Averaging over the whole grid instead (which reaches past the walls by the cut-off 3w on
+    // each side) gives W/(W + 6w) of it, 13 % low here.
+    let run = run();
+    let out = run.dir.join("post-profile");
+    let w = R;
+    let cfg = PostFieldsConfig {
+        width: Some(w),
+        kernel: Kernel::Gaussian,
+        window: Window::All,
+        out_dir: Some(out.clone()),
+        maps: false,
+        ..PostFieldsConfig::default()
+    };
+    let rep = fields_on_run(&run.dir, &cfg).unwrap();
+    let text = std::fs::read_to_string(out.join("profile_y.csv")).unwrap();
+    let comment = text.lines().next().unwrap();
+    println!("{comment}");
+    let dem2d_fields::Across::Occupied { from, to } = rep.across else {
+        panic!("default profile range: {:?}", rep.across);
+    };
+    let width = to - from;
+    // the discs touch both side walls: the region they occupy is the walls' inner box, 0.2 m
+    assert!((from - 0.0).abs() < 0.05 * R && (to - 16.0 * 2.5 * R).abs() < 0.05 * R);
+    assert!(comment.contains("region the discs occupy"), "{comment}");
+    assert!(comment.contains(&format!("{width:e}")), "{comment}");
+    let snaps: Vec<_> = dem2d_output::read_pvd(&run.dir.join("particles.pvd"))
+        .unwrap()
+        .into_iter()
+        .map(|(_, p)| dem2d_output::read_snapshot(&p).unwrap())
+        .collect();
+    let weight_above = |y: f64| {
+        snaps
+            .iter()
+            .map(|s| {
+                s.position
+                    .iter()
+                    .zip(&s.mass)
+                    .map(|(p, m)| m * phi((p.y - y) / w))
+                    .sum::<f64>()
+            })
+            .sum::<f64>()
+            * G
+            / (snaps.len() as f64 * width)
+    };
+    let cols = csv_columns(&out.join("profile_y.csv"), &["y", "syy"]);
+    let (ys, syy) = (&cols[0], &cols[1]);
+    let c = Kernel::Gaussian.cutoff(w);
+    let mut worst: f64 = 0.0;
+    let mut rows = 0;
+    for j in 0..ys.len() {
+        if ys[j] > c + 2.0 * R && ys[j] < run.top - c - 2.0 * R {
+            let want = weight_above(ys[j]);
+            let rel = (-syy[j] - want).abs() / want;
+            if rows % 4 == 0 {
+                println!(
+                    "y = {:.4} m: −σ_yy = {:.5} N/m, weight above / W = {want:.5} N/m ({:+.2} %)",
+                    ys[j],
+                    -syy[j],
+                    100.0 * (-syy[j] / want - 1.0)
+                );
+            }
+            worst = worst.max(rel);
+            rows += 1;
+        }
+    }
+    println!("{rows} rows, largest deviation {:.3} %", 100.0 * worst);
+    assert!(rows >= 10);
+    assert!(worst < 0.02, "largest deviation {worst}");
+    // the floor's force is the total weight (the side walls are frictionless)
+    let floor_load = weight_above(-1.0) * width;
+    assert!((floor_load / (run.mass * G) - 1.0).abs() < 1e-9);
+}
+
 #[test]
 fn defaults_every_and_old_runs_without_contacts() {
     let run = run();
@@ -322,4 +417,69 @@ fn defaults_every_and_old_runs_without_contacts() {
     assert_eq!("4".parse::<Window>(), Ok(Window::Snapshots(4)));
     assert!("0".parse::<Window>().is_err());
     assert_eq!(parse_profile("none"), Ok(None));
+}
+
+#[test]
+fn an_oversized_grid_is_refused_before_anything_is_allocated_or_written() {
+    let run = run();
+    for (spacing, what) in [
+        (1e-5, "of memory"),
+        (1e-8, "more nodes than one grid can hold"),
+    ] {
+        let out = run.dir.join(format!("huge-{spacing:e}"));
+        let cfg = PostFieldsConfig {
+            width: Some(R),
+            spacing: Some(spacing),
+            out_dir: Some(out.clone()),
+            ..PostFieldsConfig::default()
+        };
+        let t = std::time::Instant::now();
+        let err = fields_on_run(&run.dir, &cfg).unwrap_err().to_string();
+        println!(
+            "spacing {spacing:e} m ({:.3} s): {err}",
+            t.elapsed().as_secs_f64()
+        );
+        assert!(matches!(
+            fields_on_run(&run.dir, &cfg),
+            Err(PostError::Invalid(_))
+        ));
+        assert!(err.contains("memory ≈") && err.contains("disk ≈"), "{err}");
+        assert!(err.contains(what), "{err}");
+        assert!(
+            err.contains("--spacing") && err.contains("--force"),
+            "{err}"
+        );
+        assert!(!out.exists(), "nothing is written");
+    }
+}
+
+#[test]
+fn the_estimate_covers_what_is_written() {
+    let run = run();
+    let out = run.dir.join("post-estimate");
+    let cfg = PostFieldsConfig {
+        width: Some(R),
+        out_dir: Some(out.clone()),
+        ..PostFieldsConfig::default()
+    };
+    let rep = fields_on_run(&run.dir, &cfg).unwrap();
+    let written: u64 = rep.files.iter().map(|f| f.metadata().unwrap().len()).sum();
+    let vti: u64 = rep
+        .files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "vti"))
+        .map(|f| f.metadata().unwrap().len())
+        .sum();
+    let nodes = rep.grid.len() as u64 * rep.frames.len() as u64;
+    println!(
+        "{} frames of {} nodes: written {written} B ({} B per node of .vti), estimated {}",
+        rep.frames.len(),
+        rep.grid.len(),
+        vti / nodes,
+        rep.estimate.describe()
+    );
+    assert!(written <= rep.estimate.disk);
+    // the .vti files dominate large grids: their estimate is close (within 10 %)
+    let per_node = dem2d_output::estimate::VTI_BYTES_PER_NODE;
+    assert!(vti <= per_node * nodes && vti * 10 >= 9 * per_node * nodes);
 }
