@@ -103,9 +103,16 @@ pub struct RenderArgs {
     #[arg(long)]
     pub mp4: bool,
     /// Also draw maps of the coarse-grained pressure and velocity of every rendered snapshot
-    /// (into DIR/fields/, with the defaults of `dem2d fields`; that command has all the options).
+    /// into DIR/frames/fields/ (never DIR/fields/, which holds what a run's [fields] wrote),
+    /// with the defaults of `dem2d fields`; that command has all the options.
     #[arg(long)]
     pub fields: bool,
+    /// Also draw the domain box, the sources' and the sinks' regions (from DIR/run.toml).
+    #[arg(long)]
+    pub regions: bool,
+    /// No axes (ticks in metres) around the scene.
+    #[arg(long)]
+    pub no_axes: bool,
 }
 
 /// `dem2d bench`.
@@ -114,7 +121,8 @@ pub struct BenchArgs {
     /// Case: dense, settling or flowing.
     #[arg(long, default_value = "dense")]
     pub case: String,
-    /// Number of discs (1e4, 1e5, 1e6 give the lattices; `1e5` and `100000` both work).
+    /// Number of discs (`1e5` and `100000` both work; refused when the estimated memory
+    /// exceeds what is free, unless --force).
     #[arg(long, default_value = "1e4", value_parser = parse_count)]
     pub particles: usize,
     /// Worker threads (0: all cores).
@@ -123,6 +131,9 @@ pub struct BenchArgs {
     /// Steps to time (default: the case's standard count).
     #[arg(long)]
     pub steps: Option<u64>,
+    /// Go ahead even when the estimated memory exceeds what the machine has free.
+    #[arg(long)]
+    pub force: bool,
     /// Use the portable (SSE2) sweep even on a CPU with AVX2 (same as `--kernels portable`).
     #[arg(long, conflicts_with = "kernels")]
     pub portable: bool,
@@ -194,6 +205,25 @@ pub struct FieldsArgs {
     /// Do not draw the pressure and velocity PNG maps.
     #[arg(long)]
     pub no_maps: bool,
+    /// Average the profiles over the nodes with the other coordinate in LO,HI (m) [default:
+    /// the region the discs occupy, integrated across the grid].
+    #[arg(
+        long,
+        value_name = "LO,HI",
+        value_delimiter = ',',
+        num_args = 1,
+        allow_hyphen_values = true
+    )]
+    pub region: Option<Vec<f64>>,
+    /// One colour range per map instead of one shared by every frame.
+    #[arg(long)]
+    pub per_frame_range: bool,
+    /// No velocity arrows over the speed maps.
+    #[arg(long)]
+    pub no_arrows: bool,
+    /// Go ahead even when the estimated memory or disk exceeds what the machine has free.
+    #[arg(long)]
+    pub force: bool,
     /// Print only the summary line, not every frame and file.
     #[arg(long, short)]
     pub quiet: bool,

@@ -141,6 +141,22 @@ fn check_prints_what_the_run_uses() {
     ] {
         assert!(s.contains(want), "missing {want:?} in\n{s}");
     }
+    // the sizes: 1692 discs, snapshots at 0, 0.1, …, 30 s
+    use dem2d_output::estimate::{human, run_size};
+    let est = run_size(1692, 301);
+    for want in [
+        format!(
+            "estimated memory            {} (at most 1692 discs)",
+            human(est.memory)
+        ),
+        format!(
+            "estimated output            {} (301 snapshots",
+            human(est.disk)
+        ),
+    ] {
+        assert!(s.contains(&want), "missing {want:?} in\n{s}");
+    }
+    assert!(s.contains("free here") && s.contains(": fits"), "{s}");
 }
 
 #[test]
@@ -362,4 +378,26 @@ fn bench_prints_the_rate_last() {
     assert!((20_000..=29_501).contains(&contacts), "{contacts} contacts");
     let bad = dem2d(&["bench", "--case", "dense", "--particles", "lots"]);
     assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn bench_refuses_more_discs_than_memory_holds() {
+    let est = dem2d_output::estimate::engine_size(1_000_000_000);
+    let free =
+        dem2d_output::estimate::available_memory().expect("this test needs /proc/meminfo (Linux)");
+    assert!(
+        free < est.memory,
+        "this machine has {free} B free: 1e9 discs would fit, the refusal cannot be tested"
+    );
+    let t = std::time::Instant::now();
+    let o = dem2d(&["bench", "--case", "dense", "--particles", "1e9"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    println!("{:.2} s: {err}", t.elapsed().as_secs_f64());
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(err.contains("needs ≈ 280.0 GB of memory"), "{err}");
+    assert!(err.contains("--force"), "{err}");
+    assert!(
+        t.elapsed().as_secs_f64() < 5.0,
+        "refused before building the world"
+    );
 }

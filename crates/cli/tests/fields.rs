@@ -62,20 +62,27 @@ fn attr(xml: &str, name: &str) -> Vec<f64> {
 }
 
 /// Σρ dx dy of a frame from its y profile: Σ_rows ρ̄(y) dy × (nx dx), ρ̄ the mean along x
-/// over the nx nodes of a row.
+/// over the width averaged across, which the profile's first line states: the region the
+/// discs occupy, `(integral across the grid / W m)`.
 fn mass_from_profile(vti: &Path, csv: &Path) -> f64 {
     let xml = String::from_utf8_lossy(&std::fs::read(vti).unwrap()).into_owned();
-    let extent = attr(&xml, "WholeExtent");
     let spacing = attr(&xml, "Spacing");
-    let nx = extent[1] - extent[0] + 1.0;
     let t = std::fs::read_to_string(csv).unwrap();
     let mut lines = t.lines();
+    let comment = lines.next().unwrap();
+    let width: f64 = comment
+        .split("integral across the grid / ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no width in {comment}"))
+        .trim_end_matches(" m)")
+        .parse()
+        .unwrap();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = header.iter().position(|h| *h == "density").unwrap();
     let sum: f64 = lines
         .map(|l| l.split(',').nth(col).unwrap().parse::<f64>().unwrap())
         .sum();
-    sum * spacing[1] * nx * spacing[0]
+    sum * spacing[1] * width
 }
 
 #[test]
@@ -320,8 +327,8 @@ fn bad_fields_keys_are_refused() {
     );
 }
 
-/// `dem2d render DIR --fields` draws the coarse-grained maps beside the frames: one pressure and
-/// one velocity map per snapshot, each a PNG of the documented size.
+/// `dem2d render DIR --fields` draws the coarse-grained maps of the rendered snapshots into
+/// DIR/frames/fields: one pressure and one velocity map per snapshot, each a PNG.
 #[test]
 fn render_draws_field_maps() {
     let tmp = tempfile::tempdir().unwrap();
@@ -332,7 +339,7 @@ fn render_draws_field_maps() {
     let out = String::from_utf8_lossy(&o.stdout);
     let maps: Vec<&str> = out
         .lines()
-        .filter(|l| l.contains("/fields/pressure_"))
+        .filter(|l| l.contains("/frames/fields/pressure_"))
         .collect();
     let snapshots = dem2d_output::read_pvd(&dir.join("particles.pvd"))
         .unwrap()
@@ -343,4 +350,101 @@ fn render_draws_field_maps() {
         let img = std::fs::read(path).unwrap();
         assert_eq!(&img[1..4], b"PNG", "{path}");
     }
+}
+
+/// Every file under `dir` with its bytes, sorted by path.
+fn contents(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut v: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .map(|p| {
+            let b = std::fs::read(&p).unwrap();
+            (p, b)
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// A run's `[fields]` output survives `render --fields`, which draws only the snapshots that
+/// `--times` picks, into the render's own folder.
+#[test]
+fn render_fields_leaves_the_runs_fields_and_honours_times() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    run(&dir, &["fields.interval=0.01", "fields.window=5"]);
+    let fields = dir.join("fields");
+    let before = contents(&fields);
+    assert!(
+        before.iter().any(|(p, _)| p.ends_with("fields_000001.vti")),
+        "the run wrote its fields: {before:?}"
+    );
+    let o = dem2d(&[
+        "render",
+        dir.to_str().unwrap(),
+        "--fields",
+        "--times",
+        "0,0.1",
+        "--gif",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let after = contents(&fields);
+    assert_eq!(
+        before.iter().map(|f| &f.0).collect::<Vec<_>>(),
+        after.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    assert!(before == after, "DIR/fields changed");
+    let maps = dir.join("frames").join("fields");
+    let mut names: Vec<String> = contents(&maps)
+        .into_iter()
+        .map(|(p, _)| p.file_name().unwrap().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".png"))
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "pressure_000000.png",
+            "pressure_000001.png",
+            "velocity_000000.png",
+            "velocity_000001.png"
+        ]
+    );
+    // the two frames are the first and the last of the run's three snapshots
+    let pvd = std::fs::read_to_string(maps.join("fields.pvd")).unwrap();
+    let times = dem2d_output::read_pvd(&dir.join("particles.pvd")).unwrap();
+    assert_eq!(times.len(), 3);
+    assert_eq!(pvd.matches("<DataSet").count(), 2, "{pvd}");
+    for t in [times[0].0, times[2].0] {
+        assert!(pvd.contains(&format!("timestep=\"{t:e}\"")), "{t}: {pvd}");
+    }
+}
+
+/// `dem2d fields` refuses a grid too big for the machine before allocating it, with the
+/// estimate and the options that reduce it, and writes nothing.
+#[test]
+fn fields_refuses_an_oversized_grid() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    run(&dir, &[]);
+    let out = tmp.path().join("huge");
+    let t = std::time::Instant::now();
+    let o = dem2d(&[
+        "fields",
+        dir.to_str().unwrap(),
+        "--spacing",
+        "1e-6",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    println!("{:.2} s: {err}", t.elapsed().as_secs_f64());
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(err.contains("memory ≈") && err.contains("disk ≈"), "{err}");
+    assert!(
+        err.contains("--spacing") && err.contains("--force"),
+        "{err}"
+    );
+    assert!(!out.exists());
 }

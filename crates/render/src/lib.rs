@@ -5,8 +5,9 @@
 //! (`DIR/walls.pvd` when the walls move, else `DIR/walls.vtp`), and writes
 //! - one PNG per selected snapshot, `DIR/frames/frame_NNNNNN.png` (NNNNNN: the snapshot's
 //!   number), discs coloured on the viridis scale by speed, id or contact force, with the walls,
-//!   the time, the disc count and a colour bar; the view box is fixed for the whole run (the
-//!   walls' bounding box, or the discs' when there are no walls);
+//!   axes with ticks in metres, the time, the disc count and a colour bar; the view box is
+//!   fixed for the whole run (the box of the walls, of the regions asked for and of every
+//!   disc in the rendered snapshots);
 //! - `DIR/animation.gif`, quantised to a fixed palette;
 //! - `DIR/animation.mp4` when `ffmpeg` is on the PATH (skipped otherwise, and said so in the
 //!   report);
@@ -34,7 +35,7 @@ pub mod text;
 pub mod view;
 
 pub use error::RenderError;
-pub use options::{ColorBy, RenderOptions, RenderReport};
+pub use options::{ColorBy, Region, RegionKind, RenderOptions, RenderReport};
 
 use dem2d_output::{
     names, read_pvd, read_snapshot, read_walls, read_walls_at, Snapshot, Vec2, WallSegment,
@@ -197,26 +198,29 @@ pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, Rend
     // pass 1: the view box and the colour range
     let mut lo = Vec2::splat(f64::INFINITY);
     let mut hi = Vec2::splat(f64::NEG_INFINITY);
-    let mut any_wall = false;
     if let RunWalls::Fixed(w) = &walls {
-        any_wall = !w.is_empty();
         grow_walls(&mut lo, &mut hi, w);
     }
+    for r in &opts.regions {
+        lo = lo.min(r.lo);
+        hi = hi.max(r.hi);
+    }
+    // The view holds the walls, the regions and every disc of the rendered snapshots (discs
+    // that left through an outlet stay in the picture).
     let mut vmax: f64 = 0.0;
     for &k in &selected {
         if let RunWalls::Moving(_) = walls {
             let w = walls.at(times[k])?;
-            any_wall |= !w.is_empty();
             grow_walls(&mut lo, &mut hi, &w);
         }
-        if opts.range.is_none() || !any_wall {
-            let snap = read_snapshot(&list[k].1)?;
+        let snap = read_snapshot(&list[k].1)?;
+        if opts.range.is_none() {
             vmax = vmax.max(scale_top(color_values(&snap, opts.color_by), opts.color_by));
-            if !any_wall {
-                for (p, r) in snap.position.iter().zip(&snap.radius) {
-                    lo = lo.min(*p - Vec2::splat(*r));
-                    hi = hi.max(*p + Vec2::splat(*r));
-                }
+        }
+        for (p, r) in snap.position.iter().zip(&snap.radius) {
+            if p.is_finite() && r.is_finite() {
+                lo = lo.min(*p - Vec2::splat(*r));
+                hi = hi.max(*p + Vec2::splat(*r));
             }
         }
     }
@@ -231,6 +235,7 @@ pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, Rend
         range,
         title: opts.color_by.title().to_string(),
         time_decimals: time_decimals(&sorted),
+        axes: opts.axes,
     };
     let (fw, fh) = style.size();
 
@@ -254,7 +259,7 @@ pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, Rend
         let snap = read_snapshot(&list[k].1)?;
         let w = walls.at(times[k])?;
         let values = color_values(&snap, opts.color_by);
-        let pm = draw_frame(&style, &snap, &w, &values);
+        let pm = draw_frame(&style, &snap, &w, &values, &opts.regions);
         let path = frames_dir.join(format!("frame_{k:06}.png"));
         dem2d_output::atomic::write_atomic(&path, &png_bytes(&pm, &path)?)?;
         if let Some(g) = gif.as_mut() {
@@ -292,6 +297,7 @@ pub fn render_run(dir: &Path, opts: &RenderOptions) -> Result<RenderReport, Rend
     Ok(RenderReport {
         frames,
         times: sel_times,
+        snapshots: selected,
         frame_size: (fw, fh),
         color_range: range,
         gif,

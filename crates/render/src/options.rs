@@ -65,6 +65,35 @@ pub struct RenderOptions {
     /// over the rendered frames (for contact forces, the largest of the frames' 99th
     /// percentiles). Values outside are clamped to the ends.
     pub range: Option<(f64, f64)>,
+    /// Draw axes with ticks in metres (default true).
+    pub axes: bool,
+    /// Rectangles drawn over the scene and included in the view (the domain, sources,
+    /// sinks); empty by default.
+    pub regions: Vec<Region>,
+}
+
+/// What a drawn [`Region`] is: it sets the colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RegionKind {
+    /// The domain box (grey).
+    Domain,
+    /// A source, where discs enter (green).
+    Source,
+    /// A sink, where discs are removed (red).
+    Sink,
+}
+
+/// A labelled rectangle to draw (m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Region {
+    /// What it is.
+    pub kind: RegionKind,
+    /// Label drawn at its upper-left corner (e.g. the source's name).
+    pub label: String,
+    /// Lower-left corner (m).
+    pub lo: dem2d_output::Vec2,
+    /// Upper-right corner (m).
+    pub hi: dem2d_output::Vec2,
 }
 
 impl Default for RenderOptions {
@@ -79,6 +108,8 @@ impl Default for RenderOptions {
             mp4: true,
             fps: 10,
             range: None,
+            axes: true,
+            regions: Vec::new(),
         }
     }
 }
@@ -90,6 +121,8 @@ pub struct RenderReport {
     pub frames: Vec<PathBuf>,
     /// Time (s) of each frame's snapshot.
     pub times: Vec<f64>,
+    /// Each frame's snapshot, as its number in `particles.pvd`.
+    pub snapshots: Vec<usize>,
     /// Frame size (px).
     pub frame_size: (u32, u32),
     /// The colour scale used (lower, upper).

@@ -16,6 +16,26 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
             anyhow::anyhow!("--particles must be ≥ 1"),
         ));
     }
+    // The memory before any is allocated: refuse what the machine cannot hold.
+    let est = dem2d_output::estimate::engine_size(a.particles as u64);
+    let room = dem2d_output::estimate::Room {
+        memory: dem2d_output::estimate::available_memory(),
+        disk: None,
+    };
+    if let Some(short) = room.shortfall(&est) {
+        if !a.force {
+            return Err(Failure::new(
+                ExitCode::Input,
+                anyhow::anyhow!(
+                    "--particles {}: the world {short} ({} B per disc): give fewer discs, or \
+                     --force to go ahead anyway",
+                    a.particles,
+                    dem2d_output::estimate::ENGINE_BYTES_PER_DISC
+                ),
+            ));
+        }
+        eprintln!("warning: --force: the world {short}");
+    }
     let kernels = match (a.portable, a.kernels) {
         (true, _) | (_, KernelsArg::Portable) => Kernels::Portable,
         (_, KernelsArg::Best) => Kernels::best(),

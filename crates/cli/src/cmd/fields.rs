@@ -7,7 +7,9 @@
 use crate::args::FieldsArgs;
 use crate::{ExitCode, Failure};
 use dem2d_engine::World;
-use dem2d_fields::{Axis, CgConfig, CgError, FieldsRecorder, Grid, Kernel, RunConfig, Vec2};
+use dem2d_fields::{
+    Across, Axis, CgConfig, CgError, FieldsRecorder, Grid, Kernel, RunConfig, Vec2,
+};
 use dem2d_post::{fields_on_run, parse_profile, PostError, PostFieldsConfig, Window};
 use dem2d_scenario::schema::{FieldsKernelFile, FieldsProfileFile};
 use std::path::{Path, PathBuf};
@@ -37,6 +39,19 @@ pub fn fields(a: &FieldsArgs) -> Result<(), Failure> {
             dem2d_output::names::PARTICLES_PVD
         )));
     }
+    let region = match a.region.as_deref() {
+        None => None,
+        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && hi > lo => Some((*lo, *hi)),
+        Some(v) => {
+            return Err(input(format!(
+                "--region {}: expected LO,HI in metres with LO < HI, e.g. --region 0,0.2",
+                v.iter()
+                    .map(|x| x.to_string())
+                    .collect::<Vec<_>>()
+                    .join(",")
+            )))
+        }
+    };
     let cfg = PostFieldsConfig {
         width: a.width,
         spacing: a.spacing,
@@ -46,12 +61,18 @@ pub fn fields(a: &FieldsArgs) -> Result<(), Failure> {
         profile,
         out_dir: a.out.clone(),
         maps: !a.no_maps,
+        region,
+        per_frame_range: a.per_frame_range,
+        arrows: !a.no_arrows,
+        force: a.force,
         ..PostFieldsConfig::default()
     };
     let out_dir = a.out.clone().unwrap_or_else(|| a.dir.join("fields"));
     let report = fields_on_run(&a.dir, &cfg).map_err(|e| post_failure(e, &out_dir))?;
 
     let g = &report.grid;
+    println!("estimated {}", report.estimate.describe());
+    println!("profiles {}", report.across.describe(Axis::Y));
     println!(
         "dem2d fields {}: {} snapshots, {} frames; {} kernel, w = {:.4} mm, spacing {:.4} mm, grid {} × {} \
          nodes from ({:.4}, {:.4}) m{}",
@@ -186,8 +207,21 @@ impl RunFields {
             FieldsProfileFile::X => Some(Axis::X),
             FieldsProfileFile::None => None,
         };
+        // Profiles average over the region the discs occupy, `fields.region` (by default the
+        // box of the walls, the initial discs and the sources' regions).
+        let across = match profile {
+            Some(Axis::X) => Across::Occupied {
+                from: s.region.min.y,
+                to: s.region.max.y,
+            },
+            _ => Across::Occupied {
+                from: s.region.min.x,
+                to: s.region.max.x,
+            },
+        };
         let cfg = RunConfig {
             profile,
+            across,
             ..RunConfig::new(CgConfig::new(grid, kernel, s.width), s.window as usize)
         };
         let dir = run_dir.join("fields");

@@ -29,6 +29,12 @@ pub fn render(a: &RenderArgs) -> Result<(), Failure> {
         gif: a.gif || both,
         mp4: a.mp4 || both,
         fps: a.fps,
+        axes: !a.no_axes,
+        regions: if a.regions {
+            regions_of(&a.dir)?
+        } else {
+            Vec::new()
+        },
         ..RenderOptions::default()
     };
     let report = render_run(&a.dir, &opts).map_err(|e| {
@@ -36,7 +42,8 @@ pub fn render(a: &RenderArgs) -> Result<(), Failure> {
             RenderError::Invalid(_) | RenderError::Output(_) => ExitCode::Input,
             _ => ExitCode::Runtime,
         };
-        Failure::new(code, e)
+        // The message already holds its cause: printed once, not again by `{:#}`.
+        Failure::new(code, anyhow::anyhow!("{e}"))
     })?;
     println!(
         "{} frames ({} × {} px) in {}",
@@ -57,12 +64,21 @@ pub fn render(a: &RenderArgs) -> Result<(), Failure> {
         }
     }
     if a.fields {
+        // The snapshots just rendered, into the render's own folder: DIR/fields holds what the
+        // run's [fields] wrote, and stays as it is.
+        let out = a.dir.join("frames").join("fields");
         let cfg = dem2d_post::PostFieldsConfig {
-            every: a.every as usize,
+            snapshots: Some(report.snapshots.clone()),
+            out_dir: Some(out),
             ..dem2d_post::PostFieldsConfig::default()
         };
-        let maps = dem2d_post::fields_on_run(&a.dir, &cfg)
-            .map_err(|e| Failure::new(ExitCode::Runtime, e))?;
+        let maps = dem2d_post::fields_on_run(&a.dir, &cfg).map_err(|e| {
+            let code = match e {
+                dem2d_post::PostError::Invalid(_) => ExitCode::Input,
+                _ => ExitCode::Runtime,
+            };
+            Failure::new(code, anyhow::anyhow!("{e}"))
+        })?;
         for f in &maps.frames {
             for p in [&f.pressure_png, &f.velocity_png].into_iter().flatten() {
                 println!("wrote {}", p.display());
@@ -70,4 +86,48 @@ pub fn render(a: &RenderArgs) -> Result<(), Failure> {
         }
     }
     Ok(())
+}
+
+/// The domain box, the sources' and the sinks' regions of the run in `dir`, from its
+/// `run.toml`.
+fn regions_of(dir: &std::path::Path) -> Result<Vec<dem2d_render::Region>, Failure> {
+    use dem2d_render::{Region, RegionKind};
+    let toml = dir.join(dem2d_output::names::RUN_TOML);
+    if !toml.is_file() {
+        return Err(Failure::new(
+            ExitCode::Input,
+            anyhow::anyhow!(
+                "--regions: {} does not exist (the regions are read from the run's resolved \
+                 scenario)",
+                toml.display()
+            ),
+        ));
+    }
+    let s = super::load(&toml, &[])?;
+    let mut out = Vec::new();
+    if let Some(d) = s.params.domain {
+        out.push(Region {
+            kind: RegionKind::Domain,
+            label: "domain".into(),
+            lo: d.min,
+            hi: d.max,
+        });
+    }
+    for src in &s.sources {
+        out.push(Region {
+            kind: RegionKind::Source,
+            label: src.name.clone(),
+            lo: src.region.min,
+            hi: src.region.max,
+        });
+    }
+    for sink in &s.sinks {
+        out.push(Region {
+            kind: RegionKind::Sink,
+            label: sink.name.clone(),
+            lo: sink.region.min,
+            hi: sink.region.max,
+        });
+    }
+    Ok(out)
 }
