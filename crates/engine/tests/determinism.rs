@@ -208,17 +208,30 @@ fn pairs_reaching_past_the_next_block_keep_results_bit_identical() {
     assert!(serial.0 == parallel.0, "states differ");
 }
 
-#[test]
-fn avx512_avx2_and_portable_sweeps_are_bit_identical() {
-    // On a CPU without AVX-512 (or AVX2) those runs fall back to a narrower sweep and their
-    // comparison is trivially true; the test prints which ran.
+/// The sweep compiled for `k` against the portable one, bit for bit; fails if the CPU lacks
+/// `k` (the callers are ignored on such CPUs, see build.rs).
+fn vector_sweep_matches_portable(k: Kernels) {
+    assert!(
+        k.available(),
+        "{}: this CPU lacks it, but the test was built for one that has it",
+        k.name()
+    );
     let portable = big_run(2, 120, 100, Kernels::Portable, None);
-    for k in [Kernels::Avx2, Kernels::Avx512] {
-        println!("{}: available {}", k.name(), k.available());
-        let vector = big_run(2, 120, 100, k, None);
-        assert!(vector.1 == portable.1, "{k:?}: summaries differ");
-        assert!(vector.0 == portable.0, "{k:?}: states differ");
-    }
+    let vector = big_run(2, 120, 100, k, None);
+    assert!(vector.1 == portable.1, "{k:?}: summaries differ");
+    assert!(vector.0 == portable.0, "{k:?}: states differ");
+}
+
+#[test]
+#[cfg_attr(not(dem2d_cpu_avx2), ignore = "needs a CPU with AVX2")]
+fn avx2_and_portable_sweeps_are_bit_identical() {
+    vector_sweep_matches_portable(Kernels::Avx2);
+}
+
+#[test]
+#[cfg_attr(not(dem2d_cpu_avx512), ignore = "needs a CPU with AVX-512 F and VL")]
+fn avx512_and_portable_sweeps_are_bit_identical() {
+    vector_sweep_matches_portable(Kernels::Avx512);
 }
 
 #[test]
@@ -236,10 +249,15 @@ fn monodisperse_sweep_gives_the_general_sweeps_bits() {
 }
 
 #[test]
+#[cfg_attr(not(dem2d_cpu_avx512), ignore = "needs a CPU with AVX-512 F and VL")]
 fn law_in_avx512_lanes_gives_the_pairwise_bits() {
     // Discs all alike on an AVX-512 CPU: the law eight pairs at a time against pair by pair
-    // (and the portable sweep), on one and on two threads. Elsewhere the lanes never run and the
-    // comparison is trivially true; the test prints which ran.
+    // (and the portable sweep), on one and on two threads. Ignored on a CPU without AVX-512
+    // (see build.rs), where the lanes cannot run.
+    assert!(
+        Kernels::Avx512.available(),
+        "this CPU lacks AVX-512, but the test was built for one that has it"
+    );
     let pairs = big_run_lanes(1, 120, 100, Kernels::Portable, Some(true), Lanes::Never);
     assert_eq!(pairs.1, 0);
     for threads in [1, 2] {
@@ -252,9 +270,7 @@ fn law_in_avx512_lanes_gives_the_pairwise_bits() {
             Lanes::Always,
         );
         println!("{threads} threads: {ran} sweeps in lanes");
-        if Kernels::Avx512.available() {
-            assert!(ran >= 150, "{ran} sweeps in lanes");
-        }
+        assert!(ran >= 150, "{ran} sweeps in lanes");
         assert!(
             lanes.1 == pairs.0 .1,
             "summaries differ ({threads} threads)"

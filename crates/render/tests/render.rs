@@ -91,6 +91,7 @@ fn frames_gif_and_disc_colours() {
     let opts = RenderOptions {
         width: 200,
         mp4: false,
+        axes: false,
         ..RenderOptions::default()
     };
     let report = render_run(dir, &opts).unwrap();
@@ -153,6 +154,7 @@ fn times_montage_and_id_colours() {
         montage: true,
         gif: false,
         mp4: false,
+        axes: false,
         ..RenderOptions::default()
     };
     let report = render_run(dir, &opts).unwrap();
@@ -189,4 +191,77 @@ fn bad_options_and_empty_dirs_are_errors() {
     assert!(e.contains("width"), "{e}");
     assert_eq!("force".parse::<ColorBy>().unwrap(), ColorBy::ContactForce);
     assert!("colour".parse::<ColorBy>().is_err());
+}
+
+#[test]
+fn axes_in_metres_and_regions_in_the_view() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    tiny_run(dir);
+    let plain = RenderOptions {
+        width: 400,
+        gif: false,
+        mp4: false,
+        axes: false,
+        ..RenderOptions::default()
+    };
+    // a sink region beside the box, 0.1 m to its right: the view grows to hold it
+    let sink = Region {
+        kind: RegionKind::Sink,
+        label: "out".into(),
+        lo: Vec2::new(0.15, 0.0),
+        hi: Vec2::new(0.2, 0.05),
+    };
+    let opts = RenderOptions {
+        axes: true,
+        regions: vec![sink.clone()],
+        ..plain.clone()
+    };
+    let bare = render_run(dir, &plain).unwrap();
+    let rep = render_run(dir, &opts).unwrap();
+    let style = frame::FrameStyle {
+        view: View::fit(Vec2::ZERO, Vec2::new(0.2, 0.1), 400),
+        range: rep.color_range,
+        title: String::new(),
+        time_decimals: 3,
+        axes: true,
+    };
+    let (left, extra) = style.axes_margins();
+    assert!(left > 0 && extra > 0);
+    assert_eq!(rep.frame_size, style.size());
+    assert_eq!(rep.frame_size.1 % 2, 0);
+    assert!(
+        rep.frame_size.1 < bare.frame_size.1,
+        "the wider view is less tall"
+    );
+    let img = decode(&rep.frames[0]);
+    // the x axis: a dark line under the scene from the left margin on, with a tick at x = 0.1 m
+    let top = (extra - (8 + 10)) as f32;
+    let axis_y = top + style.view.height as f32;
+    let (x01, _) = style.view.to_px(Vec2::new(0.1, 0.0));
+    let x01 = left as f32 + x01;
+    assert!(
+        pixel(&img, x01, axis_y + 2.0).iter().all(|&c| c < 80),
+        "tick"
+    );
+    assert!(
+        pixel(&img, x01 + 7.0, axis_y + 2.0)
+            .iter()
+            .all(|&c| c > 200),
+        "between ticks"
+    );
+    assert!(
+        pixel(&img, left as f32 + 20.0, axis_y)
+            .iter()
+            .all(|&c| c < 80),
+        "axis line"
+    );
+    // the sink's dashed outline is red at its left edge's middle (a dash covers it or its
+    // neighbours)
+    let (sx, sy) = style.view.to_px(Vec2::new(0.15, 0.025));
+    let red = (-3..=3).any(|d| {
+        let p = pixel(&img, left as f32 + sx, top + sy + d as f32);
+        p[0] > 150 && p[1] < 100
+    });
+    assert!(red, "sink outline");
 }
