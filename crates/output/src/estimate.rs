@@ -51,8 +51,15 @@ pub const FIELD_VALUES_PER_NODE: u64 = 17;
 
 /// Copies of the fields held at once while coarse-graining (B per node = 8 × values ×
 /// copies): the sample being computed, its window's running sum, the run's running sum for the
-/// profiles, and the frame being written.
-pub const FIELD_COPIES: u64 = 4;
+/// profiles, the frame being written and its file's bytes, and the temporaries of its stress
+/// and maps. 8 matches the peak resident memory of `dem2d fields` on the collapse tower
+/// (45 582 nodes, 3 frames: 54 MB measured, 70 MB estimated with [`PROGRAM_BYTES`]; 31 frames
+/// of 45 796 nodes: 108 MB measured, 113 MB estimated; 2026-12-14).
+pub const FIELD_COPIES: u64 = 8;
+
+/// Memory of the program itself, before any disc or node (B): 9 MB resident measured for a
+/// run of 899 discs, rounded up.
+pub const PROGRAM_BYTES: u64 = 16_000_000;
 
 /// Bytes per node of a `.vti` frame: density, number density, area fraction, velocity (3
 /// components), momentum (3), stress, kinetic and contact stress (9 each), pressure,
@@ -99,7 +106,9 @@ pub fn snapshot_bytes(discs: u64) -> u64 {
 /// walls are small beside them and counted as one overhead each).
 pub fn run_size(discs: u64, snapshots: u64) -> Estimate {
     Estimate {
-        memory: discs.saturating_mul(ENGINE_BYTES_PER_DISC + WRITE_BYTES_PER_DISC),
+        memory: discs
+            .saturating_mul(ENGINE_BYTES_PER_DISC + WRITE_BYTES_PER_DISC)
+            .saturating_add(PROGRAM_BYTES),
         disk: snapshots
             .saturating_mul(snapshot_bytes(discs))
             .saturating_add(4 * FILE_OVERHEAD),
@@ -109,7 +118,9 @@ pub fn run_size(discs: u64, snapshots: u64) -> Estimate {
 /// The engine alone stepping `discs` discs (a benchmark: nothing written).
 pub fn engine_size(discs: u64) -> Estimate {
     Estimate {
-        memory: discs.saturating_mul(ENGINE_BYTES_PER_DISC),
+        memory: discs
+            .saturating_mul(ENGINE_BYTES_PER_DISC)
+            .saturating_add(PROGRAM_BYTES),
         disk: 0,
     }
 }
@@ -133,7 +144,8 @@ pub fn fields_size(nodes: u64, frames: u64, maps: bool) -> Estimate {
     Estimate {
         memory: nodes
             .saturating_mul(8 * FIELD_VALUES_PER_NODE * FIELD_COPIES)
-            .saturating_add(kept),
+            .saturating_add(kept)
+            .saturating_add(PROGRAM_BYTES),
         disk: frames.saturating_mul(per_frame_disk),
     }
 }
@@ -272,7 +284,7 @@ mod tests {
         let est = run_size(5_000_000, 101);
         let vtu_only = 5_000_000 * 101 * VTU_BYTES_PER_DISC;
         assert!(est.disk > vtu_only && est.disk < 4 * vtu_only);
-        assert_eq!(engine_size(1_000_000).memory, 280_000_000);
+        assert_eq!(engine_size(1_000_000).memory, 280_000_000 + PROGRAM_BYTES);
         assert_eq!(run_size(u64::MAX, u64::MAX).disk, u64::MAX);
         let small = fields_size(1000, 2, true);
         let big = fields_size(2000, 2, true);
