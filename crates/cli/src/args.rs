@@ -9,7 +9,16 @@ use std::path::PathBuf;
 /// (scenario file, --set, flags); 3 output could not be written; 130 interrupted (Ctrl-C,
 /// SIGTERM) after writing a checkpoint.
 #[derive(Debug, Parser)]
-#[command(name = "dem2d", version, about, long_about = None)]
+#[command(
+    name = "dem2d",
+    version,
+    about = "dem2d: a 2D soft-disc DEM simulator (Cundall–Strack contacts, after Choi & Sah). \
+             Commands: run, check, render, fields, bench (docs/cli.md).",
+    long_about = None,
+    after_help = "Exit codes: 0 success; 1 the run stopped on a physics check (blow-up); 2 bad \
+                  input (scenario file, --set, flags); 3 output could not be written; 130 \
+                  interrupted (Ctrl-C, SIGTERM) after writing a checkpoint."
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -33,6 +42,10 @@ pub enum Command {
 
 /// `dem2d run`.
 #[derive(Debug, Args)]
+#[command(
+    override_usage = "dem2d run SCENARIO [--out DIR] [--set KEY=VALUE]... [--quiet]\n       \
+                            dem2d run --resume DIR [--set time.end=T] [--quiet]"
+)]
 pub struct RunArgs {
     /// Scenario file (TOML; keys in docs/scenario.md).
     #[arg(required_unless_present = "resume")]
@@ -54,6 +67,7 @@ pub struct RunArgs {
 
 /// `dem2d check`.
 #[derive(Debug, Args)]
+#[command(override_usage = "dem2d check SCENARIO [--set KEY=VALUE]...")]
 pub struct CheckArgs {
     /// Scenario file.
     pub scenario: PathBuf,
@@ -75,6 +89,7 @@ pub enum ColorBy {
 
 /// `dem2d render`.
 #[derive(Debug, Args)]
+#[command(override_usage = "dem2d render DIR [OPTIONS]")]
 pub struct RenderArgs {
     /// A run's output folder.
     pub dir: PathBuf,
@@ -178,6 +193,7 @@ pub enum KernelsArg {
 
 /// `dem2d fields` (docs/fields.md, "Fields from a finished run").
 #[derive(Debug, Args)]
+#[command(override_usage = "dem2d fields DIR [OPTIONS]")]
 pub struct FieldsArgs {
     /// A finished run's output folder (holding particles.pvd and contacts_NNNNNN.vtp).
     pub dir: PathBuf,

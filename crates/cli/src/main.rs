@@ -1,4 +1,5 @@
-//! `dem2d`: runs, checks and renders soft-disc DEM scenarios.
+//! `dem2d`: runs, checks, renders, coarse-grains (`fields`) and benchmarks soft-disc DEM
+//! scenarios.
 //!
 //! `main` parses the arguments (clap), dispatches to a subcommand in [`cmd`] and maps the
 //! outcome to an exit code a script can rely on ([`ExitCode`]):

@@ -401,3 +401,32 @@ fn bench_refuses_more_discs_than_memory_holds() {
         "refused before building the world"
     );
 }
+
+#[test]
+fn help_names_every_command_and_usage_shows_options_as_optional() {
+    let o = dem2d(&["--help"]);
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    let first = help.lines().next().unwrap();
+    for cmd in ["run", "check", "render", "fields", "bench"] {
+        assert!(first.contains(cmd), "{cmd} not named in {first:?}");
+    }
+    let o = dem2d(&["run", "x.toml", "--out", "y", "--bogus"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("Usage: dem2d run SCENARIO [--out DIR]"),
+        "{err}"
+    );
+    assert!(!err.contains("--out <OUT>"), "{err}");
+}
+
+#[test]
+fn render_of_a_folder_without_a_run_says_so_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = dem2d(&["render", tmp.path().to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("holds no run (no particles.pvd)"), "{err}");
+}

@@ -69,6 +69,24 @@ pub fn read_file(
         file: file.to_string(),
         ..Context::default()
     };
+    let blank = text
+        .lines()
+        .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#'));
+    if blank {
+        return Err(ScenarioError {
+            file: ctx.file.clone(),
+            origin: Origin::Unknown,
+            key: String::new(),
+            problem: if text.trim().is_empty() {
+                "the file is empty".into()
+            } else {
+                "the file holds only comments".into()
+            },
+            allowed: "a scenario: at least one [[materials]] table and discs, a fill, a lattice \
+                      or a source (docs/scenario.md has every key and an example)"
+                .into(),
+        });
+    }
     let doc = DeTable::parse(text).map_err(|e| toml_error(&ctx, text, &e))?;
     ctx.spans = SpanMap::new(text, doc.get_ref());
     let mut table: Table = toml::from_str(text).map_err(|e| toml_error(&ctx, text, &e))?;

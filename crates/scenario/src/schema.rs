@@ -5,6 +5,66 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Whole numbers (counts, seeds, sizes) that may also be written as integral floats, e.g.
+/// `count = 1e6`: a float with a fraction, below 0, above 2⁵³ or beyond the type is refused.
+mod whole {
+    use serde::de::{self, Deserializer, Visitor};
+    use std::fmt;
+
+    struct Whole;
+
+    impl Visitor<'_> for Whole {
+        type Value = u64;
+
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("a whole number ≥ 0 (an integer, or a float such as 1e6 with no fraction)")
+        }
+
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<u64, E> {
+            Ok(v)
+        }
+
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<u64, E> {
+            u64::try_from(v).map_err(|_| E::invalid_value(de::Unexpected::Signed(v), &self))
+        }
+
+        fn visit_f64<E: de::Error>(self, v: f64) -> Result<u64, E> {
+            if v.is_finite() && v >= 0.0 && v.fract() == 0.0 && v <= 9_007_199_254_740_992.0 {
+                Ok(v as u64)
+            } else {
+                Err(E::invalid_value(de::Unexpected::Float(v), &self))
+            }
+        }
+    }
+
+    fn of<'de, D: Deserializer<'de>, T: TryFrom<u64>>(d: D) -> Result<T, D::Error> {
+        let v = d.deserialize_any(Whole)?;
+        T::try_from(v).map_err(|_| {
+            de::Error::invalid_value(de::Unexpected::Unsigned(v), &"a smaller whole number")
+        })
+    }
+
+    /// A `u32`.
+    pub fn u32<'de, D: Deserializer<'de>>(d: D) -> Result<u32, D::Error> {
+        of(d)
+    }
+
+    /// An optional `u32`.
+    pub fn opt_u32<'de, D: Deserializer<'de>>(d: D) -> Result<Option<u32>, D::Error> {
+        of(d).map(Some)
+    }
+
+    /// An optional `u64`.
+    pub fn opt_u64<'de, D: Deserializer<'de>>(d: D) -> Result<Option<u64>, D::Error> {
+        of(d).map(Some)
+    }
+
+    /// An optional `usize`.
+    pub fn opt_usize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
+        of(d).map(Some)
+    }
+}
+
 /// A point or vector `[x, y]` (m, m/s, m/s² … as the key says).
 pub type Pair = [f64; 2];
 
@@ -16,6 +76,7 @@ pub type Region = [Pair; 2];
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     /// Seed of every random choice of the run (fills, jitter, sources). Default 0.
+    #[serde(default, deserialize_with = "whole::opt_u64")]
     pub seed: Option<u64>,
     /// Optional box outside which a disc stops the run.
     pub domain: Option<DomainFile>,
@@ -153,6 +214,7 @@ pub struct TimeFile {
     /// Δt = safety_factor × Δt_critical. Default 0.1 when `dt` is not given.
     pub safety_factor: Option<f64>,
     /// Worker threads (0: all cores). Default 1.
+    #[serde(default, deserialize_with = "whole::opt_usize")]
     pub threads: Option<usize>,
 }
 
@@ -173,6 +235,7 @@ pub struct OutputFile {
     /// Simulated time between checkpoints (s), written to `<dir>/checkpoints/`. Default: none.
     pub checkpoint_interval: Option<f64>,
     /// Checkpoints kept (the newest ones). Default 3.
+    #[serde(default, deserialize_with = "whole::opt_u64")]
     pub checkpoint_keep: Option<u64>,
 }
 
@@ -215,6 +278,7 @@ pub struct FieldsFile {
     /// Simulated time between samples (s). Default `output.interval`.
     pub interval: Option<f64>,
     /// Samples averaged into one output frame. Default 1.
+    #[serde(default, deserialize_with = "whole::opt_u32")]
     pub window: Option<u32>,
     /// `"y"` (default), `"x"` or `"none"`.
     pub profile: Option<FieldsProfileFile>,
@@ -338,8 +402,10 @@ pub struct LatticeFile {
     /// Centre of the lower-left disc (m).
     pub origin: Pair,
     /// Discs per row.
+    #[serde(deserialize_with = "whole::u32")]
     pub nx: u32,
     /// Rows.
+    #[serde(deserialize_with = "whole::u32")]
     pub ny: u32,
     /// Centre distance of neighbours (m). Default 2 × radius.
     pub spacing: Option<f64>,
@@ -352,6 +418,7 @@ pub struct LatticeFile {
     /// Velocity of every disc (m/s). Default [0, 0].
     pub velocity: Option<Pair>,
     /// Seed of the jitter (combined with the file's seed). Default: the lattice's index.
+    #[serde(default, deserialize_with = "whole::opt_u64")]
     pub seed: Option<u64>,
 }
 
@@ -366,6 +433,7 @@ pub struct FillFile {
     /// Size distribution; excludes `radius`.
     pub size: Option<SizeFile>,
     /// Number of discs; excludes `fraction`.
+    #[serde(default, deserialize_with = "whole::opt_u64")]
     pub count: Option<u64>,
     /// Area fraction of the rectangle to cover; excludes `count`.
     pub fraction: Option<f64>,
@@ -374,8 +442,10 @@ pub struct FillFile {
     /// Velocity of every disc (m/s). Default [0, 0].
     pub velocity: Option<Pair>,
     /// Seed (combined with the file's seed). Default: the fill's index.
+    #[serde(default, deserialize_with = "whole::opt_u64")]
     pub seed: Option<u64>,
     /// Random placements tried per disc before giving up. Default 1000.
+    #[serde(default, deserialize_with = "whole::opt_u32")]
     pub attempts: Option<u32>,
 }
 
@@ -390,12 +460,14 @@ pub struct SourceFile {
     /// Discs per second (1/s).
     pub rate: f64,
     /// Discs inserted at once at `start`. Default 0.
+    #[serde(default, deserialize_with = "whole::opt_u32")]
     pub initial: Option<u32>,
     /// Start time (s). Default 0.
     pub start: Option<f64>,
     /// End time (s). Default inf.
     pub end: Option<f64>,
     /// Stop after this many discs. Default: no limit.
+    #[serde(default, deserialize_with = "whole::opt_u64")]
     pub max_count: Option<u64>,
     /// Velocity of inserted discs (m/s). Default [0, 0].
     pub velocity: Option<Pair>,
@@ -408,8 +480,10 @@ pub struct SourceFile {
     /// Material name.
     pub material: String,
     /// Random placements tried per disc and step. Default 20.
+    #[serde(default, deserialize_with = "whole::opt_u32")]
     pub attempts: Option<u32>,
     /// Seed (combined with the file's seed). Default: the source's index.
+    #[serde(default, deserialize_with = "whole::opt_u64")]
     pub seed: Option<u64>,
 }
 

@@ -203,11 +203,12 @@ impl V<'_> {
         if finite(v) && v > 0.0 {
             Ok(v)
         } else {
-            Err(self.err(
-                key,
-                format!("{v} {unit} is not > 0"),
-                &format!("a finite number > 0 ({unit})"),
-            ))
+            let problem = if finite(v) {
+                format!("{v} {unit} is not > 0")
+            } else {
+                format!("{v} is not a finite number")
+            };
+            Err(self.err(key, problem, &format!("a finite number > 0 ({unit})")))
         }
     }
 
@@ -860,7 +861,8 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                     return Err(v.err(
                         &key("fraction"),
                         format!("area fraction {phi}"),
-                        "0 < fraction ≤ 0.8 (random placement jams near 0.55)",
+                        "0 < fraction ≤ 0.8 (a random fill reaches about 0.47 with the default \
+                         attempts, 0.53 with attempts = 100000)",
                     ));
                 }
                 // At least this many discs are needed (every disc at the largest radius).
@@ -939,8 +941,9 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 return Err(v.err(
                     &key(if count.is_some() { "count" } else { "fraction" }),
                     format!("{what}: no free place found in {attempts} random tries"),
-                    "fewer discs, a larger region, or more `attempts` (random placement jams \
-                     near an area fraction of 0.55)",
+                    "fewer discs, a larger region, or more `attempts` (a random fill reaches an \
+                     area fraction of about 0.47 with the default 1000, 0.53 with 100000; for a \
+                     denser packing use a lattice, or let gravity compact a looser fill)",
                 ));
             };
             let k = discs.len();

@@ -15,6 +15,17 @@ pub fn render(a: &RenderArgs) -> Result<(), Failure> {
             ),
         ));
     }
+    let pvd = a.dir.join(dem2d_output::names::PARTICLES_PVD);
+    if !pvd.is_file() {
+        return Err(Failure::new(
+            ExitCode::Input,
+            anyhow::anyhow!(
+                "{} holds no run (no {}): give a run's output folder",
+                a.dir.display(),
+                dem2d_output::names::PARTICLES_PVD
+            ),
+        ));
+    }
     let both = !a.gif && !a.mp4;
     let opts = RenderOptions {
         color_by: match a.color {
