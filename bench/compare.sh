@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# bench/compare.sh [quick|full] — dem2d against LAMMPS on the issue-4 cases, side by side in one
+# bench/compare.sh [quick|full] — dem2d against LAMMPS on the standard cases of `dem2d bench`, side by side in one
 # run on this machine. Builds dem2d (release), installs LAMMPS if missing, runs every case with
 # 1 and 2 threads (dem2d) and 1 and 2 MPI ranks (LAMMPS, both pair styles), and prints:
 #   - a markdown table of particle-steps/s per core and the ratios dem2d / LAMMPS (the faster
@@ -8,7 +8,7 @@
 #     collapse (flowing), for both codes;
 #   - before and after, how fast each core runs with both busy against one alone (the
 #     `cores` example: arithmetic only), which bounds any program's 2-thread speed-up here.
-# quick: reduced step counts (a few minutes); full (default): the issue's step counts.
+# quick: reduced step counts (a few minutes); full (default): the standard step counts.
 # NATIVE=1: also a dem2d built with -C target-cpu=native (column "native").
 # Raw output goes to $OUT (default bench/results/compare_<date>.txt).
 set -euo pipefail

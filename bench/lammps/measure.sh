@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # bench/lammps/measure.sh [REPEATS] -- runs the LAMMPS matrix (cases x sizes x ranks x pair
-# styles, issue-4 step counts) REPEATS times (default 2) and prints a markdown table of the best
+# styles, standard step counts) REPEATS times (default 2) and prints a markdown table of the best
 # particle-steps/s/core of the repeats, plus the physics numbers. Raw output: $OUT (default
 # /tmp/lammps_measure.txt).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 reps="${1:-2}"; out="${OUT:-/tmp/lammps_measure.txt}"
 : > "$out"
-# "case N steps": STEPS=default gives the issue's counts; the defaults below are reduced
+# "case N steps": STEPS=default gives the standard counts; the defaults below are reduced
 # (dense/flowing 3000/500/100, settling 1e5 1000) to keep the matrix short; settling 1e4 is the full
 # 20000-step settle. Override with RUNS="dense 1e5 1000;settling 1e4 20000".
 IFS=';' read -r -a runs <<< "${RUNS:-dense 1e4 3000;dense 1e5 500;dense 1e6 100;settling 1e4 20000;settling 1e5 1000;flowing 1e4 3000;flowing 1e5 500}"

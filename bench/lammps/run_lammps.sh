@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # bench/lammps/run_lammps.sh CASE N THREADS STEPS [pair]
 #   CASE    dense | settling | flowing
-#   N       1e4 | 1e5 | 1e6 (or 10000, 100000, 1000000)  -> nx x nrows from the issue-4 table
+#   N       1e4 | 1e5 | 1e6 (or 10000, 100000, 1000000)  -> nx x nrows from the standard table (crates/bench)
 #   THREADS number of MPI ranks (1 -> plain lmp, >1 -> mpirun -np THREADS lmp)
-#   STEPS   number of timesteps, or 'default' for the issue-4 count of the case
+#   STEPS   number of timesteps, or 'default' for the standard count of the case
 #   pair    hooke (pair gran/hooke/history, default) | granular (pair granular)
 # Extra LAMMPS -var settings can be passed through LMP_VARS, e.g. LMP_VARS="-var skin 0.0005".
 # Prints (parsed from the LAMMPS log; the rate uses the loop time of the timed 'run' only,
@@ -24,7 +24,7 @@ case "$n" in
 esac
 case "$case_" in
   dense|flowing) ;;
-  settling) [ "$tag" = 1e6 ] && echo "note: settling 1e6 is not in the issue table; running 1000x1000" >&2 ;;
+  settling) [ "$tag" = 1e6 ] && echo "note: settling 1e6 is not in the standard table; running 1000x1000" >&2 ;;
   *) echo "unknown CASE '$case_' (dense|settling|flowing)" >&2; exit 2 ;;
 esac
 case "$pair" in hooke|granular) ;; *) echo "unknown pair '$pair' (hooke|granular)" >&2; exit 2 ;; esac

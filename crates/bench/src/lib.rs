@@ -1,6 +1,6 @@
 //! # dem2d-bench
 //!
-//! The standard benchmark cases of issue 4, built in code so that dem2d and LAMMPS
+//! The standard benchmark cases, built in code so that dem2d and LAMMPS
 //! (`bench/lammps/*.in`) run the same discs: the paper's contact law with k_n = 1e5 N/m,
 //! k_s = 1.5e5 N/m, β = 2e-5 s (c_n = 2, c_s = 3 N·s/m), tan φ = 0.45 between discs and 0.17 on
 //! walls, α = 0.1 1/s, Δt = 1.6e-5 s, g = 9.8 m/s²; monodisperse discs d = 8 mm, ρ = 2650 kg/m³,
@@ -53,7 +53,7 @@ impl Case {
     }
 }
 
-/// Lattice size (discs per row, rows) for a requested disc count: the issue's table for 1e4,
+/// Lattice size (discs per row, rows) for a requested disc count: the standard table for 1e4,
 /// 1e5 and 1e6, a near-square lattice otherwise.
 pub fn lattice_size(particles: usize) -> (usize, usize) {
     match particles {
@@ -67,7 +67,7 @@ pub fn lattice_size(particles: usize) -> (usize, usize) {
     }
 }
 
-/// The issue's step count for a case and size.
+/// The standard step count for a case and size.
 pub fn default_steps(case: Case, particles: usize) -> u64 {
     match (case, particles) {
         (Case::Settling, n) if n <= 10_000 => 20_000,
@@ -218,7 +218,7 @@ pub fn state_hash(p: &dem2d_engine::Particles) -> u64 {
     h
 }
 
-/// Runs `steps` steps (the issue's count if `None`) of `case` and times them. Set-up (building
+/// Runs `steps` steps (the standard count if `None`) of `case` and times them. Set-up (building
 /// the discs, the first neighbour-list build and force computation) is not timed.
 pub fn run(
     case: Case,

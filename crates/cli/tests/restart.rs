@@ -1,4 +1,4 @@
-//! Long runs that survive (issue 5), through the built `dem2d` binary: checkpoints and
+//! Long runs that survive, through the built `dem2d` binary: checkpoints and
 //! `--resume` (bit-identical to a run that never stopped), the `state-hash:` line, SIGTERM,
 //! SIGKILL at random instants, unwritable and full output folders, blow-up diagnosis.
 

@@ -1,4 +1,4 @@
-//! Test 7 of issue 2: the broad phase finds exactly the all-pairs set on random polydisperse
+//! The broad phase finds exactly the all-pairs set on random polydisperse
 //! packings (property test, 256 cases, radius ratio up to 3, overlapping and coincident discs,
 //! sometimes a far outlier that makes the cell layout grow its cells).
 //!

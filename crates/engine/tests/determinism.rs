@@ -1,4 +1,4 @@
-//! Test 10 of issue 2: determinism.
+//! Determinism.
 //!
 //! 1. Two runs of the same set-up — a closed box with friction and damping, a source inserting
 //!    discs of random radii, a sink removing some — give bit-identical positions, velocities,

@@ -1,4 +1,4 @@
-//! Test 2 of issue 2: without damping and without friction, the total energy (kinetic +
+//! Without damping and without friction, the total energy (kinetic +
 //! rotational + elastic in contacts + gravitational potential, [`StepSummary::total_energy`]) of
 //! 200 discs bouncing in a box under gravity drifts by less than 1e-3 relative over 100 000 steps.
 //! (With friction the tangential spring's energy is dropped when a contact opens, so the case is

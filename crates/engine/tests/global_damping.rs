@@ -1,4 +1,4 @@
-//! Test 5 of issue 2: global damping in the corrected form of (P33, P34),
+//! Global damping in the corrected form of (P33, P34),
 //! v^{N+½} = [v^{N−½}(1 − αΔt/2) + ΣF Δt/m] / (1 + αΔt/2).
 //!
 //! - A free disc (no gravity, no contact) keeps v_N = v₀ q^N with q = (1 − αΔt/2)/(1 + αΔt/2),

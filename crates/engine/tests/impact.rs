@@ -1,4 +1,4 @@
-//! Test 1 of issue 2: head-on disc–disc and disc–wall impacts against the analytic solution of a
+//! Head-on disc–disc and disc–wall impacts against the analytic solution of a
 //! linear spring–dashpot, δ(t) = (v₀/ω_d) e^{−ζω₀t} sin(ω_d t):
 //! contact duration π/ω_d with ω_d = √(k_n/m_eff)·√(1−ζ²), restitution e = exp(−ζπ/√(1−ζ²)),
 //! both within 1 % for ζ ∈ {0, 0.1, 0.3, 0.7}, with the no-tension clamp off; with the clamp on,

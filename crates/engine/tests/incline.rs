@@ -1,4 +1,4 @@
-//! Test 4 of issue 2: a disc on an inclined wall (α = 0, small ζ), released at rest at its
+//! A disc on an inclined wall (α = 0, small ζ), released at rest at its
 //! equilibrium overlap δ = m g cos θ / k_n.
 //!
 //! - Rolling without slip needs the friction F = m g sin θ · I/(I + mR²) ≤ tan φ_μ · m g cos θ:

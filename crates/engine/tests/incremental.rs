@@ -1,4 +1,4 @@
-//! Test 8 of issue 2: the literal incremental normal force (P10, P13),
+//! The literal incremental normal force (P10, P13),
 //! F_n^N = F_n^{N−1} + k_n v_n Δt from 0 at the first step of contact, and the default
 //! F_n = k_n δ give peak forces within 1 % in a head-on impact.
 //!

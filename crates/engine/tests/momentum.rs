@@ -1,4 +1,4 @@
-//! Test 3 of issue 2: linear momentum of an isolated set of colliding discs (no walls, no
+//! Linear momentum of an isolated set of colliding discs (no walls, no
 //! gravity, no global damping) is conserved to round-off, 1e-12 relative, with friction and
 //! contact damping on.
 //!

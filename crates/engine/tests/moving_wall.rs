@@ -1,4 +1,4 @@
-//! Test 6 of issue 2: a wall moving at constant V into a disc at rest (no gravity, clamp off).
+//! A wall moving at constant V into a disc at rest (no gravity, clamp off).
 //! In the wall's frame the disc arrives at V and leaves at eV, so it leaves with (1 + e)V,
 //! within 1 %; e = exp(−ζπ/√(1−ζ²)) with m_eff = m. Also: the impulse the engine reports on the
 //! wall, Σ F_wall Δt, is −m (1 + e) V (momentum balance of the contact).

@@ -1,4 +1,4 @@
-//! Test 9 of issue 2: a Δt above Δt_critical = 2√(m_min/k_max) (P35) is refused with
+//! A Δt above Δt_critical = 2√(m_min/k_max) (P35) is refused with
 //! [`EngineError::TimeStepTooLarge`], whose message contains the critical value as it prints it;
 //! a Δt below is accepted.
 //!

@@ -1,4 +1,4 @@
-//! Fuzzing the scenario parser and validator (issue 5): arbitrary input must give a
+//! Fuzzing the scenario parser and validator: arbitrary input must give a
 //! `ScenarioError` or a `Scenario`, never a panic, a hang or an allocation blow-up.
 //!
 //! Two generators, both seeded (a failure names its case and writes the input to
