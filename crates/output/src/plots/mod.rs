@@ -258,3 +258,67 @@ pub fn write_series_plots(dir: &Path, s: &Series) -> Result<(), OutputError> {
     plot_energy(&dir.join("energy.png"), s)?;
     plot_particles(&dir.join("particles.png"), s)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(with_potential: bool) -> (Vec<String>, Vec<Vec<f64>>) {
+        let mut header: Vec<String> = [
+            "time",
+            "particles",
+            "contacts",
+            "kinetic_energy",
+            "rotational_energy",
+            "elastic_energy",
+        ]
+        .map(String::from)
+        .to_vec();
+        if with_potential {
+            header.push("potential_energy".into());
+        }
+        header.push("total_energy".into());
+        let rows = (0..20)
+            .map(|k| {
+                let t = k as f64 * 0.1;
+                let (ke, re, ee, pe) = (0.5 * t, 0.1 * t, 0.01, -2.0 * t);
+                let mut r = vec![t, 10.0, 5.0, ke, re, ee];
+                if with_potential {
+                    r.push(pe);
+                }
+                r.push(ke + re + ee + pe);
+                r
+            })
+            .collect();
+        (header, rows)
+    }
+
+    #[test]
+    fn energy_plot_shows_the_potential_energy() {
+        let (h, rows) = table(true);
+        let s = Series::from_table(&h, &rows).unwrap();
+        assert_eq!(s.potential[10], -2.0);
+        // an older series without the column: the remainder of the total
+        let (h0, rows0) = table(false);
+        let s0 = Series::from_table(&h0, &rows0).unwrap();
+        for (a, b) in s0.potential.iter().zip(&s.potential) {
+            assert!((a - b).abs() < 1e-12);
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("energy.png");
+        plot_energy(&path, &s).unwrap();
+        let f = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+        let mut r = png::Decoder::new(f).read_info().unwrap();
+        let mut buf = vec![0; r.output_buffer_size().unwrap()];
+        let info = r.next_frame(&mut buf).unwrap();
+        let ch = info.color_type.samples();
+        let purple = buf[..info.buffer_size()]
+            .chunks(ch)
+            .filter(|p| p[..3] == [PURPLE_.0, PURPLE_.1, PURPLE_.2])
+            .count();
+        assert!(
+            purple > 200,
+            "{purple} pixels of the potential energy's line"
+        );
+    }
+}
