@@ -362,8 +362,45 @@ pub fn clear_old(out: &Path) -> Result<(), PostError> {
 }
 
 /// Coarse-grains the finished run in `dir` and draws maps of the fields: see the crate
-/// documentation for what is read and written.
+/// documentation for what is read and written. [`prepare`] then [`Prepared::run`].
 pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, PostError> {
+    prepare(dir, cfg)?.run()
+}
+
+/// A fields job read, checked and sized, not yet run: what [`prepare`] returns, so that the
+/// caller can show the grid and the estimate before the work starts.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    dir: PathBuf,
+    cfg: PostFieldsConfig,
+    list: Vec<(f64, PathBuf)>,
+    chosen: Vec<usize>,
+    walls: RunWalls,
+    lo: Vec2,
+    hi: Vec2,
+    contacts: bool,
+    width: f64,
+    spacing: f64,
+    window: usize,
+    /// The grid the fields will be computed on.
+    pub grid: Grid,
+    /// What the profiles will average over.
+    pub across: Across,
+    /// Frames that will be written.
+    pub frames: usize,
+    /// Snapshots that will be coarse-grained.
+    pub samples: usize,
+    /// The memory and disk the job will take.
+    pub estimate: Estimate,
+    /// The output folder.
+    pub out_dir: PathBuf,
+}
+
+/// Reads the run in `dir` (its snapshots' extent, masses and contacts files), chooses the
+/// kernel width, spacing and grid, and estimates the memory and disk: refuses, before anything
+/// is allocated or written, a job that exceeds what the machine has free (unless
+/// [`PostFieldsConfig::force`]).
+pub fn prepare(dir: &Path, cfg: &PostFieldsConfig) -> Result<Prepared, PostError> {
     cfg.validate()?;
     let pvd = dir.join(names::PARTICLES_PVD);
     let list = read_pvd(&pvd)?;
@@ -493,172 +530,216 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
         },
         _ => Across::Grid,
     };
-    let cg = CgConfig {
-        fields: Which {
-            kinetic_stress: true,
-            contact_stress: contacts,
-            coordination: contacts,
-        },
-        fluctuation: cfg.fluctuation,
-        normalisation: cfg.normalisation,
-        ..CgConfig::new(grid, cfg.kernel, width)
-    };
-    let run_cfg = RunConfig {
-        encoding: cfg.encoding,
-        profile: cfg.profile,
-        across,
-        ..RunConfig::new(cg, window)
-    };
-    run_cfg.cg.validate()?;
-    std::fs::create_dir_all(&out_dir).map_err(|source| CgError::Io {
-        path: out_dir.clone(),
-        source,
-    })?;
-    clear_old(&out_dir)?;
-
-    // Pass 2: coarse-grain, drawing each frame as it is written.
-    let mut disc_masses = Vec::with_capacity(chosen.len());
-    let snapshots = chosen.iter().map(|&k| -> Result<_, PostError> {
-        let (snap, saved) = read_snapshot_with_contacts(&list[k].1)?;
-        let saved = if contacts {
-            saved.unwrap_or_default()
-        } else {
-            Vec::new()
-        };
-        disc_masses.push(snap.mass.iter().sum::<f64>());
-        cg_snapshot(&snap, &saved).map_err(PostError::Invalid)
-    });
-    let times: Vec<f64> = chosen.iter().map(|&k| list[k].0).collect();
-    let mut sorted = times.clone();
-    sorted.sort_by(f64::total_cmp);
-    let decimals = dem2d_render::time_decimals(&sorted);
-    let mut frames: Vec<FrameReport> = Vec::new();
-    // What the maps need of each frame, kept until the last frame so that every map can share
-    // one colour range (counted in the estimate).
-    let mut kept: Vec<MapData> = Vec::new();
-    let mut on_frame = |k: usize, f: &Fields| {
-        let rho_max = f.density.iter().copied().fold(0.0, f64::max);
-        let shown: Vec<bool> = f
-            .density
-            .iter()
-            .map(|&r| r > cfg.mask_fraction * rho_max && r > 0.0)
-            .collect();
-        let pressure = f.pressure();
-        let speed: Vec<f64> = f.velocity.iter().map(|v| v.length()).collect();
-        let max_over = |v: &[f64]| {
-            v.iter()
-                .zip(&shown)
-                .filter(|(_, s)| **s)
-                .map(|(v, _)| *v)
-                .fold(0.0, f64::max)
-        };
-        let first = k * window;
-        let last = ((k + 1) * window).min(chosen.len());
-        frames.push(FrameReport {
-            time: f.time,
-            snapshots: chosen[first..last].to_vec(),
-            mass_on_grid: f.integral(&f.density),
-            disc_mass: 0.0,
-            max_pressure: max_over(&pressure),
-            max_speed: max_over(&speed),
-            pressure_png: None,
-            velocity_png: None,
-        });
-        if cfg.maps {
-            kept.push(MapData {
-                time: f.time,
-                grid: f.grid,
-                pressure,
-                speed,
-                velocity: f.velocity.clone(),
-                shown,
-            });
-        }
-    };
-    let summary = run_on_snapshots_with(snapshots, &run_cfg, &out_dir, &mut on_frame)?;
-    let shared_ranges = (cfg.maps && !cfg.per_frame_range && !kept.is_empty()).then(|| {
-        let (mut p, mut v) = ((0.0_f64, f64::NEG_INFINITY), (0.0_f64, f64::NEG_INFINITY));
-        for d in &kept {
-            let (plo, phi) = maps::auto_range(&d.pressure, &d.shown);
-            let (vlo, vhi) = maps::auto_range(&d.speed, &d.shown);
-            p = (p.0.min(plo), p.1.max(phi));
-            v = (v.0.min(vlo), v.1.max(vhi));
-        }
-        (p, v)
-    });
-    for (k, d) in kept.iter().enumerate() {
-        let w = walls.at(d.time)?;
-        let time = format!("t = {:.*} s", decimals, d.time);
-        let note = format!("{} w={:.3} mm", cfg.kernel.name(), 1e3 * width);
-        for (name, values, title, given, shared) in [
-            (
-                "pressure",
-                &d.pressure,
-                "pressure (N/m)",
-                cfg.pressure_range,
-                shared_ranges.map(|r| r.0),
-            ),
-            (
-                "velocity",
-                &d.speed,
-                "speed |V| (m/s)",
-                cfg.velocity_range,
-                shared_ranges.map(|r| r.1),
-            ),
-        ] {
-            let spec = MapSpec {
-                grid: &d.grid,
-                values,
-                shown: &d.shown,
-                lo,
-                hi,
-                walls: &w,
-                title,
-                lines: [&time, &note],
-                range: given.or(shared),
-                size: cfg.map_size,
-                time_decimals: decimals,
-                arrows: (name == "velocity" && cfg.arrows).then_some(d.velocity.as_slice()),
-            };
-            let (pm, _) = draw_map(&spec);
-            let path = out_dir.join(format!("{name}_{k:06}.png"));
-            let bytes = pm.encode_png().map_err(|e| RenderError::Encode {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-            dem2d_output::atomic::write_atomic(&path, &bytes)?;
-            if name == "pressure" {
-                frames[k].pressure_png = Some(path);
-            } else {
-                frames[k].velocity_png = Some(path);
-            }
-        }
-    }
-    let mut files = summary.files;
-    for f in frames.iter_mut() {
-        let k0 = chosen
-            .iter()
-            .position(|&k| k == f.snapshots[0])
-            .unwrap_or(0);
-        let n = f.snapshots.len().max(1);
-        f.disc_mass = disc_masses[k0..k0 + n].iter().sum::<f64>() / n as f64;
-        files.extend(f.pressure_png.iter().cloned());
-        files.extend(f.velocity_png.iter().cloned());
-    }
-    Ok(PostReport {
-        out_dir,
+    Ok(Prepared {
+        dir: dir.to_path_buf(),
+        cfg: cfg.clone(),
+        samples: chosen.len(),
+        list,
+        chosen,
+        walls,
+        lo,
+        hi,
+        contacts,
         width,
         spacing,
-        kernel: cfg.kernel,
+        window,
         grid,
-        samples: summary.samples,
-        contacts,
-        frames,
-        files,
-        estimate,
         across,
-        shared_ranges,
+        frames,
+        estimate,
+        out_dir,
     })
+}
+
+impl Prepared {
+    /// Coarse-grains the snapshots, writes the files and draws the maps.
+    pub fn run(self) -> Result<PostReport, PostError> {
+        let Prepared {
+            dir,
+            cfg,
+            list,
+            chosen,
+            walls,
+            lo,
+            hi,
+            contacts,
+            width,
+            spacing,
+            window,
+            grid,
+            across,
+            estimate,
+            out_dir,
+            ..
+        } = self;
+        let (cfg, _dir) = (&cfg, dir.as_path());
+        let cg = CgConfig {
+            fields: Which {
+                kinetic_stress: true,
+                contact_stress: contacts,
+                coordination: contacts,
+            },
+            fluctuation: cfg.fluctuation,
+            normalisation: cfg.normalisation,
+            ..CgConfig::new(grid, cfg.kernel, width)
+        };
+        let run_cfg = RunConfig {
+            encoding: cfg.encoding,
+            profile: cfg.profile,
+            across,
+            ..RunConfig::new(cg, window)
+        };
+        run_cfg.cg.validate()?;
+        std::fs::create_dir_all(&out_dir).map_err(|source| CgError::Io {
+            path: out_dir.clone(),
+            source,
+        })?;
+        clear_old(&out_dir)?;
+
+        // Pass 2: coarse-grain, drawing each frame as it is written.
+        let mut disc_masses = Vec::with_capacity(chosen.len());
+        let snapshots = chosen.iter().map(|&k| -> Result<_, PostError> {
+            let (snap, saved) = read_snapshot_with_contacts(&list[k].1)?;
+            let saved = if contacts {
+                saved.unwrap_or_default()
+            } else {
+                Vec::new()
+            };
+            disc_masses.push(snap.mass.iter().sum::<f64>());
+            cg_snapshot(&snap, &saved).map_err(PostError::Invalid)
+        });
+        let times: Vec<f64> = chosen.iter().map(|&k| list[k].0).collect();
+        let mut sorted = times.clone();
+        sorted.sort_by(f64::total_cmp);
+        let decimals = dem2d_render::time_decimals(&sorted);
+        let mut frames: Vec<FrameReport> = Vec::new();
+        // What the maps need of each frame, kept until the last frame so that every map can share
+        // one colour range (counted in the estimate).
+        let mut kept: Vec<MapData> = Vec::new();
+        let mut on_frame = |k: usize, f: &Fields| {
+            let rho_max = f.density.iter().copied().fold(0.0, f64::max);
+            let shown: Vec<bool> = f
+                .density
+                .iter()
+                .map(|&r| r > cfg.mask_fraction * rho_max && r > 0.0)
+                .collect();
+            let pressure = f.pressure();
+            let speed: Vec<f64> = f.velocity.iter().map(|v| v.length()).collect();
+            let max_over = |v: &[f64]| {
+                v.iter()
+                    .zip(&shown)
+                    .filter(|(_, s)| **s)
+                    .map(|(v, _)| *v)
+                    .fold(0.0, f64::max)
+            };
+            let first = k * window;
+            let last = ((k + 1) * window).min(chosen.len());
+            frames.push(FrameReport {
+                time: f.time,
+                snapshots: chosen[first..last].to_vec(),
+                mass_on_grid: f.integral(&f.density),
+                disc_mass: 0.0,
+                max_pressure: max_over(&pressure),
+                max_speed: max_over(&speed),
+                pressure_png: None,
+                velocity_png: None,
+            });
+            if cfg.maps {
+                kept.push(MapData {
+                    time: f.time,
+                    grid: f.grid,
+                    pressure,
+                    speed,
+                    velocity: f.velocity.clone(),
+                    shown,
+                });
+            }
+        };
+        let summary = run_on_snapshots_with(snapshots, &run_cfg, &out_dir, &mut on_frame)?;
+        let shared_ranges = (cfg.maps && !cfg.per_frame_range && !kept.is_empty()).then(|| {
+            let (mut p, mut v) = ((0.0_f64, f64::NEG_INFINITY), (0.0_f64, f64::NEG_INFINITY));
+            for d in &kept {
+                let (plo, phi) = maps::auto_range(&d.pressure, &d.shown);
+                let (vlo, vhi) = maps::auto_range(&d.speed, &d.shown);
+                p = (p.0.min(plo), p.1.max(phi));
+                v = (v.0.min(vlo), v.1.max(vhi));
+            }
+            (p, v)
+        });
+        for (k, d) in kept.iter().enumerate() {
+            let w = walls.at(d.time)?;
+            let time = format!("t = {:.*} s", decimals, d.time);
+            let note = format!("{} w={:.3} mm", cfg.kernel.name(), 1e3 * width);
+            for (name, values, title, given, shared) in [
+                (
+                    "pressure",
+                    &d.pressure,
+                    "pressure (N/m)",
+                    cfg.pressure_range,
+                    shared_ranges.map(|r| r.0),
+                ),
+                (
+                    "velocity",
+                    &d.speed,
+                    "speed |V| (m/s)",
+                    cfg.velocity_range,
+                    shared_ranges.map(|r| r.1),
+                ),
+            ] {
+                let spec = MapSpec {
+                    grid: &d.grid,
+                    values,
+                    shown: &d.shown,
+                    lo,
+                    hi,
+                    walls: &w,
+                    title,
+                    lines: [&time, &note],
+                    range: given.or(shared),
+                    size: cfg.map_size,
+                    time_decimals: decimals,
+                    arrows: (name == "velocity" && cfg.arrows).then_some(d.velocity.as_slice()),
+                };
+                let (pm, _) = draw_map(&spec);
+                let path = out_dir.join(format!("{name}_{k:06}.png"));
+                let bytes = pm.encode_png().map_err(|e| RenderError::Encode {
+                    path: path.clone(),
+                    message: e.to_string(),
+                })?;
+                dem2d_output::atomic::write_atomic(&path, &bytes)?;
+                if name == "pressure" {
+                    frames[k].pressure_png = Some(path);
+                } else {
+                    frames[k].velocity_png = Some(path);
+                }
+            }
+        }
+        let mut files = summary.files;
+        for f in frames.iter_mut() {
+            let k0 = chosen
+                .iter()
+                .position(|&k| k == f.snapshots[0])
+                .unwrap_or(0);
+            let n = f.snapshots.len().max(1);
+            f.disc_mass = disc_masses[k0..k0 + n].iter().sum::<f64>() / n as f64;
+            files.extend(f.pressure_png.iter().cloned());
+            files.extend(f.velocity_png.iter().cloned());
+        }
+        Ok(PostReport {
+            out_dir,
+            width,
+            spacing,
+            kernel: cfg.kernel,
+            grid,
+            samples: summary.samples,
+            contacts,
+            frames,
+            files,
+            estimate,
+            across,
+            shared_ranges,
+        })
+    }
 }
 
 /// The node values of one frame that its maps draw.

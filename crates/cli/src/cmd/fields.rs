@@ -10,7 +10,7 @@ use dem2d_engine::World;
 use dem2d_fields::{
     Across, Axis, CgConfig, CgError, FieldsRecorder, Grid, Kernel, RunConfig, Vec2,
 };
-use dem2d_post::{fields_on_run, parse_profile, PostError, PostFieldsConfig, Window};
+use dem2d_post::{parse_profile, PostError, PostFieldsConfig, Window};
 use dem2d_scenario::schema::{FieldsKernelFile, FieldsProfileFile};
 use std::path::{Path, PathBuf};
 
@@ -68,11 +68,24 @@ pub fn fields(a: &FieldsArgs) -> Result<(), Failure> {
         ..PostFieldsConfig::default()
     };
     let out_dir = a.out.clone().unwrap_or_else(|| a.dir.join("fields"));
-    let report = fields_on_run(&a.dir, &cfg).map_err(|e| post_failure(e, &out_dir))?;
+    let job = dem2d_post::prepare(&a.dir, &cfg).map_err(|e| post_failure(e, &out_dir))?;
+    // Before the work: what it will take.
+    println!(
+        "dem2d fields {}: {} snapshots into {} frames on {} × {} nodes; estimated {}",
+        a.dir.display(),
+        job.samples,
+        job.frames,
+        job.grid.nx,
+        job.grid.ny,
+        job.estimate.describe()
+    );
+    println!(
+        "profiles {}",
+        job.across.describe(profile.unwrap_or(Axis::Y))
+    );
+    let report = job.run().map_err(|e| post_failure(e, &out_dir))?;
 
     let g = &report.grid;
-    println!("estimated {}", report.estimate.describe());
-    println!("profiles {}", report.across.describe(Axis::Y));
     println!(
         "dem2d fields {}: {} snapshots, {} frames; {} kernel, w = {:.4} mm, spacing {:.4} mm, grid {} × {} \
          nodes from ({:.4}, {:.4}) m{}",
