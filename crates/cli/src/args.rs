@@ -9,7 +9,16 @@ use std::path::PathBuf;
 /// (scenario file, --set, flags); 3 output could not be written; 130 interrupted (Ctrl-C,
 /// SIGTERM) after writing a checkpoint.
 #[derive(Debug, Parser)]
-#[command(name = "dem2d", version, about, long_about = None)]
+#[command(
+    name = "dem2d",
+    version,
+    about = "dem2d: a 2D soft-disc DEM simulator (Cundall–Strack contacts, after Choi & Sah). \
+             Commands: run, check, render, fields, bench (docs/cli.md).",
+    long_about = None,
+    after_help = "Exit codes: 0 success; 1 the run stopped on a physics check (blow-up); 2 bad \
+                  input (scenario file, --set, flags); 3 output could not be written; 130 \
+                  interrupted (Ctrl-C, SIGTERM) after writing a checkpoint."
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -45,6 +54,10 @@ pub struct ExportArgs {
 
 /// `dem2d run`.
 #[derive(Debug, Args)]
+#[command(
+    override_usage = "dem2d run SCENARIO [--out DIR] [--set KEY=VALUE]... [--quiet]\n       \
+                            dem2d run --resume DIR [--set time.end=T] [--quiet]"
+)]
 pub struct RunArgs {
     /// Scenario file (TOML; keys in docs/scenario.md).
     #[arg(required_unless_present = "resume")]
@@ -69,6 +82,7 @@ pub struct RunArgs {
 
 /// `dem2d check`.
 #[derive(Debug, Args)]
+#[command(override_usage = "dem2d check SCENARIO [--set KEY=VALUE]...")]
 pub struct CheckArgs {
     /// Scenario file.
     pub scenario: PathBuf,
@@ -90,6 +104,7 @@ pub enum ColorBy {
 
 /// `dem2d render`.
 #[derive(Debug, Args)]
+#[command(override_usage = "dem2d render DIR [OPTIONS]")]
 pub struct RenderArgs {
     /// A run's output folder.
     pub dir: PathBuf,
@@ -118,9 +133,16 @@ pub struct RenderArgs {
     #[arg(long)]
     pub mp4: bool,
     /// Also draw maps of the coarse-grained pressure and velocity of every rendered snapshot
-    /// (into DIR/fields/, with the defaults of `dem2d fields`; that command has all the options).
+    /// into DIR/frames/fields/ (never DIR/fields/, which holds what a run's [fields] wrote),
+    /// with the defaults of `dem2d fields`; that command has all the options.
     #[arg(long)]
     pub fields: bool,
+    /// Also draw the domain box, the sources' and the sinks' regions (from DIR/run.toml).
+    #[arg(long)]
+    pub regions: bool,
+    /// No axes (ticks in metres) around the scene.
+    #[arg(long)]
+    pub no_axes: bool,
 }
 
 /// `dem2d bench`.
@@ -129,7 +151,8 @@ pub struct BenchArgs {
     /// Case: dense, settling, flowing or shear (the dense lattice in a Lees–Edwards cell).
     #[arg(long, default_value = "dense")]
     pub case: String,
-    /// Number of discs (1e4, 1e5, 1e6 give the issue's lattices; `1e5` and `100000` both work).
+    /// Number of discs (`1e5` and `100000` both work; refused when the estimated memory
+    /// exceeds what is free, unless --force).
     #[arg(long, default_value = "1e4", value_parser = parse_count)]
     pub particles: usize,
     /// Worker threads (0: all cores).
@@ -138,6 +161,9 @@ pub struct BenchArgs {
     /// Steps to time (default: the case's standard count).
     #[arg(long)]
     pub steps: Option<u64>,
+    /// Go ahead even when the estimated memory exceeds what the machine has free.
+    #[arg(long)]
+    pub force: bool,
     /// Use the portable (SSE2) sweep even on a CPU with AVX2 (same as `--kernels portable`).
     #[arg(long, conflicts_with = "kernels")]
     pub portable: bool,
@@ -182,6 +208,7 @@ pub enum KernelsArg {
 
 /// `dem2d fields` (docs/fields.md, "Fields from a finished run").
 #[derive(Debug, Args)]
+#[command(override_usage = "dem2d fields DIR [OPTIONS]")]
 pub struct FieldsArgs {
     /// A finished run's output folder (holding particles.pvd and contacts_NNNNNN.vtp).
     pub dir: PathBuf,
@@ -209,6 +236,25 @@ pub struct FieldsArgs {
     /// Do not draw the pressure and velocity PNG maps.
     #[arg(long)]
     pub no_maps: bool,
+    /// Average the profiles over the nodes with the other coordinate in LO,HI (m) [default:
+    /// the region the discs occupy, integrated across the grid].
+    #[arg(
+        long,
+        value_name = "LO,HI",
+        value_delimiter = ',',
+        num_args = 1,
+        allow_hyphen_values = true
+    )]
+    pub region: Option<Vec<f64>>,
+    /// One colour range per map instead of one shared by every frame.
+    #[arg(long)]
+    pub per_frame_range: bool,
+    /// No velocity arrows over the speed maps.
+    #[arg(long)]
+    pub no_arrows: bool,
+    /// Go ahead even when the estimated memory or disk exceeds what the machine has free.
+    #[arg(long)]
+    pub force: bool,
     /// Print only the summary line, not every frame and file.
     #[arg(long, short)]
     pub quiet: bool,

@@ -141,6 +141,22 @@ fn check_prints_what_the_run_uses() {
     ] {
         assert!(s.contains(want), "missing {want:?} in\n{s}");
     }
+    // the sizes: 1692 discs, snapshots at 0, 0.1, …, 30 s
+    use dem2d_output::estimate::{human, run_size};
+    let est = run_size(1692, 301);
+    for want in [
+        format!(
+            "estimated memory            {} (at most 1692 discs)",
+            human(est.memory)
+        ),
+        format!(
+            "estimated output            {} (301 snapshots",
+            human(est.disk)
+        ),
+    ] {
+        assert!(s.contains(&want), "missing {want:?} in\n{s}");
+    }
+    assert!(s.contains("free here") && s.contains(": fits"), "{s}");
 }
 
 #[test]
@@ -362,4 +378,55 @@ fn bench_prints_the_rate_last() {
     assert!((20_000..=29_501).contains(&contacts), "{contacts} contacts");
     let bad = dem2d(&["bench", "--case", "dense", "--particles", "lots"]);
     assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn bench_refuses_more_discs_than_memory_holds() {
+    let est = dem2d_output::estimate::engine_size(1_000_000_000);
+    let free =
+        dem2d_output::estimate::available_memory().expect("this test needs /proc/meminfo (Linux)");
+    assert!(
+        free < est.memory,
+        "this machine has {free} B free: 1e9 discs would fit, the refusal cannot be tested"
+    );
+    let t = std::time::Instant::now();
+    let o = dem2d(&["bench", "--case", "dense", "--particles", "1e9"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    println!("{:.2} s: {err}", t.elapsed().as_secs_f64());
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(err.contains("needs ≈ 280.0 GB of memory"), "{err}");
+    assert!(err.contains("--force"), "{err}");
+    assert!(
+        t.elapsed().as_secs_f64() < 5.0,
+        "refused before building the world"
+    );
+}
+
+#[test]
+fn help_names_every_command_and_usage_shows_options_as_optional() {
+    let o = dem2d(&["--help"]);
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    let first = help.lines().next().unwrap();
+    for cmd in ["run", "check", "render", "fields", "bench"] {
+        assert!(first.contains(cmd), "{cmd} not named in {first:?}");
+    }
+    let o = dem2d(&["run", "x.toml", "--out", "y", "--bogus"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("Usage: dem2d run SCENARIO [--out DIR]"),
+        "{err}"
+    );
+    assert!(!err.contains("--out <OUT>"), "{err}");
+}
+
+#[test]
+fn render_of_a_folder_without_a_run_says_so_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = dem2d(&["render", tmp.path().to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("holds no run (no particles.pvd)"), "{err}");
 }

@@ -4,7 +4,9 @@
 
 use crate::{ExitCode, Failure};
 use dem2d_engine::World;
-use dem2d_fields::{Axis, CgConfig, CgError, FieldsRecorder, Grid, Kernel, RunConfig, Vec2};
+use dem2d_fields::{
+    Across, Axis, CgConfig, CgError, FieldsRecorder, Grid, Kernel, RunConfig, Vec2,
+};
 use dem2d_scenario::schema::{FieldsKernelFile, FieldsProfileFile};
 use std::path::{Path, PathBuf};
 
@@ -47,8 +49,21 @@ impl RunFields {
             FieldsProfileFile::X => Some(Axis::X),
             FieldsProfileFile::None => None,
         };
+        // Profiles average over the region the discs occupy, `fields.region` (by default the
+        // box of the walls, the initial discs and the sources' regions).
+        let across = match profile {
+            Some(Axis::X) => Across::Occupied {
+                from: s.region.min.y,
+                to: s.region.max.y,
+            },
+            _ => Across::Occupied {
+                from: s.region.min.x,
+                to: s.region.max.x,
+            },
+        };
         let cfg = RunConfig {
             profile,
+            across,
             ..RunConfig::new(CgConfig::new(grid, kernel, s.width), s.window as usize)
         };
         let dir = run_dir.join("fields");

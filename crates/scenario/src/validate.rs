@@ -132,6 +132,41 @@ impl Scenario {
         }
     }
 
+    /// Most discs the run can hold at once: the initial discs plus everything the sources can
+    /// insert before `end_time` (their `max_count`, else `initial` + `rate` × the time they are
+    /// active); sinks are not subtracted. For size estimates
+    /// (`dem2d_output::estimate::run_size`).
+    pub fn most_discs(&self) -> u64 {
+        let mut n = self.discs.len() as f64;
+        for s in &self.sources {
+            let active = (s.end.min(self.end_time) - s.start).max(0.0);
+            let by_rate = s.initial as f64 + (s.rate * active).ceil();
+            n += match s.max_count {
+                Some(m) => by_rate.min(m as f64),
+                None => by_rate,
+            };
+        }
+        if n.is_finite() {
+            n.min(u64::MAX as f64) as u64
+        } else {
+            u64::MAX
+        }
+    }
+
+    /// Particle snapshots the run writes: one at t = 0 and one every `output.interval` up to
+    /// `end_time`, or none when `output.vtu` is off.
+    pub fn snapshots(&self) -> u64 {
+        if !self.output.vtu {
+            return 0;
+        }
+        let n = (self.end_time / self.output.interval).floor() + 1.0;
+        if n.is_finite() && n > 0.0 {
+            n.min(u64::MAX as f64) as u64
+        } else {
+            0
+        }
+    }
+
     /// The scenario file's name as given.
     pub fn file(&self) -> &str {
         &self.ctx.file
@@ -177,11 +212,12 @@ impl V<'_> {
         if finite(v) && v > 0.0 {
             Ok(v)
         } else {
-            Err(self.err(
-                key,
-                format!("{v} {unit} is not > 0"),
-                &format!("a finite number > 0 ({unit})"),
-            ))
+            let problem = if finite(v) {
+                format!("{v} {unit} is not > 0")
+            } else {
+                format!("{v} is not a finite number")
+            };
+            Err(self.err(key, problem, &format!("a finite number > 0 ({unit})")))
         }
     }
 
@@ -965,7 +1001,8 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                     return Err(v.err(
                         &key("fraction"),
                         format!("area fraction {phi}"),
-                        "0 < fraction ≤ 0.8 (random placement jams near 0.55)",
+                        "0 < fraction ≤ 0.8 (a random fill reaches about 0.47 with the default \
+                         attempts, 0.53 with attempts = 100000)",
                     ));
                 }
                 // At least this many discs are needed (every disc at the largest radius).
@@ -1052,8 +1089,9 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 return Err(v.err(
                     &key(if count.is_some() { "count" } else { "fraction" }),
                     format!("{what}: no free place found in {attempts} random tries"),
-                    "fewer discs, a larger region, or more `attempts` (random placement jams \
-                     near an area fraction of 0.55)",
+                    "fewer discs, a larger region, or more `attempts` (a random fill reaches an \
+                     area fraction of about 0.47 with the default 1000, 0.53 with 100000; for a \
+                     denser packing use a lattice, or let gravity compact a looser fill)",
                 ));
             };
             let k = discs.len();

@@ -6,8 +6,8 @@
 
 use crate::args::FieldsArgs;
 use crate::{ExitCode, Failure};
-use dem2d_fields::{CgError, Kernel};
-use dem2d_post::{fields_on_run, parse_profile, PostError, PostFieldsConfig, Window};
+use dem2d_fields::{Axis, CgError, Kernel};
+use dem2d_post::{parse_profile, PostError, PostFieldsConfig, Window};
 use std::path::Path;
 
 /// `dem2d fields DIR ...`.
@@ -35,6 +35,19 @@ pub fn fields(a: &FieldsArgs) -> Result<(), Failure> {
             dem2d_output::names::PARTICLES_PVD
         )));
     }
+    let region = match a.region.as_deref() {
+        None => None,
+        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && hi > lo => Some((*lo, *hi)),
+        Some(v) => {
+            return Err(input(format!(
+                "--region {}: expected LO,HI in metres with LO < HI, e.g. --region 0,0.2",
+                v.iter()
+                    .map(|x| x.to_string())
+                    .collect::<Vec<_>>()
+                    .join(",")
+            )))
+        }
+    };
     let cfg = PostFieldsConfig {
         width: a.width,
         spacing: a.spacing,
@@ -44,10 +57,29 @@ pub fn fields(a: &FieldsArgs) -> Result<(), Failure> {
         profile,
         out_dir: a.out.clone(),
         maps: !a.no_maps,
+        region,
+        per_frame_range: a.per_frame_range,
+        arrows: !a.no_arrows,
+        force: a.force,
         ..PostFieldsConfig::default()
     };
     let out_dir = a.out.clone().unwrap_or_else(|| a.dir.join("fields"));
-    let report = fields_on_run(&a.dir, &cfg).map_err(|e| post_failure(e, &out_dir))?;
+    let job = dem2d_post::prepare(&a.dir, &cfg).map_err(|e| post_failure(e, &out_dir))?;
+    // Before the work: what it will take.
+    println!(
+        "dem2d fields {}: {} snapshots into {} frames on {} × {} nodes; estimated {}",
+        a.dir.display(),
+        job.samples,
+        job.frames,
+        job.grid.nx,
+        job.grid.ny,
+        job.estimate.describe()
+    );
+    println!(
+        "profiles {}",
+        job.across.describe(profile.unwrap_or(Axis::Y))
+    );
+    let report = job.run().map_err(|e| post_failure(e, &out_dir))?;
 
     let g = &report.grid;
     println!(
