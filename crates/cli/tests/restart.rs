@@ -660,7 +660,8 @@ fn rising_energy_is_diagnosed() {
         "the total energy rose by",
         "with no source of energy",
         "of Δt_critical",
-        "safety factor of 0.1",
+        "try a safety factor of",
+        "in use)",
         "the last good checkpoint is",
     ] {
         assert!(e.contains(want), "no {want:?} in: {e}");

@@ -62,12 +62,39 @@ impl EnergyWatch {
                 value: rise,
                 advice: format!(
                     "the explicit scheme is unstable: Δt = {:.3e} s is {ratio:.3} of Δt_critical; try \
-                     a safety factor of 0.1, or less contact damping (a dashpot with c_n·Δt/m_eff > 1 \
-                     is unstable)",
-                    world.params().dt
+                     {}, or less contact damping (a dashpot with c_n·Δt/m_eff > 1 is unstable)",
+                    world.params().dt,
+                    smaller_safety_factor(ratio)
                 ),
             }));
         }
         Ok(())
+    }
+}
+
+/// Advice for a smaller time step: half the safety factor `ratio` = Δt/Δt_critical in use,
+/// rounded down to one significant digit ("a safety factor of 0.05 (half the 0.100 in use)").
+pub fn smaller_safety_factor(ratio: f64) -> String {
+    if !(ratio.is_finite() && ratio > 0.0) {
+        return "a smaller Δt".into();
+    }
+    let half = 0.5 * ratio;
+    let mag = 10f64.powf(half.log10().floor());
+    format!(
+        "a safety factor of {} (half the {ratio:.3} in use)",
+        (half / mag).floor() * mag
+    )
+}
+
+#[cfg(test)]
+mod advice_tests {
+    #[test]
+    fn the_advised_safety_factor_is_below_the_one_in_use() {
+        assert_eq!(
+            super::smaller_safety_factor(0.1),
+            "a safety factor of 0.05 (half the 0.100 in use)"
+        );
+        assert!(super::smaller_safety_factor(0.9).starts_with("a safety factor of 0.4 "));
+        assert_eq!(super::smaller_safety_factor(f64::NAN), "a smaller Δt");
     }
 }

@@ -496,7 +496,7 @@ impl World {
         self.update_build_box();
         self.diagnose(&pair_stats, &wall_stats, &disc_stats)?;
         self.apply_sinks();
-        self.apply_sources();
+        self.apply_sources()?;
         Ok(summary)
     }
 
@@ -947,8 +947,9 @@ impl World {
             value: f64::NAN,
             advice: format!(
                 "Likely cause: the time step is too large for the stiffness (Δt = {:.3e} s is {ratio:.3} of \
-                 Δt_critical); try a safety factor of 0.1",
-                self.params.dt
+                 Δt_critical); try {}",
+                self.params.dt,
+                crate::diagnose::smaller_safety_factor(ratio)
             ),
         }))
     }
@@ -991,8 +992,9 @@ impl World {
                 advice: format!(
                     "overlaps are limited to {limit} of the radius. Likely causes: stiffness too low for the \
                      load or the impact speed (raise k_n), or Δt too large (Δt = {:.3e} s is {ratio:.3} of \
-                     Δt_critical; try a safety factor of 0.1)",
-                    self.params.dt
+                     Δt_critical; try {})",
+                    self.params.dt,
+                    crate::diagnose::smaller_safety_factor(ratio)
                 ),
             })));
         }
@@ -1011,8 +1013,11 @@ impl World {
                 advice: format!(
                     "disc {} crossed wall '{}'. Likely causes: the wall is too soft for the load or \
                      the impact speed (raise its k_n), or Δt is too large (Δt = {:.3e} s is {ratio:.3} \
-                     of Δt_critical; try a safety factor of 0.1)",
-                    p.id[i], self.walls.walls[w].name, self.params.dt
+                     of Δt_critical; try {})",
+                    p.id[i],
+                    self.walls.walls[w].name,
+                    self.params.dt,
+                    crate::diagnose::smaller_safety_factor(ratio)
                 ),
             })));
         }
@@ -1041,10 +1046,11 @@ impl World {
                 value: step_len / r_min,
                 advice: format!(
                     "speed {:.3e} m/s × Δt = {:.3e} m per step; a disc may tunnel through a wall or a \
-                     disc. Reduce Δt (now {ratio:.3} of Δt_critical; try a safety factor of 0.1) or \
-                     check the velocities of sources and walls",
+                     disc. Reduce Δt (now {ratio:.3} of Δt_critical; try {}) or check the velocities \
+                     of sources and walls",
                     p.velocity[i].length(),
-                    step_len
+                    step_len,
+                    crate::diagnose::smaller_safety_factor(ratio)
                 ),
             })));
         }
@@ -1134,7 +1140,7 @@ impl World {
         self.needs_rebuild = true;
     }
 
-    fn apply_sources(&mut self) {
+    fn apply_sources(&mut self) -> Result<(), EngineError> {
         let t = self.time();
         let dt = self.params.dt;
         for k in 0..self.sources.len() {
@@ -1185,7 +1191,14 @@ impl World {
                 let rho = self.materials.materials()[d.material].density;
                 let (m, inertia) = self.params.mass_model.mass_inertia(d.radius, rho);
                 let id = self.next_id;
-                self.next_id = self.next_id.wrapping_add(1);
+                let Some(next) = self.next_id.checked_add(1) else {
+                    // The same rule as `add_disc`: ids are never reused.
+                    return Err(EngineError::InvalidInput(format!(
+                        "source '{}': more than 2^32 discs inserted over the run (disc ids would repeat)",
+                        s.name
+                    )));
+                };
+                self.next_id = next;
                 self.particles.push(id, &d, m, inertia);
                 self.x_build.push(d.position);
                 self.build_box = None;
@@ -1193,6 +1206,7 @@ impl World {
                 self.needs_rebuild = true;
             }
         }
+        Ok(())
     }
 
     // ----- checkpoints ----------------------------------------------------------------------
