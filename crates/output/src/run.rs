@@ -4,7 +4,7 @@ use crate::atomic::{temp_target, write_atomic};
 use crate::contacts::{contact_records, contacts_vtp_bytes};
 use crate::csv::{header, sanitize_names, CsvWriter};
 use crate::error::OutputError;
-use crate::plots::{write_series_plots, Series};
+use crate::plots::{write_series_plots, CellPlots, Series};
 use crate::pvd::{read_pvd, write_pvd};
 use crate::vtp::{vtp_bytes, WallSegment};
 use crate::vtu::{vtu_bytes, SnapshotData};
@@ -101,6 +101,8 @@ pub struct RunOutput {
     wall_snapshots: Vec<(f64, String)>,
     walls_move: bool,
     series: Series,
+    /// Temperature, stress and profile plots of a periodic run.
+    cells: CellPlots,
 }
 
 impl RunOutput {
@@ -133,6 +135,7 @@ impl RunOutput {
             wall_snapshots: Vec::new(),
             walls_move,
             series: Series::default(),
+            cells: CellPlots::new(world),
         })
     }
 
@@ -198,6 +201,7 @@ impl RunOutput {
             wall_snapshots,
             walls_move,
             series,
+            cells: CellPlots::new(world),
         })
     }
 
@@ -240,6 +244,7 @@ impl RunOutput {
     pub fn record_row(&mut self, world: &World, summary: &StepSummary) -> Result<(), OutputError> {
         self.csv.row(summary, &world.walls().force)?;
         self.series.push(summary);
+        self.cells.push(world, summary);
         Ok(())
     }
 
@@ -298,10 +303,13 @@ impl RunOutput {
         Ok(())
     }
 
-    /// Flushes the time series and writes `energy.png` and `particles.png`.
+    /// Flushes the time series and writes `energy.png` and `particles.png`, and for a
+    /// periodic run `temperature.png`, `stress.png` and (Lees–Edwards) `profile.png`
+    /// ([`CellPlots`]; after a resume they cover the rows recorded since).
     pub fn finish(mut self) -> Result<(), OutputError> {
         self.csv.flush()?;
-        write_series_plots(&self.dir, &self.series)
+        write_series_plots(&self.dir, &self.series)?;
+        self.cells.write(&self.dir)
     }
 }
 

@@ -4,6 +4,9 @@
 //! - `particles.png`: disc count and contact count against time (s).
 
 mod backend;
+mod cell;
+
+pub use cell::{CellPlots, HaffReference};
 
 use crate::csv::read_timeseries;
 use crate::error::OutputError;
@@ -86,7 +89,7 @@ impl Series {
 
 /// Tick labels for an axis spanning `lo..hi`: one format for the whole axis, scientific for
 /// very large or small magnitudes, otherwise as many decimals as the span needs.
-fn ticks(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+pub(crate) fn ticks(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
     let m = lo.abs().max(hi.abs());
     let sci = !(1e-2..1e5).contains(&m);
     let span = (hi - lo).abs().max(f64::MIN_POSITIVE);
@@ -122,7 +125,7 @@ fn range(ys: &[&[f64]]) -> (f64, f64) {
 }
 
 /// One chart of `lines` (label, values, colour) against `x` on `area`.
-fn chart<DB: DrawingBackend>(
+pub(crate) fn chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     caption: &str,
     y_desc: &str,
@@ -177,7 +180,7 @@ fn chart<DB: DrawingBackend>(
     Ok(())
 }
 
-fn draw(
+pub(crate) fn draw(
     path: &Path,
     f: impl FnOnce(&DrawingArea<&mut RgbCanvas, Shift>) -> Result<(), String>,
 ) -> Result<(), OutputError> {
@@ -194,10 +197,10 @@ fn draw(
 }
 
 /// Colours of the lines.
-const BLUE_: RGBColor = RGBColor(31, 119, 180);
-const ORANGE_: RGBColor = RGBColor(255, 127, 14);
-const GREEN_: RGBColor = RGBColor(44, 160, 44);
-const RED_: RGBColor = RGBColor(214, 39, 40);
+pub(crate) const BLUE_: RGBColor = RGBColor(31, 119, 180);
+pub(crate) const ORANGE_: RGBColor = RGBColor(255, 127, 14);
+pub(crate) const GREEN_: RGBColor = RGBColor(44, 160, 44);
+pub(crate) const RED_: RGBColor = RGBColor(214, 39, 40);
 const PURPLE_: RGBColor = RGBColor(148, 103, 189);
 
 /// Writes `energy.png`-style plot of `s` to `path`.
