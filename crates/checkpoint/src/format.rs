@@ -301,6 +301,10 @@ fn write_pairs(w: &mut Writer, p: &PairList) {
         state,
         f_n,
         incremental,
+        // Not stored: only a world with the plain linear law is checkpointed (the scenario
+        // refuses checkpoints with other contact models), and there these are empty / false.
+        model: _,
+        general: _,
     } = p;
     w.seq(first, |w, &x| w.u32(x));
     w.seq(j, |w, &x| w.u32(x));
@@ -318,6 +322,9 @@ fn write_wall_contacts(w: &mut Writer, c: &WallContactList) {
         f_n,
         incremental,
         side,
+        // Not stored, as for the pairs.
+        model: _,
+        general: _,
     } = c;
     w.seq(first, |w, &x| w.u32(x));
     w.seq(wall, |w, &x| w.u16(x));
@@ -881,6 +888,8 @@ fn read_pairs(r: &mut Reader) -> DecodeResult<PairList> {
         state: r.seq(32, "pairs.state", |r| read_contact_state(r, "pairs.state"))?,
         f_n: r.seq(8, "pairs.f_n", |r| r.f64("pairs.f_n"))?,
         incremental: r.bool("pairs.incremental")?,
+        model: Vec::new(),
+        general: false,
     })
 }
 
@@ -894,6 +903,8 @@ fn read_wall_contacts(r: &mut Reader) -> DecodeResult<WallContactList> {
         })?,
         f_n: r.seq(8, "wall_contacts.f_n", |r| r.f64("wall_contacts.f_n"))?,
         incremental: r.bool("wall_contacts.incremental")?,
+        model: Vec::new(),
+        general: false,
         side: r.seq(1, "wall_contacts.side", |r| {
             let at = r.pos;
             match r.u8("wall_contacts.side")? as i8 {

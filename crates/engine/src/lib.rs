@@ -41,6 +41,7 @@ pub mod state;
 mod stats;
 pub mod summary;
 mod sweep;
+mod sweep_general;
 pub mod threads;
 pub mod timestep;
 pub mod tuner;
@@ -48,6 +49,10 @@ pub mod walls;
 pub mod world;
 
 pub use broad_phase::BroadPhase;
+pub use contact::model::{
+    AdhesionModel, Interaction, MaterialModel, ModelChoice, ModelState, NormalModel, RollingModel,
+    TangentialModel,
+};
 pub use contact::{LawOptions, NormalForceMode};
 pub use diagnose::EnergyWatch;
 pub use error::{BlowUpKind, Diagnosis, EngineError};

@@ -11,6 +11,8 @@
 //! The table is computed once; the inner loop only looks coefficients up.
 
 use crate::contact::cundall_strack::ContactCoeffs;
+use crate::contact::model::table::{resolve, Interaction, MaterialModel, PairModel};
+use crate::contact::model::{ModelChoice, NormalModel, RollingModel, TangentialModel};
 
 /// How a material gives its contact damping (spec §5, P23–P25).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,6 +128,21 @@ impl PairCoeffs {
         }
     }
 
+    /// Replaces the coefficients that `o` gives.
+    fn override_with(&mut self, o: &Interaction) {
+        self.k_n = o.k_n.unwrap_or(self.k_n);
+        self.k_s = o.k_s.unwrap_or(self.k_s);
+        self.friction = o.friction.unwrap_or(self.friction);
+        self.cohesion = o.cohesion.unwrap_or(self.cohesion);
+        if let Some(d) = o.damping {
+            (self.beta, self.zeta) = match d {
+                Damping::Beta(b) => (b, 0.0),
+                Damping::Ratio(z) => (0.0, z),
+            };
+        }
+        self.zeta_factor = 2.0 * self.zeta / self.k_n.sqrt();
+    }
+
     /// β (s) for a contact of effective mass `m_eff` (kg): c_n = β k_n, c_s = β k_s (P25).
     #[inline(always)]
     pub fn beta_for(&self, m_eff: f64) -> f64 {
@@ -146,16 +163,49 @@ impl PairCoeffs {
     }
 }
 
-/// All materials and their mixed pair coefficients, indexed `a * n + b`.
+/// All materials and their mixed pair coefficients and models, indexed `a * n + b`.
 #[derive(Debug, Clone)]
 pub struct MaterialTable {
     materials: Vec<Material>,
     pairs: Vec<PairCoeffs>,
+    /// The materials' model properties (moduli, restitution, …), in index order.
+    models: Vec<MaterialModel>,
+    /// The resolved model of every pair.
+    pair_models: Vec<PairModel>,
+    /// Whether some pair uses a model other than the paper's linear law.
+    general: bool,
+    /// The no-tension clamp the restitutions were calibrated for (`None`: none given).
+    calibrated_for: Option<bool>,
+    /// Whether the table has `[[interactions]]` overrides.
+    overridden: bool,
 }
 
 impl MaterialTable {
     /// Builds the table; every material must pass [`Material::validate`].
     pub fn new(materials: Vec<Material>) -> Result<Self, String> {
+        let n = materials.len();
+        Self::with_models(
+            materials,
+            vec![MaterialModel::default(); n],
+            ModelChoice::default(),
+            &[],
+            true,
+        )
+    }
+
+    /// Builds the table with the materials' model properties `models` (one per material),
+    /// the sub-models `choice` of every pair and the `interactions` overrides of chosen pairs;
+    /// restitutions are calibrated for the no-tension clamp `no_tension` (which the world's
+    /// parameters must then use). Every material must pass [`Material::validate`] and
+    /// [`MaterialModel::validate`]; a model lacking a parameter is refused with a message
+    /// naming the materials and the key.
+    pub fn with_models(
+        materials: Vec<Material>,
+        models: Vec<MaterialModel>,
+        choice: ModelChoice,
+        interactions: &[Interaction],
+        no_tension: bool,
+    ) -> Result<Self, String> {
         if materials.is_empty() {
             return Err("at least one material is needed".into());
         }
@@ -166,13 +216,133 @@ impl MaterialTable {
             m.validate()?;
         }
         let n = materials.len();
-        let mut pairs = Vec::with_capacity(n * n);
-        for a in &materials {
-            for b in &materials {
-                pairs.push(PairCoeffs::mix(a, b));
+        if models.len() != n {
+            return Err(format!(
+                "{} model property sets for {n} materials",
+                models.len()
+            ));
+        }
+        for (m, p) in materials.iter().zip(&models) {
+            p.validate(&m.name)?;
+        }
+        for o in interactions {
+            if o.materials.iter().any(|&k| k >= n) {
+                return Err(format!(
+                    "interaction {:?}: material index out of range ({n} materials)",
+                    o.materials
+                ));
             }
         }
-        Ok(Self { materials, pairs })
+        let mut pairs = Vec::with_capacity(n * n);
+        let mut pair_models = Vec::with_capacity(n * n);
+        for (ia, a) in materials.iter().enumerate() {
+            for (ib, b) in materials.iter().enumerate() {
+                let over = interactions
+                    .iter()
+                    .rev()
+                    .find(|o| o.materials == [ia, ib] || o.materials == [ib, ia]);
+                let mut pc = PairCoeffs::mix(a, b);
+                if let Some(o) = over {
+                    pc.override_with(o);
+                }
+                let pm = resolve(
+                    a,
+                    b,
+                    &models[ia],
+                    &models[ib],
+                    choice,
+                    over,
+                    (pc.beta, pc.zeta),
+                    no_tension,
+                )?;
+                if pm.restitution.is_some() {
+                    // The damping calibrated from the restitution, in the linear law's terms.
+                    pc.beta = pm.beta;
+                    pc.zeta = pm.zeta;
+                    pc.zeta_factor = 2.0 * pm.zeta / pc.k_n.sqrt();
+                }
+                pairs.push(pc);
+                pair_models.push(pm);
+            }
+        }
+        let general = pair_models.iter().any(|p| !p.choice.is_linear());
+        let calibrated_for = pair_models
+            .iter()
+            .any(|p| p.restitution.is_some())
+            .then_some(no_tension);
+        Ok(Self {
+            materials,
+            pairs,
+            models,
+            pair_models,
+            general,
+            calibrated_for,
+            overridden: !interactions.is_empty(),
+        })
+    }
+
+    /// The resolved model of materials `a` and `b`.
+    #[inline(always)]
+    pub fn pair_model(&self, a: usize, b: usize) -> &PairModel {
+        &self.pair_models[a * self.materials.len() + b]
+    }
+
+    /// The materials' model properties, in index order.
+    pub fn models(&self) -> &[MaterialModel] {
+        &self.models
+    }
+
+    /// Whether some pair uses a model other than the paper's linear law (then the world runs
+    /// the general sweep).
+    pub fn is_general(&self) -> bool {
+        self.general
+    }
+
+    /// Whether the table is exactly what [`MaterialTable::new`] makes of its materials: the
+    /// linear law everywhere, no overrides and no restitution (what a checkpoint stores).
+    pub fn is_plain(&self) -> bool {
+        !self.general && !self.overridden && self.calibrated_for.is_none()
+    }
+
+    /// The no-tension clamp the restitutions were calibrated for, if any was given.
+    pub fn calibrated_for(&self) -> Option<bool> {
+        self.calibrated_for
+    }
+
+    /// How far beyond touching (m) some pair still interacts (adhesion), for contacts of
+    /// effective radius at most `r_max` (m).
+    pub fn reach(&self, r_max: f64) -> f64 {
+        self.pair_models
+            .iter()
+            .map(|p| p.reach(r_max))
+            .fold(0.0, f64::max)
+    }
+
+    /// The largest contact stiffness (N/m) for the critical time step, for discs of radius at
+    /// most `r_max` (m) whose overlap never exceeds `overlap_ratio` × R (the diagnosis limit
+    /// stops a run beyond it): k_n and k_s of the linear pairs; for Hertz S_n = 2E*√(R*δ) and
+    /// for Mindlin 8G*√(R*δ) at R* = R = `r_max` (a disc on a wall, the largest R*) and
+    /// δ = `overlap_ratio` R; for EPSD the rolling spring as a linear one, 2.5 k_r / R*² (the
+    /// disc's I ≥ 0.4 m R²).
+    pub fn max_stiffness_for(&self, r_max: f64, overlap_ratio: f64) -> f64 {
+        let a = r_max * overlap_ratio.sqrt();
+        let mut k = 0.0f64;
+        for (pc, pm) in self.pairs.iter().zip(&self.pair_models) {
+            let s_n = match pm.choice.normal {
+                NormalModel::Linear => pc.k_n,
+                NormalModel::Hertz => 2.0 * pm.e_star * a,
+            };
+            let k_t = match pm.choice.tangential {
+                TangentialModel::LinearHistory => pc.k_s,
+                TangentialModel::Mindlin => 8.0 * pm.g_star * a,
+            };
+            let k_r = match pm.choice.rolling {
+                RollingModel::Epsd => 2.5 * 2.25 * pm.mu_r * pm.mu_r * s_n,
+                _ => 0.0,
+            };
+            k = k.max(s_n).max(k_t).max(k_r);
+        }
+        k
     }
 
     /// Number of materials.

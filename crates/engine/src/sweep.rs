@@ -229,14 +229,14 @@ pub(crate) fn plan_blocks(
 
 /// A disc as the law sees it.
 #[derive(Clone, Copy)]
-struct Body {
-    x: Vec2,
-    v: Vec2,
+pub(crate) struct Body {
+    pub x: Vec2,
+    pub v: Vec2,
     /// ω R (m/s).
-    w_r: f64,
-    r: f64,
-    m: f64,
-    mat: u16,
+    pub w_r: f64,
+    pub r: f64,
+    pub m: f64,
+    pub mat: u16,
 }
 
 /// The disc–disc law (P2–P15, P23–P25) for one candidate, a first and b (radius `r_b`) second;

@@ -30,6 +30,7 @@ use crate::sweep::{
     chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut, Kernels,
     Mono, SweepInput, SweepStats, DISC_CHUNK,
 };
+use crate::sweep_general::{sweep_general, GeneralMut};
 use crate::threads::Threads;
 use crate::timestep::critical_time_step;
 use crate::tuner::{Lanes, Tuner};
@@ -131,6 +132,14 @@ pub struct World {
     /// Whether the law runs in eight-lane groups where it can, and the timing behind `Auto`.
     lanes: Lanes,
     tuner: Tuner,
+    /// Whether the general sweep runs (some pair has a model other than the linear law, or
+    /// [`World::set_general_path`]).
+    general: bool,
+    /// Σ pure (rolling) torques on each disc as second body (N·m), general sweep only.
+    acc_torque: Vec<f64>,
+    /// How far beyond touching an adhesive pair still interacts (m), added to the cut-off of
+    /// the neighbour lists; 0 without adhesion.
+    reach: f64,
 }
 
 impl World {
@@ -144,6 +153,23 @@ impl World {
         };
         let pool = Threads::new(threads).map_err(EngineError::InvalidInput)?;
         let incremental = params.normal_force == NormalForceMode::Incremental;
+        let general = materials.is_general();
+        if general && incremental {
+            return Err(EngineError::InvalidInput(
+                "normal_force = \"incremental\" works with the linear contact law only; the \
+                 materials use other contact models"
+                    .into(),
+            ));
+        }
+        if let Some(clamp) = materials.calibrated_for() {
+            if clamp != params.no_tension {
+                return Err(EngineError::InvalidInput(format!(
+                    "the materials' restitutions were calibrated with no_tension = {clamp}, but \
+                     the parameters say no_tension = {}",
+                    params.no_tension
+                )));
+            }
+        }
         Ok(Self {
             params,
             materials,
@@ -151,10 +177,12 @@ impl World {
             walls: Walls::default(),
             pairs: PairList {
                 incremental,
+                general,
                 ..PairList::default()
             },
             wall_contacts: WallContactList {
                 incremental,
+                general,
                 ..WallContactList::default()
             },
             builder: NeighborBuilder::default(),
@@ -186,7 +214,38 @@ impl World {
             mono_path: true,
             lanes: Lanes::Auto,
             tuner: Tuner::default(),
+            general,
+            acc_torque: Vec::new(),
+            reach: 0.0,
         })
+    }
+
+    /// Runs the general sweep ([`crate::contact::model`]) even where the linear law's fast
+    /// sweep applies, for tests and benchmarks; the linear law gives the same bits either way.
+    /// It cannot be turned off while a pair uses another model. Refused with the incremental
+    /// normal force.
+    pub fn set_general_path(&mut self, on: bool) -> Result<(), EngineError> {
+        if on && self.pairs.incremental {
+            return Err(EngineError::InvalidInput(
+                "the general contact sweep does not take the incremental normal force".into(),
+            ));
+        }
+        let on = on || self.materials.is_general();
+        if on != self.general {
+            self.general = on;
+            self.pairs.general = on;
+            self.wall_contacts.general = on;
+            // Give every candidate its (zero) slots now; the history proper is kept.
+            let (np, nw) = (self.pairs.len(), self.wall_contacts.len());
+            self.pairs.model = if on { vec![Default::default(); np] } else { Vec::new() };
+            self.wall_contacts.model = if on { vec![Default::default(); nw] } else { Vec::new() };
+        }
+        Ok(())
+    }
+
+    /// Whether the general sweep runs (see [`World::set_general_path`]).
+    pub fn general_path(&self) -> bool {
+        self.general
     }
 
     // ----- set-up -------------------------------------------------------------------------
@@ -313,9 +372,17 @@ impl World {
                     .0,
             );
         }
-        m_min
-            .is_finite()
-            .then(|| critical_time_step(m_min, self.materials.max_stiffness()))
+        let k = if self.materials.is_general() {
+            let mut r_max = self.particles.max_radius();
+            for s in &self.sources {
+                r_max = r_max.max(s.size.max_radius());
+            }
+            self.materials
+                .max_stiffness_for(r_max, self.params.max_overlap_ratio)
+        } else {
+            self.materials.max_stiffness()
+        };
+        m_min.is_finite().then(|| critical_time_step(m_min, k))
     }
 
     /// Refuses a Δt above Δt_critical.
@@ -452,12 +519,17 @@ impl World {
         {
             self.reorder_by_cell(skin);
         }
+        if self.needs_rebuild && self.materials.is_general() {
+            self.reach = self.materials.reach(self.particles.max_radius());
+        }
+        // Candidates within R_i + R_j + skin, and the adhesive reach (0 without adhesion).
+        let cut = skin + self.reach;
         let p = &self.particles;
         if !self.builder.build_pairs(
             method,
             &p.position,
             &p.radius,
-            skin,
+            cut,
             &mut self.pairs,
             self.pool.as_ref(),
         ) {
@@ -468,7 +540,7 @@ impl World {
             &p.radius,
             &self.walls.p,
             &self.walls.q,
-            skin,
+            cut,
             &mut self.wall_contacts,
         );
         self.x_build.clear();
@@ -548,6 +620,9 @@ impl World {
         if self.acc.len() != n {
             self.acc.clear();
             self.acc.resize(n, Acc::default());
+        }
+        if self.general {
+            return self.sweep_general(law, want);
         }
         let n_chunks = n.div_ceil(DISC_CHUNK);
         let blocks = match &self.pool {
@@ -699,6 +774,64 @@ impl World {
             total.walls = total.walls.merge(&s.walls);
             total.discs = total.discs.merge(&s.discs);
         }
+        self.max_disp2 = total.discs.max_disp2;
+        (total.pairs, total.walls, total.discs)
+    }
+
+    /// The general sweep ([`crate::sweep_general`]), on one thread, for any contact models.
+    fn sweep_general(&mut self, law: LawOptions, want: bool) -> (ChunkStats, ChunkStats, ChunkStats) {
+        let n = self.particles.len();
+        if self.acc_torque.len() != n {
+            self.acc_torque.clear();
+            self.acc_torque.resize(n, 0.0);
+        }
+        let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
+        let p = &mut self.particles;
+        let wc = &mut self.wall_contacts;
+        let inp = SweepInput {
+            radius: &p.radius,
+            mass: &p.mass,
+            inv_mass: &p.inv_mass,
+            inv_inertia: &p.inv_inertia,
+            material: &p.material,
+            x_build: &self.x_build,
+            first: &self.pairs.first,
+            j: &self.pairs.j,
+            wall_first: &wc.first,
+            wall: &wc.wall,
+            wall_side: &wc.side,
+            wall_p: &self.walls.p,
+            wall_q: &self.walls.q,
+            wall_velocity: &self.walls.velocity,
+            wall_material: &self.walls.material,
+            table: &self.materials,
+            law,
+            overlap_limit: self.params.max_overlap_ratio,
+            overlap_floor: 0.0,
+            uniform: None,
+            mono: None,
+            lanes: false,
+            gravity: self.params.gravity,
+            keep,
+            kick,
+            dt: self.params.dt,
+        };
+        let total = sweep_general(
+            &inp,
+            GeneralMut {
+                x: &mut p.position,
+                v: &mut p.velocity,
+                theta: &mut p.theta,
+                omega: &mut p.omega,
+                acc: &mut self.acc,
+                acc_torque: &mut self.acc_torque,
+                pairs: &mut self.pairs.state,
+                pair_model: &mut self.pairs.model,
+                walls: &mut wc.state,
+                wall_model: &mut wc.model,
+            },
+            want,
+        );
         self.max_disp2 = total.discs.max_disp2;
         (total.pairs, total.walls, total.discs)
     }
@@ -1081,10 +1214,14 @@ impl World {
         }
         world.pairs = PairList {
             incremental,
+            general: false,
+            model: Vec::new(),
             ..s.pairs
         };
         world.wall_contacts = WallContactList {
             incremental,
+            general: false,
+            model: Vec::new(),
             ..s.wall_contacts
         };
         world.sources = s.sources;

@@ -3,6 +3,7 @@
 
 use super::{CellGrid, CellLayout, LinkedCellList};
 use crate::contact::geometry::distance_squared_to_segment;
+use crate::contact::model::{ModelState, HISTORY_SLOTS};
 use crate::contact::store::{side_of, ContactState, PairList, WallContactList};
 use crate::math::Vec2;
 use crate::threads::Threads;
@@ -38,6 +39,8 @@ struct RowBlock {
     /// instead of a whole `ContactState`, which keeps the build's peak memory low.
     f_s: Vec<f64>,
     f_n: Vec<f64>,
+    /// The general models' history slots (empty unless the list keeps them).
+    slots: Vec<[f64; HISTORY_SLOTS]>,
 }
 
 /// What building one block of rows reads.
@@ -51,6 +54,7 @@ struct RowContext<'a> {
     skin: f64,
     old: &'a PairList,
     incremental: bool,
+    general: bool,
 }
 
 impl RowContext<'_> {
@@ -63,6 +67,7 @@ impl RowContext<'_> {
             j: Vec::with_capacity(range.len() * 4),
             f_s: Vec::with_capacity(range.len() * 4),
             f_n: Vec::new(),
+            slots: Vec::new(),
         };
         let mut row: Vec<u32> = Vec::with_capacity(32);
         let old_rows = old.discs();
@@ -94,6 +99,10 @@ impl RowContext<'_> {
                 if self.incremental {
                     let keep = hit && old.incremental;
                     block.f_n.push(if keep { old.f_n[q] } else { 0.0 });
+                }
+                if self.general {
+                    let kept = if hit { old.model.get(q) } else { None };
+                    block.slots.push(kept.map_or([0.0; HISTORY_SLOTS], |h| h.slots));
                 }
             }
             block.lengths.push(row.len() as u32);
@@ -136,6 +145,7 @@ impl NeighborBuilder {
             skin,
             old: pairs,
             incremental: pairs.incremental,
+            general: pairs.general,
         };
         let n_chunks = n.div_ceil(BUILD_CHUNK);
         let rows = |k: usize| ctx.rows(k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n));
@@ -162,9 +172,10 @@ impl NeighborBuilder {
         // freeing the old list first and each block once copied, so that the peak memory is
         // about one list, not three.
         let total: usize = parts.iter().map(|p| p.j.len()).sum();
-        let incremental = pairs.incremental;
+        let (incremental, general) = (pairs.incremental, pairs.general);
         *pairs = PairList {
             incremental,
+            general,
             ..PairList::default()
         };
         pairs.first.reserve_exact(n + 1);
@@ -172,6 +183,9 @@ impl NeighborBuilder {
         pairs.state.reserve_exact(total);
         if incremental {
             pairs.f_n.reserve_exact(total);
+        }
+        if general {
+            pairs.model.reserve_exact(total);
         }
         pairs.first.push(0);
         for part in parts {
@@ -185,6 +199,10 @@ impl NeighborBuilder {
                 ..ContactState::default()
             }));
             pairs.f_n.extend_from_slice(&part.f_n);
+            pairs.model.extend(part.slots.iter().map(|&slots| ModelState {
+                slots,
+                torque: 0.0,
+            }));
         }
         true
     }
@@ -221,7 +239,9 @@ impl NeighborBuilder {
         next.state.clear();
         next.side.clear();
         next.f_n.clear();
+        next.model.clear();
         next.incremental = walls.incremental;
+        next.general = walls.general;
         let old_rows = walls.first.len().saturating_sub(1);
         for i in 0..positions.len() {
             let old = if i < old_rows { walls.row(i) } else { 0..0 };
@@ -246,6 +266,10 @@ impl NeighborBuilder {
                 if next.incremental {
                     let keep = hit && walls.incremental;
                     next.f_n.push(if keep { walls.f_n[q] } else { 0.0 });
+                }
+                if next.general {
+                    let kept = if hit { walls.model.get(q) } else { None };
+                    next.model.push(kept.map_or_else(Default::default, |h| h.history()));
                 }
                 let w = w as usize;
                 next.side.push(if hit && walls.side[q] != 0 {

@@ -3,6 +3,7 @@
 
 pub mod cundall_strack;
 pub mod geometry;
+pub mod model;
 pub mod store;
 
 pub use cundall_strack::{ContactForce, LawOptions, NormalForceMode};

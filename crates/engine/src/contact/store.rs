@@ -9,6 +9,7 @@
 //! Candidates are all pairs closer than R_i + R_j + skin; the list is rebuilt when any disc or
 //! wall has moved more than skin/2 since the last build, so no touching pair is ever missing.
 
+use crate::contact::model::ModelState;
 use crate::math::Vec2;
 
 /// History and last-step force of one candidate contact. `repr(C)`: the AVX-512 law
@@ -49,6 +50,11 @@ pub struct PairList {
     pub f_n: Vec<f64>,
     /// Whether the list keeps the normal-force history (incremental normal force).
     pub incremental: bool,
+    /// History slots and pure torque of each pair for the general contact models
+    /// ([`crate::contact::model`]); empty unless `general`.
+    pub model: Vec<ModelState>,
+    /// Whether the list keeps the general models' history slots.
+    pub general: bool,
 }
 
 impl PairList {
@@ -76,13 +82,15 @@ impl PairList {
     /// Renumbers discs after a change of order or a removal: `map[old] = new` or `u32::MAX` for a
     /// removed disc; `n_new` discs remain. Pairs of removed discs are dropped; history is kept.
     pub(crate) fn remap(&mut self, map: &[u32], n_new: usize) {
-        let mut entries: Vec<(u32, u32, ContactState, f64)> = Vec::with_capacity(self.j.len());
+        type Entry = (u32, u32, ContactState, f64, ModelState);
+        let mut entries: Vec<Entry> = Vec::with_capacity(self.j.len());
         for i in 0..self.discs() {
             for p in self.row(i) {
                 let (a, b) = (map[i], map[self.j[p] as usize]);
                 if a != u32::MAX && b != u32::MAX {
                     let f_n = if self.incremental { self.f_n[p] } else { 0.0 };
-                    entries.push((a.min(b), a.max(b), self.state[p].history(), f_n));
+                    let h = self.model.get(p).map_or_else(Default::default, |h| h.history());
+                    entries.push((a.min(b), a.max(b), self.state[p].history(), f_n, h));
                 }
             }
         }
@@ -92,12 +100,16 @@ impl PairList {
         self.j.clear();
         self.state.clear();
         self.f_n.clear();
-        for &(a, b, s, f_n) in &entries {
+        self.model.clear();
+        for &(a, b, s, f_n, h) in &entries {
             self.first[a as usize + 1] += 1;
             self.j.push(b);
             self.state.push(s);
             if self.incremental {
                 self.f_n.push(f_n);
+            }
+            if self.general {
+                self.model.push(h);
             }
         }
         for k in 0..n_new {
@@ -125,6 +137,11 @@ pub struct WallContactList {
     /// candidate appeared; a change while the centre is within the segment means the disc
     /// passed through the wall.
     pub side: Vec<i8>,
+    /// History slots and pure torque (on the disc) of each candidate for the general contact
+    /// models; empty unless `general`.
+    pub model: Vec<ModelState>,
+    /// Whether the list keeps the general models' history slots.
+    pub general: bool,
 }
 
 /// The side of the line P→Q that `x` is on: +1 left, −1 right, 0 on it.
@@ -153,8 +170,8 @@ impl WallContactList {
 
     /// Renumbers discs as [`PairList::remap`] does.
     pub(crate) fn remap(&mut self, map: &[u32], n_new: usize) {
-        let mut entries: Vec<(u32, u16, ContactState, i8, f64)> =
-            Vec::with_capacity(self.wall.len());
+        type Entry = (u32, u16, ContactState, i8, f64, ModelState);
+        let mut entries: Vec<Entry> = Vec::with_capacity(self.wall.len());
         for (i, &new) in map
             .iter()
             .enumerate()
@@ -163,12 +180,14 @@ impl WallContactList {
             if new != u32::MAX {
                 for p in self.row(i) {
                     let f_n = if self.incremental { self.f_n[p] } else { 0.0 };
+                    let h = self.model.get(p).map_or_else(Default::default, |h| h.history());
                     entries.push((
                         new,
                         self.wall[p],
                         self.state[p].history(),
                         self.side[p],
                         f_n,
+                        h,
                     ));
                 }
             }
@@ -181,7 +200,8 @@ impl WallContactList {
         self.state.clear();
         self.side.clear();
         self.f_n.clear();
-        for &(a, w, s, side, f_n) in &entries {
+        self.model.clear();
+        for &(a, w, s, side, f_n, h) in &entries {
             self.first[a as usize + 1] += 1;
             self.wall.push(w);
             self.disc.push(a);
@@ -189,6 +209,9 @@ impl WallContactList {
             self.side.push(side);
             if self.incremental {
                 self.f_n.push(f_n);
+            }
+            if self.general {
+                self.model.push(h);
             }
         }
         for k in 0..n_new {

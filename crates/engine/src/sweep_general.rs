@@ -1,0 +1,296 @@
+//! The general sweep: stages "compute forces" and "integrate" for any contact models
+//! ([`crate::contact::model`]), used when some pair of materials has a model other than the
+//! paper's linear law (the linear law keeps its fused fast sweep, [`crate::sweep`]).
+//!
+//! Same order of operations as the fast sweep: one pass over the discs in index order; disc i's
+//! row of pairs (i, j > i), each pair's force summed for i and its reaction added to `acc[j]`,
+//! then i's wall candidates, then the leapfrog of disc i with
+//! `((acc + row sum) + wall sum) + m g` and torque `((acc.t + row) + walls) R + pure torques`.
+//! Pure (rolling) torques are summed apart, in `acc_torque`. It runs on one thread (the cut
+//! into blocks of the fast sweep is not done here).
+//!
+//! Each contact's law goes through one function per geometry: [`pair_law_model`] (disc–disc,
+//! the role of `sweep::pair_law` for any model) and [`wall_law_model`], both computing the
+//! kinematics once ([`crate::contact::model::kinematics`]) and calling
+//! [`crate::contact::model::model_law`] with the pair's resolved model.
+
+use crate::contact::model::kinematics::{disc_disc, disc_wall, DiscMotion};
+use crate::contact::model::law::ContactBodies;
+use crate::contact::model::{model_law, ModelState};
+use crate::contact::store::{side_of, ContactState};
+use crate::integrate::{advance, DiscMass};
+use crate::math::Vec2;
+use crate::stats::ChunkStats;
+use crate::sweep::{Acc, Body, SweepInput, SweepStats};
+
+/// The whole system's mutable arrays for the general sweep.
+pub(crate) struct GeneralMut<'a> {
+    pub x: &'a mut [Vec2],
+    pub v: &'a mut [Vec2],
+    pub theta: &'a mut [f64],
+    pub omega: &'a mut [f64],
+    pub acc: &'a mut [Acc],
+    /// Σ pure torques on each disc as second body of its pairs (N·m), zero between steps.
+    pub acc_torque: &'a mut [f64],
+    pub pairs: &'a mut [ContactState],
+    pub pair_model: &'a mut [ModelState],
+    pub walls: &'a mut [ContactState],
+    pub wall_model: &'a mut [ModelState],
+}
+
+/// The law of any model for one disc–disc candidate, a first (its inverse moment of inertia
+/// `inv_i_a`, 1/(kg m²)) and b (index `b`, radius `r_b`) second at `x_b`, moving at `v_b`
+/// with spin `w_b` (as given: a caller with an image shifts them first). Writes the pair's
+/// state (tangential spring, force on a, F_s + D_s) and history slots `h` (with the pure torque
+/// on a). Returns the overlap δ (m; negative across an adhesive gap), or `None` when the discs
+/// do not interact (history dropped).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn pair_law_model(
+    inp: &SweepInput,
+    a: &Body,
+    inv_i_a: f64,
+    x_b: Vec2,
+    v_b: Vec2,
+    w_b: f64,
+    r_b: f64,
+    b: usize,
+    s: &mut ContactState,
+    h: &mut ModelState,
+) -> Option<f64> {
+    let mat_b = inp.material[b] as usize;
+    let pm = inp.table.pair_model(a.mat as usize, mat_b);
+    let r_eff = a.r * r_b / (a.r + r_b);
+    let da = DiscMotion {
+        x: a.x,
+        v: a.v,
+        w_r: a.w_r,
+        r: a.r,
+    };
+    let db = DiscMotion {
+        x: x_b,
+        v: v_b,
+        w_r: w_b * r_b,
+        r: r_b,
+    };
+    let hit = disc_disc(&da, &db, Vec2::ZERO, Vec2::ZERO, pm.reach(r_eff)).and_then(|k| {
+        let pc = inp.table.pair(a.mat as usize, mat_b);
+        let m_b = inp.mass[b];
+        let (i_a, i_b) = (1.0 / inv_i_a, 1.0 / inp.inv_inertia[b]);
+        let bodies = ContactBodies {
+            m_eff: a.m * m_b / (a.m + m_b),
+            r_eff,
+            i_eff: i_a * i_b / (i_a + i_b),
+        };
+        let f = model_law(
+            pc,
+            pm,
+            &k,
+            &bodies,
+            inp.law.no_tension,
+            inp.dt,
+            &mut s.f_s,
+            h,
+        )?;
+        s.force = -f.normal * k.e - f.tangential * k.t; // (P15)
+        s.f_t = f.tangential;
+        Some((k.overlap, f.elastic))
+    });
+    match hit {
+        Some((overlap, _)) => Some(overlap),
+        None => {
+            *s = ContactState::default();
+            *h = ModelState::default();
+            None
+        }
+    }
+}
+
+/// The law of any model for wall candidate `q` of disc `i` (a): the wall is a body of infinite
+/// radius and mass that does not spin. Returns the force on the disc, F_s + D_s and the pure
+/// torque when they interact; records a disc through the wall in `st`.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn wall_law_model(
+    inp: &SweepInput,
+    st: &mut ChunkStats,
+    a: &Body,
+    inv_i_a: f64,
+    i: usize,
+    q: usize,
+    s: &mut ContactState,
+    h: &mut ModelState,
+) -> Option<(Vec2, f64, f64, f64)> {
+    let w = inp.wall[q] as usize;
+    let (p, pq) = (inp.wall_p[w], inp.wall_q[w]);
+    let pm = inp
+        .table
+        .pair_model(a.mat as usize, inp.wall_material[w] as usize);
+    let da = DiscMotion {
+        x: a.x,
+        v: a.v,
+        w_r: a.w_r,
+        r: a.r,
+    };
+    let hit = disc_wall(&da, p, pq, inp.wall_velocity[w], pm.reach(a.r)).and_then(|k| {
+        if k.overlap > 0.0 {
+            // The centre changed sides of the wall within the segment: the disc passed through.
+            let side = side_of(a.x, p, pq);
+            let along = (a.x - p).dot(pq - p);
+            let was = inp.wall_side[q];
+            if st.crossed.is_none()
+                && was != 0
+                && side != 0
+                && side != was
+                && along > 0.0
+                && along < (pq - p).length_squared()
+            {
+                st.crossed = Some((i, w));
+            }
+            let ratio = k.overlap / a.r;
+            if ratio > st.max_overlap_ratio {
+                st.max_overlap_ratio = ratio;
+                st.worst = i;
+            }
+        }
+        let pc = inp
+            .table
+            .pair(a.mat as usize, inp.wall_material[w] as usize);
+        let bodies = ContactBodies {
+            m_eff: a.m,
+            r_eff: a.r,
+            i_eff: 1.0 / inv_i_a,
+        };
+        let f = model_law(
+            pc,
+            pm,
+            &k,
+            &bodies,
+            inp.law.no_tension,
+            inp.dt,
+            &mut s.f_s,
+            h,
+        )?;
+        s.force = -f.normal * k.e - f.tangential * k.t;
+        s.f_t = f.tangential;
+        Some((s.force, s.f_t, f.torque, f.elastic))
+    });
+    if hit.is_none() {
+        *s = ContactState::default();
+        *h = ModelState::default();
+    }
+    hit
+}
+
+/// Sweeps every disc in order with the general law (`WANT`: also the summary's sums).
+pub(crate) fn sweep_general(inp: &SweepInput, m: GeneralMut, want: bool) -> SweepStats {
+    if want {
+        sweep::<true>(inp, m)
+    } else {
+        sweep::<false>(inp, m)
+    }
+}
+
+fn sweep<const WANT: bool>(inp: &SweepInput, m: GeneralMut) -> SweepStats {
+    let n = m.x.len();
+    let mut st = SweepStats::default();
+    for i in 0..n {
+        let r = inp.radius[i];
+        let inv_i = inp.inv_inertia[i];
+        let a = Body {
+            x: m.x[i],
+            v: m.v[i],
+            w_r: m.omega[i] * r,
+            r,
+            m: inp.mass[i],
+            mat: inp.material[i],
+        };
+        let (mut f_row, mut t_row, mut m_row) = (Vec2::ZERO, 0.0, 0.0);
+        for p in inp.first[i] as usize..inp.first[i + 1] as usize {
+            let j = inp.j[p] as usize;
+            let (s, h) = (&mut m.pairs[p], &mut m.pair_model[p]);
+            let (x_b, v_b, w_b, r_b) = (m.x[j], m.v[j], m.omega[j], inp.radius[j]);
+            if let Some(overlap) = pair_law_model(inp, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h) {
+                f_row += s.force;
+                t_row += s.f_t;
+                m_row += h.torque;
+                let acc = &mut m.acc[j];
+                acc.f -= s.force;
+                acc.t += s.f_t;
+                m.acc_torque[j] -= h.torque;
+                if overlap > 0.0 {
+                    let ratio = overlap / r.min(r_b);
+                    if ratio > st.pairs.max_overlap_ratio {
+                        st.pairs.max_overlap_ratio = ratio;
+                        st.pairs.worst = i;
+                    }
+                }
+                if WANT {
+                    st.pairs.contacts += 1;
+                    st.pairs.elastic += elastic_of(inp, &a, j, overlap, s.f_s);
+                }
+            }
+        }
+        let (mut f_wall, mut t_wall, mut m_wall) = (Vec2::ZERO, 0.0, 0.0);
+        for q in inp.wall_first[i] as usize..inp.wall_first[i + 1] as usize {
+            let (s, h) = (&mut m.walls[q], &mut m.wall_model[q]);
+            if let Some((f, t, torque, elastic)) =
+                wall_law_model(inp, &mut st.walls, &a, inv_i, i, q, s, h)
+            {
+                f_wall += f;
+                t_wall += t;
+                m_wall += torque;
+                if WANT {
+                    st.walls.contacts += 1;
+                    st.walls.elastic += elastic;
+                }
+            }
+        }
+        let sum = std::mem::take(&mut m.acc[i]);
+        let pure = std::mem::take(&mut m.acc_torque[i]);
+        let force = ((sum.f + f_row) + f_wall) + inp.gravity * a.m;
+        let torque = ((sum.t + t_row) + t_wall) * r; // (P15)
+        // Added only when present, so that the linear law gives the fast sweep's bits.
+        let torque = if pure != 0.0 || m_row != 0.0 || m_wall != 0.0 {
+            torque + ((pure + m_row) + m_wall)
+        } else {
+            torque
+        };
+        advance::<WANT>(
+            inp,
+            i,
+            &DiscMass::of(inp, i),
+            force,
+            torque,
+            &mut m.x[i],
+            &mut m.v[i],
+            &mut m.theta[i],
+            &mut m.omega[i],
+            &mut st.discs,
+        );
+    }
+    st
+}
+
+/// The elastic energy of pair (a, j) for the summary: recomputed from the model (the pair's
+/// law already ran, so only the spring energies are needed). Adhesion energy is not included.
+fn elastic_of(inp: &SweepInput, a: &Body, j: usize, overlap: f64, f_s: f64) -> f64 {
+    use crate::contact::model::{NormalModel, TangentialModel};
+    if overlap <= 0.0 {
+        return 0.0;
+    }
+    let (mat_a, mat_b) = (a.mat as usize, inp.material[j] as usize);
+    let (pc, pm) = (inp.table.pair(mat_a, mat_b), inp.table.pair_model(mat_a, mat_b));
+    let r_b = inp.radius[j];
+    let r_eff = a.r * r_b / (a.r + r_b);
+    let contact_radius = (r_eff * overlap).sqrt();
+    let normal = match pm.choice.normal {
+        NormalModel::Linear => 0.5 * pc.k_n * overlap * overlap,
+        NormalModel::Hertz => 0.4 * 4.0 / 3.0 * pm.e_star * contact_radius * overlap * overlap,
+    };
+    let k_t = match pm.choice.tangential {
+        TangentialModel::LinearHistory => pc.k_s,
+        TangentialModel::Mindlin => 8.0 * pm.g_star * contact_radius,
+    };
+    normal + if k_t > 0.0 { 0.5 * f_s * f_s / k_t } else { 0.0 }
+}
