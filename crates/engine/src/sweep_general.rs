@@ -250,7 +250,7 @@ fn sweep<const WANT: bool>(inp: &SweepInput, m: GeneralMut) -> SweepStats {
         let pure = std::mem::take(&mut m.acc_torque[i]);
         let force = ((sum.f + f_row) + f_wall) + inp.gravity * a.m;
         let torque = ((sum.t + t_row) + t_wall) * r; // (P15)
-        // Added only when present, so that the linear law gives the fast sweep's bits.
+                                                     // Added only when present, so that the linear law gives the fast sweep's bits.
         let torque = if pure != 0.0 || m_row != 0.0 || m_wall != 0.0 {
             torque + ((pure + m_row) + m_wall)
         } else {
@@ -280,7 +280,10 @@ fn elastic_of(inp: &SweepInput, a: &Body, j: usize, overlap: f64, f_s: f64) -> f
         return 0.0;
     }
     let (mat_a, mat_b) = (a.mat as usize, inp.material[j] as usize);
-    let (pc, pm) = (inp.table.pair(mat_a, mat_b), inp.table.pair_model(mat_a, mat_b));
+    let (pc, pm) = (
+        inp.table.pair(mat_a, mat_b),
+        inp.table.pair_model(mat_a, mat_b),
+    );
     let r_b = inp.radius[j];
     let r_eff = a.r * r_b / (a.r + r_b);
     let contact_radius = (r_eff * overlap).sqrt();
@@ -292,5 +295,10 @@ fn elastic_of(inp: &SweepInput, a: &Body, j: usize, overlap: f64, f_s: f64) -> f
         TangentialModel::LinearHistory => pc.k_s,
         TangentialModel::Mindlin => 8.0 * pm.g_star * contact_radius,
     };
-    normal + if k_t > 0.0 { 0.5 * f_s * f_s / k_t } else { 0.0 }
+    normal
+        + if k_t > 0.0 {
+            0.5 * f_s * f_s / k_t
+        } else {
+            0.0
+        }
 }

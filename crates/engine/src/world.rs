@@ -237,8 +237,16 @@ impl World {
             self.wall_contacts.general = on;
             // Give every candidate its (zero) slots now; the history proper is kept.
             let (np, nw) = (self.pairs.len(), self.wall_contacts.len());
-            self.pairs.model = if on { vec![Default::default(); np] } else { Vec::new() };
-            self.wall_contacts.model = if on { vec![Default::default(); nw] } else { Vec::new() };
+            self.pairs.model = if on {
+                vec![Default::default(); np]
+            } else {
+                Vec::new()
+            };
+            self.wall_contacts.model = if on {
+                vec![Default::default(); nw]
+            } else {
+                Vec::new()
+            };
         }
         Ok(())
     }
@@ -779,7 +787,11 @@ impl World {
     }
 
     /// The general sweep ([`crate::sweep_general`]), on one thread, for any contact models.
-    fn sweep_general(&mut self, law: LawOptions, want: bool) -> (ChunkStats, ChunkStats, ChunkStats) {
+    fn sweep_general(
+        &mut self,
+        law: LawOptions,
+        want: bool,
+    ) -> (ChunkStats, ChunkStats, ChunkStats) {
         let n = self.particles.len();
         if self.acc_torque.len() != n {
             self.acc_torque.clear();

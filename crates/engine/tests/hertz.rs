@@ -98,7 +98,10 @@ fn impact(table: MaterialTable, v: f64, pair: bool, dt: f64, no_tension: bool) -
         let force = if pair {
             w.pairs().state.first().map_or(0.0, |s| s.force.length())
         } else {
-            w.wall_contacts().state.first().map_or(0.0, |s| s.force.length())
+            w.wall_contacts()
+                .state
+                .first()
+                .map_or(0.0, |s| s.force.length())
         };
         force_max = force_max.max(force);
         if overlap > 0.0 {
@@ -140,11 +143,27 @@ fn hertz_impact_on_a_wall_and_between_equal_discs_matches_the_analytic_solution(
         let (delta, force, duration) = hertz_solution(m_eff, r_eff, e_star(), v);
         // 1 %: a wrong E* mixing (E instead of E*: ×2.2 in stiffness) or R* moves δ_max by
         // > 20 %, a δ instead of δ^{3/2} changes the duration by far more.
-        assert!(rel(got.delta_max, delta) < 0.01, "pair {pair}: δ_max {} vs {delta}", got.delta_max);
-        assert!(rel(got.force_max, force) < 0.01, "pair {pair}: F_max {} vs {force}", got.force_max);
-        assert!(rel(got.duration, duration) < 0.01, "pair {pair}: t_c {} vs {duration}", got.duration);
+        assert!(
+            rel(got.delta_max, delta) < 0.01,
+            "pair {pair}: δ_max {} vs {delta}",
+            got.delta_max
+        );
+        assert!(
+            rel(got.force_max, force) < 0.01,
+            "pair {pair}: F_max {} vs {force}",
+            got.force_max
+        );
+        assert!(
+            rel(got.duration, duration) < 0.01,
+            "pair {pair}: t_c {} vs {duration}",
+            got.duration
+        );
         // e = 1 without damping (energy conserved to the step's accuracy).
-        assert!((got.restitution - 1.0).abs() < 0.01, "pair {pair}: e {}", got.restitution);
+        assert!(
+            (got.restitution - 1.0).abs() < 0.01,
+            "pair {pair}: e {}",
+            got.restitution
+        );
     }
 }
 
@@ -170,7 +189,9 @@ fn restitution_is_the_given_value_and_flat_over_two_decades_of_speed() {
                 );
                 seen.push(got.restitution);
             }
-            let (lo, hi) = seen.iter().fold((f64::MAX, 0.0f64), |(l, h), &e| (l.min(e), h.max(e)));
+            let (lo, hi) = seen
+                .iter()
+                .fold((f64::MAX, 0.0f64), |(l, h), &e| (l.min(e), h.max(e)));
             assert!((hi - lo) / target < 0.01, "not flat: {seen:?}");
         }
     }

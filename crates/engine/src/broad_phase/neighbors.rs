@@ -102,7 +102,9 @@ impl RowContext<'_> {
                 }
                 if self.general {
                     let kept = if hit { old.model.get(q) } else { None };
-                    block.slots.push(kept.map_or([0.0; HISTORY_SLOTS], |h| h.slots));
+                    block
+                        .slots
+                        .push(kept.map_or([0.0; HISTORY_SLOTS], |h| h.slots));
                 }
             }
             block.lengths.push(row.len() as u32);
@@ -199,10 +201,11 @@ impl NeighborBuilder {
                 ..ContactState::default()
             }));
             pairs.f_n.extend_from_slice(&part.f_n);
-            pairs.model.extend(part.slots.iter().map(|&slots| ModelState {
-                slots,
-                torque: 0.0,
-            }));
+            pairs.model.extend(
+                part.slots
+                    .iter()
+                    .map(|&slots| ModelState { slots, torque: 0.0 }),
+            );
         }
         true
     }
@@ -269,7 +272,8 @@ impl NeighborBuilder {
                 }
                 if next.general {
                     let kept = if hit { walls.model.get(q) } else { None };
-                    next.model.push(kept.map_or_else(Default::default, |h| h.history()));
+                    next.model
+                        .push(kept.map_or_else(Default::default, |h| h.history()));
                 }
                 let w = w as usize;
                 next.side.push(if hit && walls.side[q] != 0 {

@@ -89,7 +89,10 @@ impl PairList {
                 let (a, b) = (map[i], map[self.j[p] as usize]);
                 if a != u32::MAX && b != u32::MAX {
                     let f_n = if self.incremental { self.f_n[p] } else { 0.0 };
-                    let h = self.model.get(p).map_or_else(Default::default, |h| h.history());
+                    let h = self
+                        .model
+                        .get(p)
+                        .map_or_else(Default::default, |h| h.history());
                     entries.push((a.min(b), a.max(b), self.state[p].history(), f_n, h));
                 }
             }
@@ -180,7 +183,10 @@ impl WallContactList {
             if new != u32::MAX {
                 for p in self.row(i) {
                     let f_n = if self.incremental { self.f_n[p] } else { 0.0 };
-                    let h = self.model.get(p).map_or_else(Default::default, |h| h.history());
+                    let h = self
+                        .model
+                        .get(p)
+                        .map_or_else(Default::default, |h| h.history());
                     entries.push((
                         new,
                         self.wall[p],

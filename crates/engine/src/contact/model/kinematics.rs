@@ -76,13 +76,7 @@ pub fn disc_disc(
 /// as a body of infinite radius that does not spin. `None` when the disc's centre is at least
 /// R + `reach` from the segment or on it.
 #[inline(always)]
-pub fn disc_wall(
-    a: &DiscMotion,
-    p: Vec2,
-    q: Vec2,
-    v_wall: Vec2,
-    reach: f64,
-) -> Option<Kinematics> {
+pub fn disc_wall(a: &DiscMotion, p: Vec2, q: Vec2, v_wall: Vec2, reach: f64) -> Option<Kinematics> {
     let d = closest_point_on_segment(a.x, p, q) - a.x;
     let dist2 = d.length_squared();
     let range = a.r + reach;

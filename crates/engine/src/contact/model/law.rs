@@ -11,8 +11,8 @@
 use super::kinematics::Kinematics;
 use super::table::PairModel;
 use super::{
-    AdhesionModel, ModelState, NormalModel, RollingModel, TangentialModel, SLOT_BOND,
-    SLOT_RADIUS, SLOT_ROLLING,
+    AdhesionModel, ModelState, NormalModel, RollingModel, TangentialModel, SLOT_BOND, SLOT_RADIUS,
+    SLOT_ROLLING,
 };
 use crate::contact::cundall_strack::law;
 use crate::material::PairCoeffs;
@@ -59,11 +59,14 @@ pub fn jkr_contact_radius(pm: &PairModel, r_eff: f64, overlap: f64) -> f64 {
     let c = 2.0 * (PI * pm.gamma / pm.e_star).sqrt();
     let g = |u: f64| u * u * u * u / r_eff - c * u - overlap;
     // A start with g ≥ 0 on the right of the minimum (see the module's test).
-    let mut u = (2.0 * c * r_eff).cbrt().max((2.0 * r_eff * overlap.max(0.0)).sqrt().sqrt());
+    let mut u = (2.0 * c * r_eff)
+        .cbrt()
+        .max((2.0 * r_eff * overlap.max(0.0)).sqrt().sqrt());
     for _ in 0..60 {
         let d = 4.0 * u * u * u / r_eff - c;
         let next = u - g(u) / d;
-        if !(next < u) {
+        // Stop once the iterates no longer decrease (or turn NaN).
+        if next.partial_cmp(&u) != Some(std::cmp::Ordering::Less) {
             break;
         }
         u = next;
@@ -134,14 +137,12 @@ pub fn model_law(
     // Adhesive bonds: formed at contact, held across a gap down to the pull-off overlap (JKR)
     // or up to the rupture distance (capillary).
     let bonded = h.slots[SLOT_BOND] != 0.0;
-    match pm.choice.adhesion {
-        AdhesionModel::Jkr | AdhesionModel::Capillary if delta < 0.0 => {
-            if !bonded || delta <= -pm.reach(r) {
-                return None;
-            }
-        }
-        _ if delta < 0.0 => return None,
-        _ => {}
+    let holds = match pm.choice.adhesion {
+        AdhesionModel::Jkr | AdhesionModel::Capillary => bonded && delta > -pm.reach(r),
+        _ => false,
+    };
+    if delta < 0.0 && !holds {
+        return None;
     }
     if matches!(
         pm.choice.adhesion,
@@ -161,7 +162,12 @@ pub fn model_law(
         (NormalModel::Linear, _) if solid => (pc.k_n * delta, pc.k_n, (r * delta).sqrt(), 0.0),
         (NormalModel::Hertz, _) if solid => {
             let a = (r * delta).sqrt();
-            (4.0 / 3.0 * pm.e_star * a * delta, 2.0 * pm.e_star * a, a, 0.0)
+            (
+                4.0 / 3.0 * pm.e_star * a * delta,
+                2.0 * pm.e_star * a,
+                a,
+                0.0,
+            )
         }
         _ => (0.0, 0.0, 0.0, 0.0),
     };
@@ -224,7 +230,12 @@ pub fn model_law(
         NormalModel::Linear => 0.5 * f_e * delta,
         NormalModel::Hertz => 0.4 * f_e * delta,
     };
-    out.elastic = normal_energy + if k_t > 0.0 { 0.5 * *f_s * *f_s / k_t } else { 0.0 };
+    out.elastic = normal_energy
+        + if k_t > 0.0 {
+            0.5 * *f_s * *f_s / k_t
+        } else {
+            0.0
+        };
     // Rolling resistance: a pure torque against the relative rotation.
     let m_max = pm.mu_r * r * press.max(0.0);
     out.torque = match pm.choice.rolling {
@@ -294,13 +305,13 @@ mod tests {
         }
         // δ(a) is smallest at the pull-off overlap.
         let dc = jkr_pulloff_overlap(&p, r);
-        let min = (1..2000)
+        let min = (1..10_000)
             .map(|k| {
                 let a = k as f64 * 1e-8;
                 a * a / r - c * a.sqrt()
             })
             .fold(f64::INFINITY, f64::min);
-        assert!((min - dc).abs() < 1e-3 * dc.abs(), "{min} vs {dc}");
+        assert!((min - dc).abs() < 1e-4 * dc.abs(), "{min} vs {dc}");
     }
 
     #[test]

@@ -278,9 +278,11 @@ pub(crate) fn resolve(
         _ => need("a rolling model", "rolling_friction", m.rolling_friction)?,
     };
     let gamma = match choice.adhesion {
-        AdhesionModel::Dmt | AdhesionModel::Jkr => {
-            need("adhesion = \"dmt\"/\"jkr\"", "surface_energy", m.surface_energy)?
-        }
+        AdhesionModel::Dmt | AdhesionModel::Jkr => need(
+            "adhesion = \"dmt\"/\"jkr\"",
+            "surface_energy",
+            m.surface_energy,
+        )?,
         _ => 0.0,
     };
     if choice.adhesion == AdhesionModel::Jkr && choice.normal != NormalModel::Hertz {
