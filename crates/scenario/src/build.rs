@@ -16,8 +16,14 @@ pub fn build_world(s: &Scenario) -> Result<World, ScenarioError> {
         };
         s.error(key, e.to_string(), &allowed)
     };
-    let table = MaterialTable::new(s.materials.clone())
-        .map_err(|e| s.error("materials", e, "valid materials"))?;
+    let table = MaterialTable::with_models(
+        s.materials.clone(),
+        s.material_models.clone(),
+        s.choice,
+        &s.interactions,
+        s.params.no_tension,
+    )
+    .map_err(|e| s.error("materials", e, "valid materials"))?;
     let mut world = World::new(s.params.clone(), table).map_err(|e| engine("contact", e))?;
     for (i, w) in s.walls.iter().enumerate() {
         world

@@ -40,6 +40,7 @@
 mod build;
 pub mod error;
 pub mod load;
+mod models;
 pub mod paths;
 pub mod schema;
 pub mod validate;

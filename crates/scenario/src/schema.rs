@@ -51,6 +51,9 @@ pub struct ScenarioFile {
     /// Regions removing the discs that enter them.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub sinks: Vec<SinkFile>,
+    /// Overrides of the contact model or coefficients for one pair of materials.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub interactions: Vec<InteractionFile>,
 }
 
 /// `[domain]`: the run stops when a disc centre leaves this box.
@@ -84,6 +87,121 @@ pub struct MaterialFile {
     pub damping_ratio: Option<f64>,
     /// β (s): c_n = β k_n, c_s = β k_s (P25). Excludes `damping_ratio`.
     pub beta: Option<f64>,
+    /// Young's modulus E (Pa), for `normal = "hertz"` and `tangential = "mindlin"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus: Option<f64>,
+    /// Poisson ratio ν in (−1, 0.5), with `youngs_modulus`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub poisson_ratio: Option<f64>,
+    /// Coefficient of restitution e in (0, 1]. Excludes `damping_ratio` and `beta`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub restitution: Option<f64>,
+    /// Rolling friction μ_r, for a rolling model.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling_friction: Option<f64>,
+    /// Rolling damping η_r of `rolling = "epsd"`. Default 0.3.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling_damping: Option<f64>,
+    /// Surface energy γ (J/m²), for `adhesion = "dmt"` or `"jkr"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub surface_energy: Option<f64>,
+    /// Liquid bridge volume V (m³), for `adhesion = "capillary"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub liquid_volume: Option<f64>,
+    /// Surface tension σ of the liquid (N/m), for `adhesion = "capillary"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub surface_tension: Option<f64>,
+    /// Contact angle θ of the liquid (rad), for `adhesion = "capillary"`. Default 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_angle: Option<f64>,
+}
+
+/// `[[interactions]]`: one pair of materials with its own models or coefficients.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct InteractionFile {
+    /// The two materials, by name (the same name twice for a material with itself).
+    pub materials: [String; 2],
+    /// Normal model of the pair.
+    pub normal: Option<NormalModelFile>,
+    /// Tangential model of the pair.
+    pub tangential: Option<TangentialModelFile>,
+    /// Rolling model of the pair.
+    pub rolling: Option<RollingModelFile>,
+    /// Adhesion model of the pair.
+    pub adhesion: Option<AdhesionModelFile>,
+    /// k_n (N/m).
+    pub k_n: Option<f64>,
+    /// k_s (N/m).
+    pub k_s: Option<f64>,
+    /// tan φ_μ.
+    pub friction: Option<f64>,
+    /// Cohesion c (N).
+    pub cohesion: Option<f64>,
+    /// Damping ratio ζ.
+    pub damping_ratio: Option<f64>,
+    /// β (s).
+    pub beta: Option<f64>,
+    /// Restitution e.
+    pub restitution: Option<f64>,
+    /// μ_r.
+    pub rolling_friction: Option<f64>,
+    /// η_r.
+    pub rolling_damping: Option<f64>,
+    /// γ (J/m²).
+    pub surface_energy: Option<f64>,
+    /// V (m³).
+    pub liquid_volume: Option<f64>,
+    /// σ (N/m).
+    pub surface_tension: Option<f64>,
+    /// θ (rad).
+    pub contact_angle: Option<f64>,
+}
+
+/// Normal contact model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalModelFile {
+    /// F = k_n δ.
+    Linear,
+    /// F = 4/3 E* √R* δ^{3/2}.
+    Hertz,
+}
+
+/// Tangential contact model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TangentialModelFile {
+    /// Spring k_s with history.
+    LinearHistory,
+    /// Spring 8 G* a.
+    Mindlin,
+}
+
+/// Rolling-resistance model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RollingModelFile {
+    /// None.
+    None,
+    /// M = μ_r R* F_n.
+    ConstantTorque,
+    /// Elastic–plastic spring–dashpot.
+    Epsd,
+}
+
+/// Adhesion model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AdhesionModelFile {
+    /// Constant cohesion only.
+    None,
+    /// DMT.
+    Dmt,
+    /// JKR.
+    Jkr,
+    /// Liquid bridge.
+    Capillary,
 }
 
 /// Normal-force mode.
@@ -140,6 +258,14 @@ pub struct ContactFile {
     pub skin: Option<f64>,
     /// The run stops when an overlap exceeds this fraction of the smaller radius. Default 0.5.
     pub max_overlap_ratio: Option<f64>,
+    /// Normal model of every pair: `"linear"` (default) or `"hertz"`.
+    pub normal: Option<NormalModelFile>,
+    /// Tangential model: `"linear_history"` (default) or `"mindlin"`.
+    pub tangential: Option<TangentialModelFile>,
+    /// Rolling model: `"none"` (default), `"constant_torque"` or `"epsd"`.
+    pub rolling: Option<RollingModelFile>,
+    /// Adhesion model: `"none"` (default), `"dmt"`, `"jkr"` or `"capillary"`.
+    pub adhesion: Option<AdhesionModelFile>,
 }
 
 /// `[time]`.

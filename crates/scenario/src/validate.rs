@@ -9,9 +9,9 @@ use crate::load::{did_you_mean, Context};
 use crate::schema::*;
 use dem2d_engine::contact::geometry::distance_squared_to_segment;
 use dem2d_engine::{
-    critical_time_step, Aabb, BroadPhase, Damping, DiscInit, EngineError, MassModel, Material,
-    MaterialTable, NormalForceMode, Params, Rng, Sink, SizeDistribution, Source, Vec2, Wall,
-    WallMotion,
+    critical_time_step, Aabb, BroadPhase, Damping, DiscInit, EngineError, Interaction, MassModel,
+    Material, MaterialModel, MaterialTable, ModelChoice, NormalForceMode, Params, Rng, Sink,
+    SizeDistribution, Source, Vec2, Wall, WallMotion,
 };
 use std::collections::HashMap;
 
@@ -86,6 +86,12 @@ pub struct Scenario {
     pub params: Params,
     /// Materials, in file order.
     pub materials: Vec<Material>,
+    /// Their contact-model properties (moduli, restitution, …), in the same order.
+    pub material_models: Vec<MaterialModel>,
+    /// The sub-models of every pair (`[contact]`).
+    pub choice: ModelChoice,
+    /// The `[[interactions]]` overrides.
+    pub interactions: Vec<Interaction>,
     /// Walls, boxes expanded (boxes after the `[[walls]]`).
     pub walls: Vec<Wall>,
     /// Initial discs: `[[discs]]`, then `[[lattices]]`, then `[[fills]]`.
@@ -154,17 +160,17 @@ fn vec(p: Pair) -> Vec2 {
     Vec2::new(p[0], p[1])
 }
 
-struct V<'a> {
+pub(crate) struct V<'a> {
     ctx: &'a Context,
     names: Vec<String>,
 }
 
 impl V<'_> {
-    fn err(&self, key: &str, problem: String, allowed: &str) -> ScenarioError {
+    pub(crate) fn err(&self, key: &str, problem: String, allowed: &str) -> ScenarioError {
         self.ctx.error(key, problem, allowed)
     }
 
-    fn positive(&self, key: &str, v: f64, unit: &str) -> Result<f64, ScenarioError> {
+    pub(crate) fn positive(&self, key: &str, v: f64, unit: &str) -> Result<f64, ScenarioError> {
         if finite(v) && v > 0.0 {
             Ok(v)
         } else {
@@ -176,7 +182,7 @@ impl V<'_> {
         }
     }
 
-    fn non_negative(&self, key: &str, v: f64, unit: &str) -> Result<f64, ScenarioError> {
+    pub(crate) fn non_negative(&self, key: &str, v: f64, unit: &str) -> Result<f64, ScenarioError> {
         if finite(v) && v >= 0.0 {
             Ok(v)
         } else {
@@ -219,7 +225,7 @@ impl V<'_> {
         }
     }
 
-    fn material(&self, key: &str, name: &str) -> Result<usize, ScenarioError> {
+    pub(crate) fn material(&self, key: &str, name: &str) -> Result<usize, ScenarioError> {
         self.names.iter().position(|n| n == name).ok_or_else(|| {
             let known: Vec<&str> = self.names.iter().map(String::as_str).collect();
             self.err(
@@ -366,6 +372,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         ));
     }
     let mut materials = Vec::new();
+    let mut material_models = Vec::new();
     for (i, m) in raw.materials.iter().enumerate() {
         let key = |k: &str| format!("materials[{i}].{k}");
         if m.name.trim().is_empty() {
@@ -384,6 +391,13 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         let k_s = v.positive(&key("k_s"), m.k_s.unwrap_or(k_n), "N/m")?;
         let friction = v.non_negative(&key("friction"), m.friction.unwrap_or(0.5), "")?;
         let cohesion = v.non_negative(&key("cohesion"), m.cohesion.unwrap_or(0.0), "N")?;
+        if m.restitution.is_some() && (m.damping_ratio.is_some() || m.beta.is_some()) {
+            return Err(v.err(
+                &key("restitution"),
+                "`restitution` is given with `damping_ratio` or `beta`".into(),
+                "one of `restitution` e in (0, 1], `damping_ratio` ζ in [0, 1) or `beta` β ≥ 0 (s)",
+            ));
+        }
         let damping = match (m.damping_ratio, m.beta) {
             (Some(_), Some(_)) => {
                 return Err(v.err(
@@ -394,7 +408,8 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             }
             (None, Some(b)) => Damping::Beta(v.non_negative(&key("beta"), b, "s")?),
             (z, None) => {
-                let z = z.unwrap_or(0.1);
+                // With a restitution the damping ratio is calibrated from it (below).
+                let z = z.unwrap_or(if m.restitution.is_some() { 0.0 } else { 0.1 });
                 if !(finite(z) && (0.0..1.0).contains(&z)) {
                     return Err(v.err(
                         &key("damping_ratio"),
@@ -421,16 +436,33 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         r.friction = Some(friction);
         r.cohesion = Some(cohesion);
         match damping {
+            _ if m.restitution.is_some() => {}
             Damping::Beta(b) => r.beta = Some(b),
             Damping::Ratio(z) => r.damping_ratio = Some(z),
         }
+        material_models.push(crate::models::material_model(&v, i, m)?);
         materials.push(mat);
     }
-    let table = MaterialTable::new(materials.clone())
-        .map_err(|e| v.err("materials", e, "at most 65535 valid materials"))?;
+    let c = raw.contact.clone().unwrap_or_default();
+    let choice = crate::models::choice(&c);
+    let interactions = crate::models::interactions(&v, raw)?;
+    let table = MaterialTable::with_models(
+        materials.clone(),
+        material_models.clone(),
+        choice,
+        &interactions,
+        c.no_tension.unwrap_or(true),
+    )
+    .map_err(|e| {
+        let key = if raw.interactions.is_empty() {
+            "materials"
+        } else {
+            "interactions"
+        };
+        v.err(key, e, "see docs/scenario.md, \"Contact models\"")
+    })?;
 
     // ----- contact (thickness and skin need the radii; see below) -----
-    let c = raw.contact.clone().unwrap_or_default();
     let normal_force = c.normal_force.unwrap_or(NormalForceFile::Overlap);
     let no_tension = c.no_tension.unwrap_or(true);
     let mass_kind = c.mass_model.unwrap_or(MassModelFile::Disc);
@@ -1051,7 +1083,16 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         }
         m_min = m_min.min(m);
     }
-    let k_max = table.max_stiffness();
+    let k_max = if table.is_general() {
+        let r_max = discs
+            .iter()
+            .map(|d| d.radius)
+            .chain(sources.iter().map(|s| s.size.max_radius()))
+            .fold(0.0, f64::max);
+        table.max_stiffness_for(r_max, max_overlap_ratio)
+    } else {
+        table.max_stiffness()
+    };
     let dt_critical = m_min.is_finite().then(|| critical_time_step(m_min, k_max));
     let (dt, factor) = match (t.dt, t.safety_factor, dt_critical) {
         (Some(dt), _, crit) => (dt, crit.map(|c| dt / c)),
@@ -1101,6 +1142,10 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             BroadPhase::LinkedList => None,
         },
         max_overlap_ratio: Some(max_overlap_ratio),
+        normal: Some(c.normal.unwrap_or(NormalModelFile::Linear)),
+        tangential: Some(c.tangential.unwrap_or(TangentialModelFile::LinearHistory)),
+        rolling: Some(c.rolling.unwrap_or(RollingModelFile::None)),
+        adhesion: Some(c.adhesion.unwrap_or(AdhesionModelFile::None)),
     });
 
     // ----- output -----
@@ -1120,6 +1165,15 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         Some(c) => Some(v.positive("output.checkpoint_interval", c, "s")?),
         None => None,
     };
+    if checkpoint_interval.is_some() && !table.is_plain() {
+        return Err(v.err(
+            "output.checkpoint_interval",
+            "checkpoints do not yet store contact models other than the linear law, \
+             [[interactions]] or restitutions"
+                .into(),
+            "remove `checkpoint_interval`, or use the linear law with β or damping_ratio",
+        ));
+    }
     let checkpoint_keep = o.checkpoint_keep.unwrap_or(DEFAULT_CHECKPOINT_KEEP);
     if !(1..=MAX_CHECKPOINT_KEEP).contains(&checkpoint_keep) {
         return Err(v.err(
@@ -1173,6 +1227,9 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     Ok(Scenario {
         params,
         materials,
+        material_models,
+        choice,
+        interactions,
         walls,
         discs,
         disc_origin: origin,

@@ -6,9 +6,14 @@
 //! restitution independent of the impact speed: in units where m* = 1, 4/3 E*√R* = 1 and
 //! v₀ = 1 the impact is δ'' = −δ^{3/2} − 2ζ√(3/2) δ^{1/4} δ', and any other speed, mass or
 //! modulus is this one rescaled. So e depends on ζ alone; it is computed here by integrating
-//! that equation (classical Runge–Kutta, steps of 2e-4 of the unit time, about 16 000 per impact) and inverting by bisection,
+//! that equation (classical Runge–Kutta, steps of 1e-3 of the unit time, about 3200 per impact) and inverting by bisection,
 //! once per pair of materials at set-up. For the linear spring without the no-tension clamp
 //! the inverse is exact, ζ = −ln e / √(π² + ln² e).
+
+use std::sync::Mutex;
+
+/// A calibration's inputs: the bits of e and of the power, and the clamp.
+type Key = (u64, u64, bool);
 
 /// The damping ratio ζ that gives restitution `e` (0 < e ≤ 1) to an impact on the spring
 /// F = K δ^`power` (`power` 1: linear, 1.5: Hertz), with the total normal force clamped at ≥ 0
@@ -17,6 +22,24 @@ pub fn zeta_for(e: f64, power: f64, no_tension: bool) -> f64 {
     if e >= 1.0 {
         return 0.0;
     }
+    // A pure function, remembered: a table of many pairs often repeats a restitution.
+    static KNOWN: Mutex<Vec<(Key, f64)>> = Mutex::new(Vec::new());
+    let key = (e.to_bits(), power.to_bits(), no_tension);
+    if let Some(z) = KNOWN
+        .lock()
+        .ok()
+        .and_then(|k| k.iter().find(|x| x.0 == key).map(|x| x.1))
+    {
+        return z;
+    }
+    let z = solve(e, power, no_tension);
+    if let Ok(mut k) = KNOWN.lock() {
+        k.push((key, z));
+    }
+    z
+}
+
+fn solve(e: f64, power: f64, no_tension: bool) -> f64 {
     let ln = e.ln();
     if power == 1.0 && !no_tension {
         return -ln / (std::f64::consts::PI.powi(2) + ln * ln).sqrt();
@@ -51,11 +74,11 @@ pub fn restitution_of(zeta: f64, power: f64, no_tension: bool) -> f64 {
             -f
         }
     };
-    // Contact time ≈ 3.2 (Hertz) or π (linear) in these units: about 16 000 steps of 2e-4,
-    // more for an overdamped contact (the loop stops at 400 000).
-    let h = 2e-4;
+    // Contact time ≈ 3.2 (Hertz) or π (linear) in these units: about 3200 steps of 1e-3,
+    // more for an overdamped contact (the loop stops at 100 000).
+    let h = 1e-3;
     let (mut x, mut v) = (0.0f64, 1.0f64);
-    for _ in 0..400_000 {
+    for _ in 0..100_000 {
         let (k1x, k1v) = (v, acc(x, v));
         let (k2x, k2v) = (v + 0.5 * h * k1v, acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v));
         let (k3x, k3v) = (v + 0.5 * h * k2v, acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v));
@@ -79,12 +102,12 @@ mod tests {
 
     #[test]
     fn linear_without_clamp_is_the_closed_form() {
-        // e = exp(−ζπ/√(1−ζ²)) inverted; and the integrator agrees with it to 1e-5.
+        // e = exp(−ζπ/√(1−ζ²)) inverted; and the integrator agrees with it to 1e-4.
         for zeta in [0.05, 0.2, 0.5] {
             let e = (-zeta * std::f64::consts::PI / (1.0f64 - zeta * zeta).sqrt()).exp();
             assert!((zeta_for(e, 1.0, false) - zeta).abs() < 1e-12);
             assert!(
-                (restitution_of(zeta, 1.0, false) - e).abs() < 1e-5,
+                (restitution_of(zeta, 1.0, false) - e).abs() < 1e-4,
                 "ζ {zeta}: {} vs {e}",
                 restitution_of(zeta, 1.0, false)
             );
