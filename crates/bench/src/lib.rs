@@ -105,6 +105,48 @@ pub fn build(
     threads: usize,
     seed: u64,
 ) -> Result<World, EngineError> {
+    build_with(case, particles, threads, seed, materials())
+}
+
+/// The benchmark's materials with Hertz–Mindlin contacts (and EPSD rolling resistance with
+/// μ_r = 0.1 if `rolling`): E = 5e7 Pa and ν = 0.25, which make the largest Hertz stiffness
+/// the critical time step allows for (at the overlap limit) the linear k_s, 1.5e5 N/m, so that
+/// the same Δt = 1.6e-5 s runs; restitution 0.6 (the linear β = 2e-5 s gives e ≈ 0.58).
+pub fn hertz_materials(rolling: bool) -> MaterialTable {
+    let base = materials();
+    let model = MaterialModel {
+        youngs_modulus: Some(5e7),
+        poisson_ratio: Some(0.25),
+        restitution: Some(0.6),
+        rolling_friction: rolling.then_some(0.1),
+        ..MaterialModel::default()
+    };
+    let mut m = base.materials().to_vec();
+    for x in &mut m {
+        x.damping = Damping::Ratio(0.0);
+    }
+    let choice = ModelChoice {
+        normal: NormalModel::Hertz,
+        tangential: TangentialModel::Mindlin,
+        rolling: if rolling {
+            RollingModel::Epsd
+        } else {
+            RollingModel::None
+        },
+        ..ModelChoice::default()
+    };
+    MaterialTable::with_models(m, vec![model; 2], choice, &[], true)
+        .expect("benchmark materials are valid")
+}
+
+/// [`build`] with the materials `table` (discs of material 0, walls of material 1).
+pub fn build_with(
+    case: Case,
+    particles: usize,
+    threads: usize,
+    seed: u64,
+    table: MaterialTable,
+) -> Result<World, EngineError> {
     let (nx, nrows) = lattice_size(particles);
     let d = DIAMETER;
     let r = 0.5 * d;
@@ -118,7 +160,7 @@ pub fn build(
         seed,
         ..Params::default()
     };
-    let mut world = World::new(params, materials())?;
+    let mut world = World::new(params, table)?;
     let x_right = match case {
         Case::Flowing => 4.0 * (nx as f64 + 0.5) * s,
         _ => (nx as f64 + 0.5) * s,
