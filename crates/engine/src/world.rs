@@ -1115,7 +1115,10 @@ impl World {
 
     // ----- checkpoints ----------------------------------------------------------------------
 
-    /// Copies out the complete state (see [`crate::state`]).
+    /// Copies out the complete state (see [`crate::state`]). The state holds the materials,
+    /// not the contact models of a table made by [`MaterialTable::with_models`] nor the
+    /// general models' history slots: it restores such a world with the linear law (which is
+    /// why the scenario refuses checkpoints with other models; [`MaterialTable::is_plain`]).
     pub fn to_state(&self) -> WorldState {
         WorldState {
             params: self.params.clone(),

@@ -122,6 +122,16 @@ fn report(s: &Scenario, world: &dem2d_engine::World) -> String {
         };
         line(&format!("damping `{name}`"), given);
         let mut pair_line = |label: String, other: usize, m_eff: f64| {
+            let pm = table.pair_model(m, other);
+            if let Some(e) = pm.restitution {
+                // Calibrated for the pair's normal model (docs/model.md, "Contact models").
+                let model = format!("{:?}", pm.choice.normal).to_lowercase();
+                line(
+                    &format!("  {label}"),
+                    format!("restitution e = {e} given ({model} spring, ζ = {:.4})", pm.zeta),
+                );
+                return;
+            }
             let p = table.pair(m, other);
             let beta = p.beta_for(m_eff);
             let zeta = beta / (2.0 * (m_eff / p.k_n).sqrt());
