@@ -29,10 +29,12 @@ impl EnergyWatch {
         }
     }
 
-    /// Checks one summary. Worlds with an active source or a moving wall are not checked
-    /// (they may gain energy legitimately).
+    /// Checks one summary. Worlds with an active source, a moving wall or an adhesive contact
+    /// model are not checked (they may gain energy legitimately).
     pub fn check(&mut self, world: &World, s: &StepSummary) -> Result<(), Box<Diagnosis>> {
+        // Adhesion releases energy that the summary does not count (its potential).
         let supplied = world.walls().any_moving()
+            || world.materials().has_adhesion()
             || world
                 .sources()
                 .any(|(src, _)| s.time >= src.start && s.time < src.end);

@@ -304,6 +304,14 @@ impl MaterialTable {
         !self.general && !self.overridden && self.calibrated_for.is_none()
     }
 
+    /// Whether some pair uses an adhesion model (DMT, JKR, capillary).
+    pub fn has_adhesion(&self) -> bool {
+        use crate::contact::model::AdhesionModel;
+        self.pair_models
+            .iter()
+            .any(|p| p.choice.adhesion != AdhesionModel::None)
+    }
+
     /// The no-tension clamp the restitutions were calibrated for, if any was given.
     pub fn calibrated_for(&self) -> Option<bool> {
         self.calibrated_for

@@ -46,6 +46,9 @@ pub(crate) struct GeneralMut<'a> {
 /// do not interact (history dropped).
 #[inline]
 #[allow(clippy::too_many_arguments)]
+// The entry for a pass over pairs with an image offset (periodic boundaries), which shifts
+// the second disc first; the sweep itself calls `pair_law_energy`.
+#[allow(dead_code)]
 pub(crate) fn pair_law_model(
     inp: &SweepInput,
     a: &Body,
@@ -58,6 +61,24 @@ pub(crate) fn pair_law_model(
     s: &mut ContactState,
     h: &mut ModelState,
 ) -> Option<f64> {
+    pair_law_energy(inp, a, inv_i_a, x_b, v_b, w_b, r_b, b, s, h).map(|x| x.0)
+}
+
+/// [`pair_law_model`], returning also the energy stored in the contact's springs (J).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn pair_law_energy(
+    inp: &SweepInput,
+    a: &Body,
+    inv_i_a: f64,
+    x_b: Vec2,
+    v_b: Vec2,
+    w_b: f64,
+    r_b: f64,
+    b: usize,
+    s: &mut ContactState,
+    h: &mut ModelState,
+) -> Option<(f64, f64)> {
     let mat_b = inp.material[b] as usize;
     let pm = inp.table.pair_model(a.mat as usize, mat_b);
     let r_eff = a.r * r_b / (a.r + r_b);
@@ -96,14 +117,11 @@ pub(crate) fn pair_law_model(
         s.f_t = f.tangential;
         Some((k.overlap, f.elastic))
     });
-    match hit {
-        Some((overlap, _)) => Some(overlap),
-        None => {
-            *s = ContactState::default();
-            *h = ModelState::default();
-            None
-        }
+    if hit.is_none() {
+        *s = ContactState::default();
+        *h = ModelState::default();
     }
+    hit
 }
 
 /// The law of any model for wall candidate `q` of disc `i` (a): the wall is a body of infinite
@@ -210,7 +228,9 @@ fn sweep<const WANT: bool>(inp: &SweepInput, m: GeneralMut) -> SweepStats {
             let j = inp.j[p] as usize;
             let (s, h) = (&mut m.pairs[p], &mut m.pair_model[p]);
             let (x_b, v_b, w_b, r_b) = (m.x[j], m.v[j], m.omega[j], inp.radius[j]);
-            if let Some(overlap) = pair_law_model(inp, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h) {
+            if let Some((overlap, elastic)) =
+                pair_law_energy(inp, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h)
+            {
                 f_row += s.force;
                 t_row += s.f_t;
                 m_row += h.torque;
@@ -227,7 +247,7 @@ fn sweep<const WANT: bool>(inp: &SweepInput, m: GeneralMut) -> SweepStats {
                 }
                 if WANT {
                     st.pairs.contacts += 1;
-                    st.pairs.elastic += elastic_of(inp, &a, j, overlap, s.f_s);
+                    st.pairs.elastic += elastic;
                 }
             }
         }
@@ -270,35 +290,4 @@ fn sweep<const WANT: bool>(inp: &SweepInput, m: GeneralMut) -> SweepStats {
         );
     }
     st
-}
-
-/// The elastic energy of pair (a, j) for the summary: recomputed from the model (the pair's
-/// law already ran, so only the spring energies are needed). Adhesion energy is not included.
-fn elastic_of(inp: &SweepInput, a: &Body, j: usize, overlap: f64, f_s: f64) -> f64 {
-    use crate::contact::model::{NormalModel, TangentialModel};
-    if overlap <= 0.0 {
-        return 0.0;
-    }
-    let (mat_a, mat_b) = (a.mat as usize, inp.material[j] as usize);
-    let (pc, pm) = (
-        inp.table.pair(mat_a, mat_b),
-        inp.table.pair_model(mat_a, mat_b),
-    );
-    let r_b = inp.radius[j];
-    let r_eff = a.r * r_b / (a.r + r_b);
-    let contact_radius = (r_eff * overlap).sqrt();
-    let normal = match pm.choice.normal {
-        NormalModel::Linear => 0.5 * pc.k_n * overlap * overlap,
-        NormalModel::Hertz => 0.4 * 4.0 / 3.0 * pm.e_star * contact_radius * overlap * overlap,
-    };
-    let k_t = match pm.choice.tangential {
-        TangentialModel::LinearHistory => pc.k_s,
-        TangentialModel::Mindlin => 8.0 * pm.g_star * contact_radius,
-    };
-    normal
-        + if k_t > 0.0 {
-            0.5 * f_s * f_s / k_t
-        } else {
-            0.0
-        }
 }

@@ -128,7 +128,10 @@ fn report(s: &Scenario, world: &dem2d_engine::World) -> String {
                 let model = format!("{:?}", pm.choice.normal).to_lowercase();
                 line(
                     &format!("  {label}"),
-                    format!("restitution e = {e} given ({model} spring, ζ = {:.4})", pm.zeta),
+                    format!(
+                        "restitution e = {e} given ({model} spring, ζ = {:.4})",
+                        pm.zeta
+                    ),
                 );
                 return;
             }
