@@ -245,7 +245,7 @@ pub(crate) struct Body {
 /// `uni` for every pair (`inp.uniform`).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_law<const INC: bool, const UNI: bool>(
+pub(crate) fn pair_law<const INC: bool, const UNI: bool>(
     inp: &SweepInput,
     uni: &ContactCoeffs,
     a: &Body,
@@ -316,7 +316,7 @@ fn distance(dist2: f64) -> [f64; 2] {
 /// Adds a touching pair (b of radius `r_b` second) to its chunk's sums.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_stats<const WANT: bool>(
+pub(crate) fn pair_stats<const WANT: bool>(
     inp: &SweepInput,
     st: &mut ChunkStats,
     a: &Body,
@@ -376,7 +376,7 @@ fn overlap_record_all(st: &mut ChunkStats, r_a: f64, r_b: f64, overlap: f64, dis
 }
 
 /// Placeholder coefficients where none are shared (never used for a force).
-const NO_COEFFS: ContactCoeffs = ContactCoeffs {
+pub(crate) const NO_COEFFS: ContactCoeffs = ContactCoeffs {
     k_n: 0.0,
     k_s: 0.0,
     c_n: 0.0,

@@ -42,6 +42,7 @@ pub mod error;
 pub mod load;
 mod models;
 pub mod paths;
+mod periodic;
 pub mod schema;
 pub mod validate;
 
