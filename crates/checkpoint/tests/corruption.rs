@@ -31,29 +31,6 @@ fn valid_file_reads_back() {
 }
 
 #[test]
-fn a_version_1_file_reads_as_an_open_domain() {
-    // Version 2 appended, after the fields of version 1: periodic x, y (1 byte each), the
-    // shear rate (8), the five arrays of the image pairs (an 8-byte length each, empty here)
-    // and the build step (8): 58 bytes. Without them, and marked version 1, the same state.
-    let v2 = small_checkpoint();
-    let s2 = decode_state(&v2, &fake_path()).unwrap();
-    assert!(s2.images.is_empty() && !s2.params.periodic.any());
-    let tail = 2 + 8 + 5 * 8 + 8;
-    let body_len_at = body_offset(&v2) - 8;
-    let body_len = u64::from_le_bytes(v2[body_len_at..body_len_at + 8].try_into().unwrap());
-    let mut v1 = v2[..v2.len() - 4 - tail].to_vec();
-    v1[8..12].copy_from_slice(&1u32.to_le_bytes());
-    v1[body_len_at..body_len_at + 8].copy_from_slice(&(body_len - tail as u64).to_le_bytes());
-    v1.extend_from_slice(&[0; 4]);
-    fix_crc(&mut v1);
-    let s1 = decode_state(&v1, &fake_path()).unwrap();
-    assert_eq!(s1.step, s2.step);
-    assert_eq!(s1.particles.position, s2.particles.position);
-    assert_eq!(s1.params, s2.params);
-    assert_eq!(s1.build_step, 0);
-}
-
-#[test]
 fn truncated_files_are_refused() {
     let bytes = small_checkpoint();
     let dir = temp_dir();

@@ -25,10 +25,22 @@ pub enum Command {
     Check(CheckArgs),
     /// Turn a run's output folder into PNG frames and an animated GIF (MP4 with ffmpeg).
     Render(RenderArgs),
-    /// Time a standard benchmark case (dense, settling, flowing).
+    /// Time a standard benchmark case (dense, settling, flowing, shear).
     Bench(BenchArgs),
     /// Coarse-grain a finished run into continuum fields (.vti, CSV profiles, PNG maps).
     Fields(FieldsArgs),
+    /// Write a finished run's final discs as a CSV table ([[imports]] csv = "FILE" reads it).
+    Export(ExportArgs),
+}
+
+/// `dem2d export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// A run's output folder: its newest checkpoint is read, else its newest snapshot.
+    pub dir: PathBuf,
+    /// The CSV file to write (columns x, y, radius, vx, vy, omega, material).
+    #[arg(long, value_name = "FILE")]
+    pub csv: PathBuf,
 }
 
 /// `dem2d run`.
@@ -111,7 +123,7 @@ pub struct RenderArgs {
 /// `dem2d bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Case: dense, settling or flowing.
+    /// Case: dense, settling, flowing or shear (the dense lattice in a Lees–Edwards cell).
     #[arg(long, default_value = "dense")]
     pub case: String,
     /// Number of discs (1e4, 1e5, 1e6 give the lattices; `1e5` and `100000` both work).

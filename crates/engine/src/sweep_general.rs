@@ -14,6 +14,7 @@
 //! kinematics once ([`crate::contact::model::kinematics`]) and calling
 //! [`crate::contact::model::model_law`] with the pair's resolved model.
 
+use crate::contact::geometry::closest_point_on_segment;
 use crate::contact::model::kinematics::{disc_disc, disc_wall, DiscMotion};
 use crate::contact::model::law::ContactBodies;
 use crate::contact::model::{model_law, ModelState};
@@ -150,7 +151,13 @@ pub(crate) fn wall_law_model(
         w_r: a.w_r,
         r: a.r,
     };
-    let hit = disc_wall(&da, p, pq, inp.wall_velocity[w], pm.reach(a.r)).and_then(|k| {
+    let mut v_wall = inp.wall_velocity[w];
+    if inp.wall_omega[w] != 0.0 {
+        // A rotating wall: ω × r at the closest point of the wall, as `sweep::wall_law`.
+        let d = closest_point_on_segment(a.x, p, pq) - a.x;
+        v_wall += inp.wall_omega[w] * (a.x + d - inp.wall_centre[w]).perp();
+    }
+    let hit = disc_wall(&da, p, pq, v_wall, pm.reach(a.r)).and_then(|k| {
         if k.overlap > 0.0 {
             // The centre changed sides of the wall within the segment: the disc passed through.
             let side = side_of(a.x, p, pq);

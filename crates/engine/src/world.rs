@@ -107,6 +107,9 @@ pub struct World {
     /// Bounding box of `x_build` (m), computed when first needed after `x_build` changed.
     build_box: Option<(Vec2, Vec2)>,
     wall_p_build: Vec<Vec2>,
+    /// Wall end points at the last build (m): a rotating wall's far end moves more than its
+    /// start.
+    wall_q_build: Vec<Vec2>,
     /// The skin (m) of the last neighbour-list build.
     build_skin: f64,
     max_disp2: f64,
@@ -156,6 +159,8 @@ pub struct World {
     /// [0, L_x)); the images use s + γ̇ L_y (t − t_build) until the next build.
     build_step: u64,
     build_offset: f64,
+    /// 2 R_max + skin at the last build (m): the reach of a candidate pair.
+    build_reach: f64,
     /// Per wall: whether it spans the periodic cell along x, along y (it is then an infinite
     /// line along that axis), and the end points the contact law and the broad phase use.
     wall_span: Vec<[bool; 2]>,
@@ -224,6 +229,7 @@ impl World {
             x_build: Vec::new(),
             build_box: None,
             wall_p_build: Vec::new(),
+            wall_q_build: Vec::new(),
             build_skin: 0.0,
             max_disp2: 0.0,
             needs_rebuild: true,
@@ -252,6 +258,7 @@ impl World {
             periodic_builder: PeriodicBuilder::default(),
             build_step: 0,
             build_offset: 0.0,
+            build_reach: 0.0,
             wall_span: Vec::new(),
             wall_p_eff: Vec::new(),
             wall_q_eff: Vec::new(),
@@ -362,8 +369,10 @@ impl World {
         self.wall_p_eff.push(w.p);
         self.wall_q_eff.push(w.q);
         self.wall_p_build.push(w.p);
+        self.wall_q_build.push(w.q);
         self.walls.push(w);
         self.needs_rebuild = true;
+        self.dt_checked = false; // a servo's gain is checked with the time step
         Ok(self.walls.len() - 1)
     }
 
@@ -442,8 +451,28 @@ impl World {
                 dt: self.params.dt,
                 critical,
             }),
-            _ => Ok(()),
+            _ => {
+                let (r_min, m_max) = self.radius_mass_range();
+                let dt = self.params.dt;
+                (self.walls.check_servos(&self.materials, r_min, m_max, dt))
+                    .map_err(EngineError::InvalidInput)
+            }
         }
+    }
+
+    /// The smallest radius (m) and the largest mass (kg) of the discs present and of those the
+    /// sources can insert.
+    fn radius_mass_range(&self) -> (f64, f64) {
+        let p = &self.particles;
+        let mut m_max = p.mass.iter().fold(0.0, |a: f64, &m| a.max(m));
+        let mut r_min = self.r_min;
+        for s in &self.sources {
+            let rho = self.materials.materials()[s.material].density;
+            let mass = |r| self.params.mass_model.mass_inertia(r, rho).0;
+            m_max = m_max.max(mass(s.size.max_radius()));
+            r_min = r_min.min(s.size.min_radius());
+        }
+        (r_min, m_max)
     }
 
     /// Chooses the compilation of the sweep: by default the widest the CPU has
@@ -515,6 +544,7 @@ impl World {
         };
         let (pair_stats, wall_stats, disc_stats) = self.sweep(law, want);
         self.sum_wall_forces();
+        self.walls.servo_step(dt);
         let summary = StepSummary {
             step: self.step,
             time: t,
@@ -595,17 +625,22 @@ impl World {
         // The skin of the last build (the default skin scans the radii, so only at a build).
         let half2 = 0.25 * self.build_skin * self.build_skin;
         let linked = matches!(self.params.broad_phase, BroadPhase::LinkedList);
-        let wall_p = self.wall_ends().0;
-        let walls_moved = (0..self.walls.len())
-            .any(|k| (wall_p[k] - self.wall_p_build[k]).length_squared() > half2);
-        // Across a sheared seam a pair's separation also changes by the offset's drift: the
-        // lists hold while 2 max|Δx| + |Δs| stays within the skin.
-        let drift = (self.image_offset() - self.build_offset).abs();
-        let moved = if drift > 0.0 {
-            let half = 0.5 * self.build_skin;
-            self.max_disp2.sqrt() + 0.5 * drift > half
-        } else {
-            self.max_disp2 > half2
+        let (wall_p, wall_q) = self.wall_ends();
+        let walls_moved = (0..self.walls.len()).any(|k| {
+            (wall_p[k] - self.wall_p_build[k]).length_squared() > half2
+                || (wall_q[k] - self.wall_q_build[k]).length_squared() > half2
+        });
+        // In a sheared cell the displacements are measured from the affine flow, which moves
+        // two discs within reach (|Δy| ≤ 2 R_max + skin) apart by at most γ̇ (2 R_max + skin) t;
+        // across the seam the images move with the same flow. The lists hold while
+        // 2 max|δx| + γ̇ (2 R_max + skin) t stays within the skin.
+        let moved = match &self.boundary {
+            Some(b) if b.sheared() => {
+                let t = (self.step - self.build_step) as f64 * self.params.dt;
+                2.0 * self.max_disp2.sqrt() + b.shear_rate.abs() * self.build_reach * t
+                    > self.build_skin
+            }
+            _ => self.max_disp2 > half2,
         };
         if !(self.needs_rebuild || linked || moved || walls_moved) {
             return Ok(());
@@ -641,6 +676,7 @@ impl World {
             }
             self.build_offset = s;
             self.build_step = self.step;
+            self.build_reach = 2.0 * self.particles.max_radius() + skin;
             let p = &self.particles;
             if let Err(e) = self.periodic_builder.build(
                 &b,
@@ -688,12 +724,14 @@ impl World {
         self.x_build.extend_from_slice(&self.particles.position);
         self.build_box = None;
         self.wall_p_build.clear();
-        let wall_p = if self.boundary.is_some() {
-            &self.wall_p_eff
+        let (wall_p, wall_q) = if self.boundary.is_some() {
+            (&self.wall_p_eff, &self.wall_q_eff)
         } else {
-            &self.walls.p
+            (&self.walls.p, &self.walls.q)
         };
         self.wall_p_build.extend_from_slice(wall_p);
+        self.wall_q_build.clear();
+        self.wall_q_build.extend_from_slice(wall_q);
         self.max_disp2 = 0.0;
         if self.needs_rebuild {
             // The disc set may have changed (set-up, sources, sinks, restore).
@@ -796,6 +834,13 @@ impl World {
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let offset = self.image_offset();
+        let (affine, affine_y_mid) = match &self.boundary {
+            Some(b) if b.sheared() => (
+                b.shear_rate * ((self.step + 1 - self.build_step) as f64 * self.params.dt),
+                0.5 * (b.lo.y + b.hi.y),
+            ),
+            _ => (0.0, 0.0),
+        };
         let (wall_p, wall_q) = if self.boundary.is_some() {
             (&self.wall_p_eff, &self.wall_q_eff)
         } else {
@@ -822,6 +867,8 @@ impl World {
             inv_inertia: &p.inv_inertia,
             material: &p.material,
             x_build: &self.x_build,
+            affine,
+            affine_y_mid,
             first: &self.pairs.first,
             j: &self.pairs.j,
             wall_first: &wc.first,
@@ -830,6 +877,8 @@ impl World {
             wall_p,
             wall_q,
             wall_velocity: &self.walls.velocity,
+            wall_omega: &self.walls.omega,
+            wall_centre: &self.walls.centre,
             wall_material: &self.walls.material,
             table: &self.materials,
             law,
@@ -973,6 +1022,9 @@ impl World {
             inv_inertia: &p.inv_inertia,
             material: &p.material,
             x_build: &self.x_build,
+            // No shear: the general models are refused with periodic boundaries.
+            affine: 0.0,
+            affine_y_mid: 0.0,
             first: &self.pairs.first,
             j: &self.pairs.j,
             wall_first: &wc.first,
@@ -981,6 +1033,8 @@ impl World {
             wall_p: &self.walls.p,
             wall_q: &self.walls.q,
             wall_velocity: &self.walls.velocity,
+            wall_omega: &self.walls.omega,
+            wall_centre: &self.walls.centre,
             wall_material: &self.walls.material,
             table: &self.materials,
             law,
@@ -1313,6 +1367,7 @@ impl World {
             next_id: self.next_id,
             x_build: self.x_build.clone(),
             wall_p_build: self.wall_p_build.clone(),
+            wall_q_build: self.wall_q_build.clone(),
             max_disp2: self.max_disp2,
             needs_rebuild: self.needs_rebuild,
             builds: self.builds,
@@ -1383,7 +1438,10 @@ impl World {
         if !walls_ok {
             return Err(bad("wall contact list"));
         }
-        if s.source_state.len() != s.sources.len() || s.wall_p_build.len() != s.walls.len() {
+        if s.source_state.len() != s.sources.len()
+            || s.wall_p_build.len() != s.walls.len()
+            || s.wall_q_build.len() != s.walls.len()
+        {
             return Err(bad("sources or walls"));
         }
         for w in s.walls {
@@ -1428,6 +1486,7 @@ impl World {
         world.x_build = s.x_build;
         world.build_box = None;
         world.wall_p_build = s.wall_p_build;
+        world.wall_q_build = s.wall_q_build;
         world.max_disp2 = s.max_disp2;
         world.needs_rebuild = s.needs_rebuild;
         world.builds = s.builds;
@@ -1457,6 +1516,7 @@ impl World {
         world.alike = world.all_alike();
         // The discs are those of the last build (any change since sets `needs_rebuild`).
         world.build_skin = world.skin();
+        world.build_reach = 2.0 * world.particles.max_radius() + world.build_skin;
         Ok(world)
     }
 

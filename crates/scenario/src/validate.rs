@@ -16,6 +16,11 @@ use dem2d_engine::{
 };
 use std::collections::HashMap;
 
+mod imports;
+mod motion;
+
+pub use imports::{read_final_state, Carried, FinalState, ImportHistory};
+
 /// Overlap allowed between initial discs, and between an initial disc and a wall, as a
 /// fraction of the smaller radius.
 pub const OVERLAP_TOLERANCE: f64 = 1e-3;
@@ -99,6 +104,9 @@ pub struct Scenario {
     pub discs: Vec<DiscInit>,
     /// Which entry of the file made each initial disc, e.g. `lattices[0]`.
     pub disc_origin: Vec<String>,
+    /// The contact history carried by the first `[[imports]]` entry from a checkpoint, for
+    /// its discs (the first of `discs`).
+    pub import_history: Option<ImportHistory>,
     /// Sources.
     pub sources: Vec<Source>,
     /// Sinks.
@@ -576,6 +584,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     // ----- walls and boxes -----
     let mut walls: Vec<Wall> = Vec::new();
     let mut wall_keys: Vec<String> = Vec::new();
+    let mut servos: Vec<motion::PendingServo> = Vec::new();
     for (i, w) in raw.walls.iter().enumerate() {
         let key = |k: &str| format!("walls[{i}].{k}");
         let p = v.pair(&key("p"), w.p)?;
@@ -605,7 +614,23 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 }
             }
             (None, None) => WallMotion::Fixed,
-            (None, Some(m)) => motion(&v, &key("motion"), m)?,
+            (None, Some(m)) => {
+                let mut pending = None;
+                let motion = motion::motion(&v, &key("motion"), m, p, q, &mut pending)?;
+                if let Some((key, fraction)) = pending {
+                    servos.push(motion::PendingServo {
+                        wall: walls.len(),
+                        key,
+                        fraction,
+                    });
+                    let servo = res.walls[i].motion.as_mut().and_then(|m| m.servo.as_mut());
+                    if let Some(s) = servo {
+                        s.gain_fraction = fraction;
+                        s.tangential = Some(s.tangential.unwrap_or(0.0));
+                    }
+                }
+                motion
+            }
         };
         let name = w.name.clone().unwrap_or_else(|| format!("wall{i}"));
         res.walls[i].name = Some(name.clone());
@@ -668,8 +693,21 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         }
     }
 
+    // ----- imported discs (checked once the bound is known) -----
+    let mut imported = Vec::new();
+    for (i, imp) in raw.imports.iter().enumerate() {
+        imported.push(imports::read_import(&v, i, imp, max_overlap_ratio)?);
+        let r = &mut res.imports[i];
+        r.shift = Some(imp.shift.unwrap_or([0.0, 0.0]));
+        r.zero_velocities = Some(imp.zero_velocities.unwrap_or(false));
+        r.overlap_tolerance = Some(imported[i].tolerance);
+    }
+
     // ----- the radii of everything, for thickness, skin and grids -----
     let mut r_max: f64 = 0.0;
+    for d in imported.iter().flat_map(|imp| &imp.discs) {
+        r_max = r_max.max(d.radius);
+    }
     for (i, d) in raw.discs.iter().enumerate() {
         r_max = r_max.max(v.positive(&format!("discs[{i}].radius"), d.radius, "m")?);
     }
@@ -757,6 +795,14 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     // ----- initial discs -----
     let mut discs: Vec<DiscInit> = Vec::new();
     let mut origin: Vec<String> = Vec::new();
+    let mut import_ranges = Vec::new();
+    for (i, imp) in imported.iter().enumerate() {
+        let start = discs.len();
+        discs.extend_from_slice(&imp.discs);
+        origin.resize(discs.len(), format!("imports[{i}]"));
+        import_ranges.push(start..discs.len());
+    }
+    let n_imported = discs.len();
     for (i, d) in raw.discs.iter().enumerate() {
         let key = |k: &str| format!("discs[{i}].{k}");
         let position = v.pair(&key("position"), d.position)?;
@@ -878,7 +924,23 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     let cell = 2.0 * r_max.max(f64::MIN_POSITIVE);
     let mut grid = Grid::new(cell);
     grid.boundary = boundary;
-    for k in 0..discs.len() {
+    for (i, range) in import_ranges.iter().enumerate() {
+        let key = format!("imports[{i}]");
+        let tol = imported[i].tolerance;
+        imports::check_imported(
+            &v,
+            &key,
+            &discs,
+            range.clone(),
+            &imported[i].labels,
+            tol,
+            &mut grid,
+            &walls,
+            bound,
+            bound_name,
+        )?;
+    }
+    for k in n_imported..discs.len() {
         check_disc(&v, &discs, &origin, &grid, k, &walls, bound, bound_name)?;
         grid.insert(k, discs[k].position);
     }
@@ -1064,6 +1126,15 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         }
     }
 
+    let import_history = imported.first_mut().and_then(|imp| {
+        let others = discs.len() > imp.discs.len();
+        let mode = match normal_force {
+            NormalForceFile::Overlap => NormalForceMode::Overlap,
+            NormalForceFile::Incremental => NormalForceMode::Incremental,
+        };
+        imports::history(imp, others, &walls, &v.names, mode)
+    });
+
     // ----- sources and sinks -----
     let mut sources = Vec::new();
     for (i, s) in raw.sources.iter().enumerate() {
@@ -1154,6 +1225,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
 
     // ----- masses and the time step -----
     let mut m_min = f64::INFINITY;
+    let (mut m_max, mut r_min) = (0.0f64, f64::INFINITY);
     for (k, d) in discs.iter().enumerate() {
         let (m, inertia) = mass_model.mass_inertia(d.radius, materials[d.material].density);
         if !(finite(m) && m > 0.0 && finite(inertia) && inertia > 0.0) {
@@ -1167,6 +1239,8 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             ));
         }
         m_min = m_min.min(m);
+        m_max = m_max.max(m);
+        r_min = r_min.min(d.radius);
     }
     for (i, s) in sources.iter().enumerate() {
         let (m, _) = mass_model.mass_inertia(s.size.min_radius(), materials[s.material].density);
@@ -1178,6 +1252,13 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             ));
         }
         m_min = m_min.min(m);
+        let big = s.size.max_radius();
+        m_max = m_max.max(
+            mass_model
+                .mass_inertia(big, materials[s.material].density)
+                .0,
+        );
+        r_min = r_min.min(s.size.min_radius());
     }
     let k_max = if table.is_general() {
         let r_max = discs
@@ -1212,6 +1293,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             ));
         }
     }
+    motion::resolve_servo_gains(&v, &mut walls, &servos, &table, r_min, m_max, dt)?;
     if global_damping * dt >= 2.0 {
         return Err(v.err(
             "contact.global_damping",
@@ -1261,6 +1343,15 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         Some(c) => Some(v.positive("output.checkpoint_interval", c, "s")?),
         None => None,
     };
+    if !raw.imports.is_empty() && !table.is_plain() {
+        return Err(v.err(
+            "imports[0]",
+            "imports carry a run's contacts into a world with the linear law only; contact \
+             models other than it, [[interactions]] and restitutions are not carried yet"
+                .into(),
+            "remove [[imports]], or use the linear law with β or damping_ratio",
+        ));
+    }
     if checkpoint_interval.is_some() && !table.is_plain() {
         return Err(v.err(
             "output.checkpoint_interval",
@@ -1330,6 +1421,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         walls,
         discs,
         disc_origin: origin,
+        import_history,
         sources,
         sinks,
         end_time,
@@ -1447,65 +1539,6 @@ fn check_disc(
         ));
     }
     Ok(())
-}
-
-fn motion(v: &V<'_>, key: &str, m: &MotionFile) -> Result<WallMotion, ScenarioError> {
-    Ok(match m {
-        MotionFile::Constant(u) => WallMotion::Constant(v.pair(&format!("{key}.constant"), *u)?),
-        MotionFile::Piecewise(steps) => {
-            let k = format!("{key}.piecewise");
-            if steps.is_empty() {
-                return Err(v.err(
-                    &k,
-                    "no steps".into(),
-                    "[[t, vx, vy], ...] with t increasing",
-                ));
-            }
-            let mut out = Vec::new();
-            for (i, s) in steps.iter().enumerate() {
-                if !s.iter().all(|x| x.is_finite()) {
-                    return Err(v.err(
-                        &format!("{k}[{i}]"),
-                        "not finite".into(),
-                        "[t (s), vx (m/s), vy (m/s)], all finite",
-                    ));
-                }
-                if let Some(&(t0, _)) = out.last() {
-                    if s[0] <= t0 {
-                        return Err(v.err(
-                            &format!("{k}[{i}]"),
-                            format!("t = {} s does not come after {t0} s", s[0]),
-                            "start times strictly increasing",
-                        ));
-                    }
-                }
-                out.push((s[0], Vec2::new(s[1], s[2])));
-            }
-            WallMotion::Piecewise(out)
-        }
-        MotionFile::Periodic {
-            amplitude,
-            frequency,
-            phase,
-        } => {
-            let k = format!("{key}.periodic");
-            WallMotion::Periodic {
-                amplitude: v.pair(&format!("{k}.amplitude"), *amplitude)?,
-                frequency: v.non_negative(&format!("{k}.frequency"), *frequency, "Hz")?,
-                phase: {
-                    let p = phase.unwrap_or(0.0);
-                    if !p.is_finite() {
-                        return Err(v.err(
-                            &format!("{k}.phase"),
-                            format!("{p}"),
-                            "a finite angle (rad)",
-                        ));
-                    }
-                    p
-                },
-            }
-        }
-    })
 }
 
 /// Checks `[fields]` and fills in its defaults; `None` when the section is absent or
