@@ -42,6 +42,8 @@ use crate::walls::{Wall, Walls};
 use std::sync::Mutex;
 use std::time::Instant;
 
+mod edit;
+
 /// Below this many chunks the sweep runs on the calling thread: waking the pool costs more than
 /// it saves (measured: the paper's 1692-disc collapse ran 14 % slower on 2 threads). The
 /// results are the same either way (see [`crate::sweep`]).
@@ -166,6 +168,8 @@ pub struct World {
     wall_span: Vec<[bool; 2]>,
     wall_p_eff: Vec<Vec2>,
     wall_q_eff: Vec<Vec2>,
+    /// External forces and torques by disc id (see `edit`).
+    external: edit::External,
 }
 
 impl World {
@@ -262,6 +266,7 @@ impl World {
             wall_span: Vec::new(),
             wall_p_eff: Vec::new(),
             wall_q_eff: Vec::new(),
+            external: edit::External::default(),
         })
     }
 
@@ -805,6 +810,9 @@ impl World {
         if self.acc.len() != n {
             self.acc.clear();
             self.acc.resize(n, Acc::default());
+        }
+        if self.external.is_active() {
+            self.external.preload(&self.particles, &mut self.acc);
         }
         if self.general {
             return self.sweep_general(law, want);
