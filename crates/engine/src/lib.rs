@@ -43,6 +43,7 @@ pub mod state;
 mod stats;
 pub mod summary;
 mod sweep;
+mod sweep_general;
 mod sweep_images;
 pub mod threads;
 pub mod timestep;
@@ -53,6 +54,10 @@ pub mod world;
 pub use boundary::{Boundary, Image, Periodicity};
 pub use broad_phase::BroadPhase;
 pub use cell_stress::CellStress;
+pub use contact::model::{
+    AdhesionModel, Interaction, MaterialModel, ModelChoice, ModelState, NormalModel, RollingModel,
+    TangentialModel,
+};
 pub use contact::{ImagePairs, LawOptions, NormalForceMode};
 pub use diagnose::EnergyWatch;
 pub use error::{BlowUpKind, Diagnosis, EngineError};

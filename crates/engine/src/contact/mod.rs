@@ -4,6 +4,7 @@
 pub mod cundall_strack;
 pub mod geometry;
 pub mod image_pairs;
+pub mod model;
 pub mod store;
 
 pub use cundall_strack::{ContactForce, LawOptions, NormalForceMode};

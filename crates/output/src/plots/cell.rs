@@ -67,7 +67,12 @@ impl HaffReference {
         let area = b.l.x * b.l.y;
         let n = p.len() as f64 / area;
         let sigma = 2.0 * p.radius.iter().sum::<f64>() / p.len() as f64;
-        let phi = p.radius.iter().map(|r| std::f64::consts::PI * r * r).sum::<f64>() / area;
+        let phi = p
+            .radius
+            .iter()
+            .map(|r| std::f64::consts::PI * r * r)
+            .sum::<f64>()
+            / area;
         let chi = (1.0 - 7.0 * phi / 16.0) / (1.0 - phi).powi(2);
         let rate = (1.0 - e * e) * n * sigma * chi * (std::f64::consts::PI * t0).sqrt() / 2.0;
         Some(Self {
@@ -102,9 +107,15 @@ impl CellPlots {
         };
         Self {
             periodic: true,
-            profile: b
-                .sheared()
-                .then(|| (b.shear_rate, b.lo.y, b.hi.y, vec![0.0; BINS], vec![0.0; BINS])),
+            profile: b.sheared().then(|| {
+                (
+                    b.shear_rate,
+                    b.lo.y,
+                    b.hi.y,
+                    vec![0.0; BINS],
+                    vec![0.0; BINS],
+                )
+            }),
             ..Self::default()
         }
     }
@@ -175,9 +186,9 @@ impl CellPlots {
             return Ok(());
         }
         let (t0, t1) = (pts[0].0, pts[pts.len() - 1].0);
-        let (mut lo, mut hi) = pts
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        let (mut lo, mut hi) = pts.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+            (a.min(p.1), b.max(p.1))
+        });
         if let Some(h) = self.haff {
             hi = hi.max(h.t0);
             lo = lo.min(h.t0 / (1.0 + t1 / h.tau).powi(2));
@@ -204,7 +215,9 @@ impl CellPlots {
             c.draw_series(LineSeries::new(pts.iter().copied(), BLUE_.stroke_width(2)))
                 .map_err(e)?
                 .label("dem2d")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLUE_.stroke_width(3)));
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 24, y)], BLUE_.stroke_width(3))
+                });
             if let Some(h) = haff {
                 let n = 200;
                 let curve = (0..=n).map(|k| {
@@ -263,10 +276,13 @@ impl CellPlots {
                 .y_label_formatter(&ticks(lo, hi))
                 .draw()
                 .map_err(e)?;
-            c.draw_series(pts.iter().map(|&(u, y)| Circle::new((u, y), 5, BLUE_.filled())))
-                .map_err(e)?
-                .label("dem2d, bins of L_y/20")
-                .legend(|(x, y)| Circle::new((x + 12, y), 5, BLUE_.filled()));
+            c.draw_series(
+                pts.iter()
+                    .map(|&(u, y)| Circle::new((u, y), 5, BLUE_.filled())),
+            )
+            .map_err(e)?
+            .label("dem2d, bins of L_y/20")
+            .legend(|(x, y)| Circle::new((x + 12, y), 5, BLUE_.filled()));
             let line = [(rate * (lo - mid), lo), (rate * (hi - mid), hi)];
             c.draw_series(LineSeries::new(line, RED_.stroke_width(2)))
                 .map_err(e)?

@@ -568,6 +568,9 @@ fn remap_pairs(pairs: &PairList, map: &[u32], n: usize) -> Option<PairList> {
         state: Vec::new(),
         f_n: Vec::new(),
         incremental: pairs.incremental,
+        // Imported from a checkpoint, which only holds the linear law (no model slots).
+        model: Vec::new(),
+        general: false,
     };
     for i in 0..pairs.discs() {
         if map[i] == u32::MAX {
