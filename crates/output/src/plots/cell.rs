@@ -92,8 +92,21 @@ pub struct CellPlots {
     shear: Vec<f64>,
     pressure: Vec<f64>,
     haff: Option<HaffReference>,
-    /// Lees–Edwards: γ̇ (1/s), the cell's y range (m), and Σ u_x, count per bin.
-    profile: Option<(f64, f64, f64, Vec<f64>, Vec<f64>)>,
+    /// Lees–Edwards: the velocity profile being summed.
+    profile: Option<Profile>,
+}
+
+/// The binned mean velocity of a Lees–Edwards cell.
+#[derive(Debug, Clone, Default)]
+struct Profile {
+    /// γ̇ (1/s).
+    rate: f64,
+    /// The cell's y range (m).
+    lo: f64,
+    hi: f64,
+    /// Σ u_x (m/s) and the count per bin.
+    sum: Vec<f64>,
+    count: Vec<f64>,
 }
 
 /// Bins of the velocity profile.
@@ -107,14 +120,12 @@ impl CellPlots {
         };
         Self {
             periodic: true,
-            profile: b.sheared().then(|| {
-                (
-                    b.shear_rate,
-                    b.lo.y,
-                    b.hi.y,
-                    vec![0.0; BINS],
-                    vec![0.0; BINS],
-                )
+            profile: b.sheared().then(|| Profile {
+                rate: b.shear_rate,
+                lo: b.lo.y,
+                hi: b.hi.y,
+                sum: vec![0.0; BINS],
+                count: vec![0.0; BINS],
             }),
             ..Self::default()
         }
@@ -133,7 +144,14 @@ impl CellPlots {
         let [sxx, sxy, syy] = s.stress.unwrap_or([f64::NAN; 3]);
         self.shear.push(sxy);
         self.pressure.push(-0.5 * (sxx + syy));
-        if let Some((rate, lo, hi, sum, count)) = &mut self.profile {
+        if let Some(Profile {
+            rate,
+            lo,
+            hi,
+            sum,
+            count,
+        }) = &mut self.profile
+        {
             if s.time * rate.abs() < 2.0 {
                 return;
             }
@@ -242,12 +260,8 @@ impl CellPlots {
         })
     }
 
-    fn plot_profile(
-        &self,
-        path: &Path,
-        (rate, lo, hi, sum, count): &(f64, f64, f64, Vec<f64>, Vec<f64>),
-    ) -> Result<(), OutputError> {
-        let (rate, lo, hi) = (*rate, *lo, *hi);
+    fn plot_profile(&self, path: &Path, p: &Profile) -> Result<(), OutputError> {
+        let (rate, lo, hi, sum, count) = (p.rate, p.lo, p.hi, &p.sum, &p.count);
         let h = (hi - lo) / BINS as f64;
         let mid = 0.5 * (lo + hi);
         let pts: Vec<(f64, f64)> = (0..BINS)
