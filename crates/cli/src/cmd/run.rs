@@ -28,19 +28,38 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
                 .out
                 .clone()
                 .unwrap_or_else(|| PathBuf::from(&scenario.output.dir));
+            // Sizes before they are spent: refuse what the machine has no room for.
+            let est = dem2d_output::estimate::run_size(scenario.most_discs(), scenario.snapshots());
+            if let Some(why) = dem2d_output::estimate::Room::of(&dir).shortfall(&est) {
+                if !a.force {
+                    return Err(Failure::new(
+                        ExitCode::Input,
+                        anyhow!(
+                            "{}: the run {why} (estimated {}: at most {} discs, {} snapshots); \
+                             raise output.interval, set output.vtu = false, write elsewhere with \
+                             --out, or --force to go ahead anyway",
+                            path.display(),
+                            est.describe(),
+                            scenario.most_discs(),
+                            scenario.snapshots()
+                        ),
+                    ));
+                }
+            }
             let r = Run::create(scenario, Some(&dir), &opts)?;
             if !a.quiet {
                 let (w, s) = (r.world(), r.scenario());
                 eprintln!(
                     "dem2d run {}: {} discs, {} walls, Δt = {:.4e} s, {} steps to t = {} s, \
-                     output to {}",
+                     output to {} (estimated {})",
                     path.display(),
                     w.particles().len(),
                     w.walls().len(),
                     s.params.dt,
                     s.steps(),
                     s.end_time,
-                    dir.display()
+                    dir.display(),
+                    est.describe()
                 );
             }
             r
