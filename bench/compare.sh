@@ -30,9 +30,9 @@ fi
 command -v lmp >/dev/null 2>&1 || bash "$here/lammps/install.sh"
 
 if [ "$mode" = quick ]; then
-  runs=("dense 10000 2000" "dense 100000 300" "dense 1000000 50" "settling 10000 20000" "settling 100000 500" "flowing 10000 2000" "flowing 100000 300")
+  runs=("dense 10000 2000" "dense 100000 300" "dense 1000000 50" "settling 10000 20000" "settling 100000 500" "flowing 10000 2000" "flowing 100000 300" "shear 100000 300")
 else
-  runs=("dense 10000 10000" "dense 100000 1000" "dense 1000000 200" "settling 10000 20000" "settling 100000 2000" "flowing 10000 10000" "flowing 100000 1000" "flowing 1000000 200")
+  runs=("dense 10000 10000" "dense 100000 1000" "dense 1000000 200" "settling 10000 20000" "settling 100000 2000" "flowing 10000 10000" "flowing 100000 1000" "flowing 1000000 200" "shear 10000 10000" "shear 100000 1000")
 fi
 
 {

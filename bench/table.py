@@ -14,7 +14,7 @@ for line in open(sys.argv[1]):
         continue
     rate = float(m.group(1))
     t = int(kv['threads'])
-    phys = dict(re.findall(r'(kinetic_energy|contacts|wall_contacts|runout|bytes_per_disc): (\S+)', line))
+    phys = dict(re.findall(r'(kinetic_energy|contacts|wall_contacts|runout|bytes_per_disc|stress_xy): (\S+)', line))
     rows.setdefault((kv['case'], kv['n'], kv['steps']), {})[(kv['code'], t)] = (rate / t, phys)
 
 print("| case | N | steps | dem2d 1 thread | dem2d 2 threads (per core) | LAMMPS 1 rank (best style) | LAMMPS 2 ranks (per core) | dem2d/LAMMPS 1 | dem2d/LAMMPS 2 | dem2d 2t/1t | dem2d bytes/disc | native 1 thread | native/LAMMPS 1 | native 2 threads (per core) | native/LAMMPS 2 |")
@@ -32,11 +32,11 @@ for (case, n, steps), r in rows.items():
           f"{ratio(d1, l1):.2f} | {ratio(d2, l2):.2f} | {2 * d2 / d1:.2f} | {mem} | "
           f"{n1:.3g} | {ratio(n1, l1):.2f} | {n2:.3g} | {ratio(n2, l2):.2f} |")
 print()
-print("| case | N | code | threads | contacts | wall contacts | kinetic energy (J) | runout (m) |")
-print("|---|---|---|---|---|---|---|---|")
+print("| case | N | code | threads | contacts | wall contacts | kinetic energy (J) | runout (m) | stress_xy (N/m) |")
+print("|---|---|---|---|---|---|---|---|---|")
 for (case, n, steps), r in rows.items():
     if case == 'dense':
         continue
     for (code, t), (_, p) in r.items():
         print(f"| {case} | {int(float(n)):.0e} | {code} | {t} | {p.get('contacts', '')} | {p.get('wall_contacts', '')} | "
-              f"{p.get('kinetic_energy', '')} | {p.get('runout', '') if case == 'flowing' else ''} |")
+              f"{p.get('kinetic_energy', '')} | {p.get('runout', '') if case == 'flowing' else ''} | {p.get('stress_xy', '')} |")

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # bench/lammps/run_lammps.sh CASE N THREADS STEPS [pair]
-#   CASE    dense | settling | flowing
+#   CASE    dense | settling | flowing | shear
 #   N       1e4 | 1e5 | 1e6 (or 10000, 100000, 1000000)  -> nx x nrows from the issue-4 table
 #   THREADS number of MPI ranks (1 -> plain lmp, >1 -> mpirun -np THREADS lmp)
 #   STEPS   number of timesteps, or 'default' for the issue-4 count of the case
@@ -11,6 +11,7 @@
 #   particle-steps/s: <total>   particle-steps/s/core: <total/ranks>
 #   kinetic_energy: <J, translational>  rotational_energy: <J>  contacts: <disc-disc>
 #   wall_contacts: <n>  runout: <m, max x of the disc centres>  (flowing)
+#   shear: stress_xx, stress_xy, stress_yy (N/m, Cauchy), granular_temperature (m²/s²), offset (m)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 case_="${1:?usage: run_lammps.sh CASE N THREADS STEPS [pair]}"
@@ -24,15 +25,16 @@ case "$n" in
 esac
 case "$case_" in
   dense|flowing) ;;
+  shear) nrows=$((nrows + nrows % 2)) ;;  # as dem2d bench: rows rounded up to an even number
   settling) [ "$tag" = 1e6 ] && echo "note: settling 1e6 is not in the issue table; running 1000x1000" >&2 ;;
-  *) echo "unknown CASE '$case_' (dense|settling|flowing)" >&2; exit 2 ;;
+  *) echo "unknown CASE '$case_' (dense|settling|flowing|shear)" >&2; exit 2 ;;
 esac
 case "$pair" in hooke|granular) ;; *) echo "unknown pair '$pair' (hooke|granular)" >&2; exit 2 ;; esac
 if [ "$steps" = default ]; then
   case "$case_:$tag" in
-    dense:1e4|flowing:1e4) steps=10000 ;;
-    dense:1e5|flowing:1e5) steps=1000 ;;
-    dense:1e6|flowing:1e6) steps=200 ;;
+    dense:1e4|flowing:1e4|shear:1e4) steps=10000 ;;
+    dense:1e5|flowing:1e5|shear:1e5) steps=1000 ;;
+    dense:1e6|flowing:1e6|shear:1e6) steps=200 ;;
     settling:1e4) steps=20000 ;;
     settling:1e5) steps=2000 ;;
     settling:1e6) steps=200 ;;

@@ -252,6 +252,12 @@ pub struct BenchReport {
     /// FNV-1a hash of the bits of every disc's position, velocity, angle and angular velocity
     /// at the end: two runs with equal hashes ended in bit-identical states.
     pub state_hash: u64,
+    /// The cell's mean stress σ_xx, σ_xy, σ_yy at the end (N/m, tension positive: contact
+    /// virial plus the kinetic part about the imposed profile, [`World::cell_stress`]); only
+    /// for a case with a domain box (`shear`).
+    pub stress: Option<[f64; 3]>,
+    /// Granular temperature at the end, ⟨|v − u(y)|²⟩/2 per disc (m²/s²).
+    pub granular_temperature: f64,
 }
 
 /// FNV-1a over the bits of the discs' state (see [`BenchReport::state_hash`]).
@@ -333,6 +339,7 @@ pub fn run_with(
         .iter()
         .map(|p| p.x)
         .fold(f64::NEG_INFINITY, f64::max);
+    let cell = world.cell_stress();
     Ok(BenchReport {
         case: case.name(),
         particles: n,
@@ -350,6 +357,8 @@ pub fn run_with(
         monodisperse: world.monodisperse_path(),
         lane_sweeps: world.lane_sweeps(),
         state_hash: state_hash(world.particles()),
+        stress: cell.stress,
+        granular_temperature: cell.granular_temperature,
     })
 }
 
@@ -381,6 +390,16 @@ impl std::fmt::Display for BenchReport {
         writeln!(f, "wall_contacts: {}", self.wall_contacts)?;
         writeln!(f, "runout: {:.6e}", self.runout)?;
         writeln!(f, "state_hash: {:016x}", self.state_hash)?;
+        if let Some([xx, xy, yy]) = self.stress {
+            writeln!(f, "stress_xx: {xx:.10e}")?;
+            writeln!(f, "stress_xy: {xy:.10e}")?;
+            writeln!(f, "stress_yy: {yy:.10e}")?;
+            writeln!(
+                f,
+                "granular_temperature: {:.10e}",
+                self.granular_temperature
+            )?;
+        }
         if let Some(b) = self.peak_rss {
             writeln!(
                 f,

@@ -24,6 +24,7 @@ use crate::fields::Fields;
 use crate::grid::Grid;
 use crate::input::{contacts_of_world, CgInput, CgPartner};
 use crate::kernel::{gauss_legendre_01, Kernel, PreparedKernel};
+use crate::periodic::PeriodicCell;
 use crate::CgError;
 use dem2d_engine::{Vec2, World};
 use std::f64::consts::PI;
@@ -98,6 +99,11 @@ pub struct CgConfig {
     pub branch_points: usize,
     /// Whether disc–wall contacts count in the coordination number (default true).
     pub count_wall_contacts: bool,
+    /// The periodic cell the discs live in (default `None`): the kernel then wraps across its
+    /// periodic sides ([`crate::periodic`]) and the grid must lie within the cell along them
+    /// ([`PeriodicCell::grid`]). [`Coarse::from_world`] takes the world's cell when this is
+    /// `None`.
+    pub periodic: Option<PeriodicCell>,
 }
 
 impl CgConfig {
@@ -113,6 +119,7 @@ impl CgConfig {
             normalisation: Normalisation::default(),
             branch_points: 4,
             count_wall_contacts: true,
+            periodic: None,
         }
     }
 
@@ -143,6 +150,10 @@ impl CgConfig {
                 "discrete normalisation needs a grid spacing ({h} m) below the kernel cut-off ({c} m)"
             )));
         }
+        if let Some(cell) = &self.periodic {
+            cell.validate()?;
+            cell.check_grid(&self.grid)?;
+        }
         Ok(())
     }
 }
@@ -152,8 +163,18 @@ pub struct Coarse;
 
 impl Coarse {
     /// Fields of the current state of `world` (positions x^{N+1}, velocities v^{N+½}, the last
-    /// step's contact forces; see [`crate::Snapshot::from_world`]).
+    /// step's contact forces; see [`crate::Snapshot::from_world`]). On a periodic world the
+    /// kernel wraps across the cell's sides (`cfg.periodic`, or else the world's cell).
     pub fn from_world(world: &World, cfg: &CgConfig) -> Result<Fields, CgError> {
+        if cfg.periodic.is_none() {
+            if let Some(cell) = PeriodicCell::of_world(world) {
+                let cfg = CgConfig {
+                    periodic: Some(cell),
+                    ..cfg.clone()
+                };
+                return Self::from_world(world, &cfg);
+            }
+        }
         let p = world.particles();
         let contacts = contacts_of_world(world);
         let input = CgInput {
@@ -171,7 +192,10 @@ impl Coarse {
     pub fn from_input(input: &CgInput, cfg: &CgConfig) -> Result<Fields, CgError> {
         cfg.validate()?;
         input.validate()?;
-        compute(input, cfg)
+        match &cfg.periodic {
+            Some(cell) => compute(&cell.unfold(input, cfg.cutoff())?.input(), cfg),
+            None => compute(input, cfg),
+        }
     }
 }
 
@@ -265,7 +289,7 @@ fn compute(input: &CgInput, cfg: &CgConfig) -> Result<Fields, CgError> {
         let mut z = vec![0.0; n];
         for c in input.contacts {
             match c.partner {
-                CgPartner::Disc(j) => {
+                CgPartner::Disc(j) | CgPartner::Image(j, _) => {
                     z[c.i] += 1.0;
                     z[j] += 1.0;
                 }
@@ -334,6 +358,7 @@ fn compute(input: &CgInput, cfg: &CgConfig) -> Result<Fields, CgError> {
             let a = input.positions[c.i];
             let b = match c.partner {
                 CgPartner::Disc(j) => input.positions[j],
+                CgPartner::Image(j, shift) => input.positions[j] + shift,
                 CgPartner::Boundary(p) => p,
             };
             let t = minus_outer(c.force, a - b);

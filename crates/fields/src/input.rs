@@ -13,6 +13,10 @@ pub enum CgPartner {
     /// the branch runs from the disc centre to it. dem2d uses the point of the wall closest to
     /// the disc centre (the wall's surface at the contact).
     Boundary(Vec2),
+    /// Disc j (index into the input arrays) seen at its image x_j + shift (shift in m): a
+    /// contact across a periodic side, the branch vector running to the image. On a
+    /// [`crate::PeriodicCell`] the shift must be one of the cell's image displacements.
+    Image(usize, Vec2),
 }
 
 /// One contact, listed once (not once per body).
@@ -86,6 +90,7 @@ impl CgInput<'_> {
                 && c.force.is_finite()
                 && match c.partner {
                     CgPartner::Disc(j) => j < n && j != c.i,
+                    CgPartner::Image(j, shift) => j < n && shift.is_finite(),
                     CgPartner::Boundary(p) => p.is_finite(),
                 };
             if !ok {
@@ -145,11 +150,13 @@ impl Snapshot {
 }
 
 /// The contacts of `world` as [`CgContact`]s. A disc–wall contact acts at the wall's point
-/// closest to the disc centre, `point − overlap·normal` of the [`dem2d_engine::ContactView`].
+/// closest to the disc centre, `point − overlap·normal` of the [`dem2d_engine::ContactView`];
+/// a contact across a periodic side is a [`CgPartner::Image`] with the engine's image shift.
 pub fn contacts_of_world(world: &World) -> Vec<CgContact> {
     let mut out = Vec::new();
     world.for_each_contact(|c| {
         let partner = match c.b {
+            Partner::Disc(j) if c.shift != Vec2::ZERO => CgPartner::Image(j, c.shift),
             Partner::Disc(j) => CgPartner::Disc(j),
             Partner::Wall(_) => CgPartner::Boundary(c.point - c.normal * c.overlap),
         };

@@ -31,6 +31,7 @@ pub mod fields;
 pub mod grid;
 pub mod input;
 pub mod kernel;
+pub mod periodic;
 pub mod run;
 pub mod vti;
 
@@ -40,6 +41,7 @@ pub use fields::{Axis, Fields, Profile, TimeAverage};
 pub use grid::Grid;
 pub use input::{contacts_of_world, CgContact, CgInput, CgPartner, Snapshot};
 pub use kernel::{Kernel, PreparedKernel};
+pub use periodic::PeriodicCell;
 pub use run::{run_on_snapshots, run_on_snapshots_with, FieldsRecorder, RunConfig, RunSummary};
 pub use vti::{profile_csv, vti_bytes, write_profile_csv, write_vti, Encoding, PvdSeries};
 

@@ -59,6 +59,7 @@ fn expected_virial(s: &Snapshot) -> [f64; 4] {
         let a = s.positions[c.i];
         let b = match c.partner {
             CgPartner::Disc(j) => s.positions[j],
+            CgPartner::Image(j, shift) => s.positions[j] + shift,
             CgPartner::Boundary(p) => p,
         };
         let r = a - b;

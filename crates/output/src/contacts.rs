@@ -2,9 +2,10 @@
 //! contact, binary appended data (raw, UInt64 headers), written beside each particle snapshot
 //! so that the contact stress can be coarse-grained afterwards (`dem2d fields`).
 //!
-//! Each cell is a line of two points of its own: disc a's centre, then disc b's centre or, for
-//! a wall contact, the point of the wall closest to a's centre (`point − overlap·normal` of the
-//! engine's [`ContactView`](dem2d_engine::ContactView): the wall surface at the contact).
+//! Each cell is a line of two points of its own: disc a's centre, then disc b's centre (across
+//! a periodic side: the centre of b's image that touches a) or, for a wall contact, the point
+//! of the wall closest to a's centre (`point − overlap·normal` of the engine's
+//! [`ContactView`](dem2d_engine::ContactView): the wall surface at the contact).
 //! Cell data:
 //! - `i` (Int64): the id of disc a;
 //! - `j` (Int64): the id of disc b, or −1 for a wall;
@@ -32,6 +33,8 @@ pub struct ContactRecord {
     /// Centre of disc a (m), the line's first point.
     pub a_point: Vec2,
     /// Centre of disc b, or the wall point closest to a's centre (m), the line's second point.
+    /// For a contact across a periodic side, the centre of the image of b that touches a
+    /// (x_b + the contact's image shift), so that b_point − a_point is the branch vector.
     pub b_point: Vec2,
     /// Force on disc a during the last step (N); the partner receives −force.
     pub force: Vec2,
@@ -56,7 +59,8 @@ pub fn contact_records(world: &World) -> Vec<ContactRecord> {
     let mut out = Vec::new();
     world.for_each_contact(|c| {
         let (j, wall, b_point) = match c.b {
-            Partner::Disc(j) => (Some(p.id[j]), None, p.position[j]),
+            // Across a periodic side: the image of b that touches a (x_b + shift).
+            Partner::Disc(j) => (Some(p.id[j]), None, p.position[j] + c.shift),
             Partner::Wall(w) => (None, Some(w), c.point - c.normal * c.overlap),
         };
         out.push(ContactRecord {

@@ -32,6 +32,7 @@
 #![warn(missing_docs)]
 
 pub mod maps;
+pub mod periodic;
 
 use dem2d_fields::{
     run_on_snapshots_with, Axis, CgConfig, CgContact, CgError, CgPartner, Encoding, Fields,
@@ -279,7 +280,7 @@ pub fn cg_snapshot(
     let mut cg = Vec::with_capacity(contacts.len());
     for c in contacts {
         let partner = match c.j {
-            Some(j) => CgPartner::Disc(find(j)?),
+            Some(j) => periodic::disc_partner(snap, find(c.i)?, find(j)?, c),
             None => CgPartner::Boundary(c.b_point),
         };
         cg.push(CgContact {
@@ -391,7 +392,11 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
     let width = cfg.width.unwrap_or(diam_sum / discs.max(1) as f64);
     let spacing = cfg.spacing.unwrap_or(0.5 * width);
     let c = cfg.kernel.cutoff(width);
-    let grid = Grid::covering(lo - Vec2::splat(c), hi + Vec2::splat(c), spacing);
+    let cell = periodic::run_cell(dir)?;
+    let grid = match &cell {
+        Some(cell) => cell.grid(lo - Vec2::splat(c), hi + Vec2::splat(c), spacing),
+        None => Grid::covering(lo - Vec2::splat(c), hi + Vec2::splat(c), spacing),
+    };
     let cg = CgConfig {
         fields: Which {
             kinetic_stress: true,
@@ -400,6 +405,7 @@ pub fn fields_on_run(dir: &Path, cfg: &PostFieldsConfig) -> Result<PostReport, P
         },
         fluctuation: cfg.fluctuation,
         normalisation: cfg.normalisation,
+        periodic: cell,
         ..CgConfig::new(grid, cfg.kernel, width)
     };
     let window = match cfg.window {

@@ -7,7 +7,9 @@
 use crate::args::FieldsArgs;
 use crate::{ExitCode, Failure};
 use dem2d_engine::World;
-use dem2d_fields::{Axis, CgConfig, CgError, FieldsRecorder, Grid, Kernel, RunConfig, Vec2};
+use dem2d_fields::{
+    Axis, CgConfig, CgError, FieldsRecorder, Grid, Kernel, PeriodicCell, RunConfig, Vec2,
+};
 use dem2d_post::{fields_on_run, parse_profile, PostError, PostFieldsConfig, Window};
 use dem2d_scenario::schema::{FieldsKernelFile, FieldsProfileFile};
 use std::path::{Path, PathBuf};
@@ -179,7 +181,15 @@ impl RunFields {
             FieldsKernelFile::Lucy => Kernel::Lucy,
         };
         let c = Vec2::splat(kernel.cutoff(s.width));
-        let grid = Grid::covering(s.region.min - c, s.region.max + c, s.spacing);
+        // On a periodic domain the grid covers the cell once along its periodic axes and the
+        // kernel wraps across them (dem2d_fields::periodic).
+        let cell =
+            dem2d_engine::Boundary::new(&scenario.params.periodic, scenario.params.domain.as_ref())
+                .map(|b| PeriodicCell::of_boundary(&b));
+        let grid = match &cell {
+            Some(cell) => cell.grid(s.region.min - c, s.region.max + c, s.spacing),
+            None => Grid::covering(s.region.min - c, s.region.max + c, s.spacing),
+        };
         let (nx, ny) = (grid.nx, grid.ny);
         let profile = match s.profile {
             FieldsProfileFile::Y => Some(Axis::Y),
@@ -188,7 +198,13 @@ impl RunFields {
         };
         let cfg = RunConfig {
             profile,
-            ..RunConfig::new(CgConfig::new(grid, kernel, s.width), s.window as usize)
+            ..RunConfig::new(
+                CgConfig {
+                    periodic: cell,
+                    ..CgConfig::new(grid, kernel, s.width)
+                },
+                s.window as usize,
+            )
         };
         let dir = run_dir.join("fields");
         dem2d_post::clear_old(&dir).map_err(|e| Failure::new(ExitCode::Runtime, e))?;
