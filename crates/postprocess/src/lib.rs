@@ -32,6 +32,7 @@
 #![warn(missing_docs)]
 
 pub mod maps;
+pub mod periodic;
 
 use dem2d_fields::{
     run_on_snapshots_with, Across, Axis, CgConfig, CgContact, CgError, CgPartner, Encoding, Fields,
@@ -313,7 +314,7 @@ pub fn cg_snapshot(
     let mut cg = Vec::with_capacity(contacts.len());
     for c in contacts {
         let partner = match c.j {
-            Some(j) => CgPartner::Disc(find(j)?),
+            Some(j) => periodic::disc_partner(snap, find(c.i)?, find(j)?, c),
             None => CgPartner::Boundary(c.b_point),
         };
         cg.push(CgContact {
@@ -394,6 +395,8 @@ pub struct Prepared {
     pub estimate: Estimate,
     /// The output folder.
     pub out_dir: PathBuf,
+    /// The run's periodic cell, if its domain is periodic.
+    cell: Option<dem2d_fields::PeriodicCell>,
 }
 
 /// Reads the run in `dir` (its snapshots' extent, masses and contacts files), chooses the
@@ -486,6 +489,7 @@ pub fn prepare(dir: &Path, cfg: &PostFieldsConfig) -> Result<Prepared, PostError
     let width = cfg.width.unwrap_or(diam_sum / discs.max(1) as f64);
     let spacing = cfg.spacing.unwrap_or(0.5 * width);
     let c = cfg.kernel.cutoff(width);
+    let cell = periodic::run_cell(dir)?;
     let window = match cfg.window {
         Window::Snapshots(n) => n,
         Window::All => chosen.len(),
@@ -517,7 +521,10 @@ pub fn prepare(dir: &Path, cfg: &PostFieldsConfig) -> Result<Prepared, PostError
             estimate.describe()
         )));
     }
-    let grid = Grid::covering(lo - Vec2::splat(c), hi + Vec2::splat(c), spacing);
+    let grid = match &cell {
+        Some(cell) => cell.grid(lo - Vec2::splat(c), hi + Vec2::splat(c), spacing),
+        None => Grid::covering(lo - Vec2::splat(c), hi + Vec2::splat(c), spacing),
+    };
     let across = match (cfg.region, cfg.profile) {
         (Some((from, to)), _) => Across::Nodes { from, to },
         (None, Some(Axis::X)) if disc_lo.is_finite() => Across::Occupied {
@@ -548,6 +555,7 @@ pub fn prepare(dir: &Path, cfg: &PostFieldsConfig) -> Result<Prepared, PostError
         frames,
         estimate,
         out_dir,
+        cell,
     })
 }
 
@@ -570,6 +578,7 @@ impl Prepared {
             across,
             estimate,
             out_dir,
+            cell,
             ..
         } = self;
         let (cfg, _dir) = (&cfg, dir.as_path());
@@ -581,6 +590,7 @@ impl Prepared {
             },
             fluctuation: cfg.fluctuation,
             normalisation: cfg.normalisation,
+            periodic: cell,
             ..CgConfig::new(grid, cfg.kernel, width)
         };
         let run_cfg = RunConfig {
