@@ -529,7 +529,17 @@ fn full_disk_stops_the_run_cleanly() {
     }
     let _guard = Mount(mnt.clone());
     let dir = mnt.join("run");
+    // The estimate at the start refuses a run that cannot fit (exit 2, nothing written) ...
     let o = smoke_run(&dir, &["--set", "output.checkpoint_interval=0.05"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("of disk") && e.contains("--force"), "{e}");
+    assert!(!dir.join("timeseries.csv").exists());
+    // ... and with --force the disk fills during the run, which stops cleanly.
+    let o = smoke_run(
+        &dir,
+        &["--set", "output.checkpoint_interval=0.05", "--force"],
+    );
     assert_eq!(o.status.code(), Some(3), "{}", text(&o));
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("No space left on device"), "{e}");
