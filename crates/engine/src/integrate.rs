@@ -66,7 +66,8 @@ pub(crate) fn advance<const WANT: bool>(
     let w_old = *omega;
     let v_new = v_old * inp.keep + force * b.kick_m; // (P18, P33)
     let w_new = w_old * inp.keep + torque * b.kick_i; // (P19, P34)
-    if WANT {
+                                                      // A held disc (zero inverse mass) is no part of the system's energies.
+    if WANT && b.kick_m != 0.0 {
         let m = b.m;
         let v_mid = 0.5 * (v_old + v_new); // (P28)
         let w_mid = 0.5 * (w_old + w_new);

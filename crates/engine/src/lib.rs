@@ -59,7 +59,7 @@ pub use error::{BlowUpKind, Diagnosis, EngineError};
 pub use material::{Damping, Material, MaterialTable, PairCoeffs};
 pub use math::{Aabb, Vec2};
 pub use params::Params;
-pub use particles::{DiscInit, MassModel, Particles};
+pub use particles::{DiscInit, DiscKind, MassModel, Particles};
 pub use rng::Rng;
 pub use sources::{Sink, SizeDistribution, Source, SourceState};
 pub use state::{Fnv64, WorldState};

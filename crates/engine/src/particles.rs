@@ -70,6 +70,39 @@ impl DiscInit {
     }
 }
 
+/// How a disc moves: free under its forces (the default), fixed in place, or carried rigidly by
+/// a wall's motion. Fixed and driven ("held") discs are bodies of infinite mass for the contact
+/// law and the integrator: their inverse mass and inertia are 0, and contacts between two held
+/// discs, or between a held disc and a wall, are never computed.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum DiscKind {
+    /// Moves under its forces.
+    #[default]
+    Free,
+    /// Never moves: position, angle, velocity and spin stay as they were given (velocity and
+    /// spin 0).
+    Fixed,
+    /// Translates and rotates rigidly with wall `wall`: at time t its centre is where the wall's
+    /// motion takes the point `anchor` (m, the centre at t = 0 in the wall's initial frame), its
+    /// angle `theta0` (rad) plus the wall's rotation since t = 0, its velocity the wall's at that
+    /// point (v + ω × r, m/s) and its spin the wall's ω (rad/s).
+    Driven {
+        /// Index of the wall.
+        wall: u16,
+        /// Centre at t = 0 (m), carried by the wall's motion.
+        anchor: Vec2,
+        /// Angle at t = 0 (rad).
+        theta0: f64,
+    },
+}
+
+impl DiscKind {
+    /// Whether the disc is fixed or driven (does not move under its forces).
+    pub fn is_held(&self) -> bool {
+        !matches!(self, DiscKind::Free)
+    }
+}
+
 /// The discs, one entry per disc in each array.
 #[derive(Debug, Clone, Default)]
 pub struct Particles {
@@ -93,6 +126,8 @@ pub struct Particles {
     pub inv_inertia: Vec<f64>,
     /// Material index.
     pub material: Vec<u16>,
+    /// Free, fixed or driven by a wall; a held disc has `inv_mass` and `inv_inertia` 0.
+    pub kind: Vec<DiscKind>,
 }
 
 impl Particles {
@@ -118,20 +153,26 @@ impl Particles {
         self.inv_mass.reserve_exact(additional);
         self.inv_inertia.reserve_exact(additional);
         self.material.reserve_exact(additional);
+        self.kind.reserve_exact(additional);
     }
 
-    /// Appends a disc with precomputed mass and inertia.
-    pub(crate) fn push(&mut self, id: u32, d: &DiscInit, mass: f64, inertia: f64) {
+    /// Appends a disc with precomputed mass and inertia; a held `kind` (fixed or driven) gets
+    /// zero inverse mass and inertia, and starts at rest.
+    pub(crate) fn push(&mut self, id: u32, d: &DiscInit, mass: f64, inertia: f64, kind: DiscKind) {
+        let held = kind.is_held();
         self.id.push(id);
         self.position.push(d.position);
-        self.velocity.push(d.velocity);
+        self.velocity
+            .push(if held { Vec2::ZERO } else { d.velocity });
         self.theta.push(0.0);
-        self.omega.push(d.omega);
+        self.omega.push(if held { 0.0 } else { d.omega });
         self.radius.push(d.radius);
         self.mass.push(mass);
-        self.inv_mass.push(1.0 / mass);
-        self.inv_inertia.push(1.0 / inertia);
+        self.inv_mass.push(if held { 0.0 } else { 1.0 / mass });
+        self.inv_inertia
+            .push(if held { 0.0 } else { 1.0 / inertia });
         self.material.push(d.material as u16);
+        self.kind.push(kind);
     }
 
     /// Keeps the discs with `keep[i]`, preserving order.
@@ -156,6 +197,7 @@ impl Particles {
         retain_vec(&mut self.inv_mass, keep);
         retain_vec(&mut self.inv_inertia, keep);
         retain_vec(&mut self.material, keep);
+        retain_vec(&mut self.kind, keep);
     }
 
     /// Reorders every array so that new index `k` holds old disc `order[k]`.
@@ -174,6 +216,7 @@ impl Particles {
         permute_vec(&mut self.inv_mass, order);
         permute_vec(&mut self.inv_inertia, order);
         permute_vec(&mut self.material, order);
+        permute_vec(&mut self.kind, order);
     }
 
     /// Largest radius (m), 0 when empty.
@@ -186,9 +229,18 @@ impl Particles {
         self.radius.iter().copied().fold(f64::INFINITY, f64::min)
     }
 
-    /// Smallest mass (kg), +∞ when empty.
+    /// Smallest mass of a free disc (kg), +∞ when there is none: a held disc is a body of
+    /// infinite mass, so its contacts oscillate with the free disc's mass (as at a wall).
     pub fn min_mass(&self) -> f64 {
-        self.mass.iter().copied().fold(f64::INFINITY, f64::min)
+        (self.mass.iter().zip(&self.inv_mass))
+            .filter(|(_, &inv)| inv != 0.0)
+            .map(|(&m, _)| m)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Number of held (fixed or driven) discs.
+    pub fn held(&self) -> usize {
+        self.kind.iter().filter(|k| k.is_held()).count()
     }
 
     /// Index of the disc with identifier `id`, by linear search.

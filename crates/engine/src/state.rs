@@ -154,6 +154,17 @@ impl World {
         for s in self.sinks() {
             h.u64(s.removed);
         }
+        // Held discs only, so that the hash of a run without one is unchanged.
+        for (i, k) in p.kind.iter().enumerate() {
+            match k {
+                crate::particles::DiscKind::Free => {}
+                crate::particles::DiscKind::Fixed => h.u64(i as u64),
+                crate::particles::DiscKind::Driven { wall, .. } => {
+                    h.u64(i as u64);
+                    h.u64(*wall as u64 + 1);
+                }
+            }
+        }
         // Servo walls only, so that the hash of a run without one is unchanged.
         for w in &self.walls().walls {
             if let crate::walls::WallMotion::Servo(s) = &w.motion {

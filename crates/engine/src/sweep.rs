@@ -244,7 +244,22 @@ pub(crate) struct Body {
     pub w_r: f64,
     pub r: f64,
     pub m: f64,
+    /// 1/m (1/kg): 0 for a held (fixed or driven) disc. Read only without shared coefficients.
+    pub inv_m: f64,
     pub mat: u16,
+}
+
+/// The mass the dashpots of a pair see (kg): m_a m_b/(m_a + m_b), or the free disc's mass when
+/// the other is held (inverse mass 0: a body of infinite mass, as a wall).
+#[inline(always)]
+pub(crate) fn reduced_mass(m_a: f64, inv_a: f64, m_b: f64, inv_b: f64) -> f64 {
+    if inv_b == 0.0 {
+        m_a
+    } else if inv_a == 0.0 {
+        m_b
+    } else {
+        m_a * m_b / (m_a + m_b)
+    }
 }
 
 /// The disc–disc law (P2–P15, P23–P25) for one candidate, a first and b (radius `r_b`) second;
@@ -289,8 +304,7 @@ pub(crate) fn pair_law<const INC: bool, const UNI: bool>(
         let beta = if pc.zeta_factor == 0.0 {
             pc.beta
         } else {
-            let m_b = inp.mass[b];
-            pc.beta_for(a.m * m_b / (a.m + m_b))
+            pc.beta_for(reduced_mass(a.m, a.inv_m, inp.mass[b], inp.inv_mass[b]))
         };
         pc.with_beta(beta)
     };
@@ -512,6 +526,7 @@ pub(crate) fn cross_pairs(
                 w_r: m.omega[i] * inp.radius[i],
                 r: inp.radius[i],
                 m: inp.mass[i],
+                inv_m: inp.inv_mass[i],
                 mat: inp.material[i],
             };
             for p in from..row.end {
@@ -840,6 +855,7 @@ fn sweep<
                             w_r: omega[l] * r,
                             r,
                             m: mono.m,
+                            inv_m: 1.0, // never read: shared coefficients
                             mat: mono.mat,
                         };
                         let walls =
@@ -882,6 +898,7 @@ fn sweep<
                 w_r: omega[li] * r,
                 r,
                 m: if MONO { mono.m } else { mass[li] },
+                inv_m: if UNI { 1.0 } else { inp.inv_mass[i] },
                 mat: if MONO { mono.mat } else { material[li] },
             };
             // Row i: forces summed in the row's order, their reactions added to acc[j].

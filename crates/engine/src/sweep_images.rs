@@ -47,6 +47,7 @@ pub(crate) fn image_pairs(
             w_r: d.omega[i] * r,
             r,
             m: inp.mass[i],
+            inv_m: inp.inv_mass[i],
             mat: inp.material[i],
         };
         let x_b = d.x[j] + d.boundary.shift(img, d.offset);

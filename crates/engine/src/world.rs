@@ -23,6 +23,7 @@ use crate::integrate;
 use crate::material::MaterialTable;
 use crate::math::Vec2;
 use crate::params::Params;
+use crate::particles::DiscKind;
 use crate::particles::{DiscInit, Particles};
 use crate::rng::Rng;
 use crate::sources::{is_free, random_centre, Sink, Source, SourceState};
@@ -157,6 +158,15 @@ pub struct World {
     wall_span: Vec<[bool; 2]>,
     wall_p_eff: Vec<Vec2>,
     wall_q_eff: Vec<Vec2>,
+    /// Number of held (fixed or driven) discs, and of driven ones, counted when the disc set
+    /// changes; with none, nothing of this module's handling of held discs runs.
+    held: usize,
+    driven: usize,
+    /// Per wall: the force (N) and torque (N·m, about the wall's centre of rotation, or its
+    /// start point for a translating wall) the free discs exerted in the last step on the discs
+    /// it drives.
+    driven_force: Vec<Vec2>,
+    driven_torque: Vec<f64>,
 }
 
 impl World {
@@ -223,6 +233,10 @@ impl World {
             wall_span: Vec::new(),
             wall_p_eff: Vec::new(),
             wall_q_eff: Vec::new(),
+            held: 0,
+            driven: 0,
+            driven_force: Vec::new(),
+            driven_torque: Vec::new(),
         })
     }
 
@@ -247,6 +261,39 @@ impl World {
 
     /// Adds a disc; returns its id. Mass and inertia follow from the mass model.
     pub fn add_disc(&mut self, d: DiscInit) -> Result<u32, EngineError> {
+        self.add_disc_of_kind(d, DiscKind::Free)
+    }
+
+    /// Adds a fixed disc (it never moves; its velocity and spin are 0 whatever `d` says);
+    /// returns its id.
+    pub fn add_fixed_disc(&mut self, d: DiscInit) -> Result<u32, EngineError> {
+        self.add_disc_of_kind(d, DiscKind::Fixed)
+    }
+
+    /// Adds a disc driven by wall `wall` (index): from now on it translates and rotates
+    /// rigidly with the wall ([`DiscKind::Driven`], anchored at its position at t = 0). Only
+    /// before the first step; returns its id.
+    pub fn add_driven_disc(&mut self, d: DiscInit, wall: usize) -> Result<u32, EngineError> {
+        if wall >= self.walls.len() {
+            return Err(EngineError::InvalidInput(format!(
+                "driven disc: wall index {wall} does not exist ({} walls)",
+                self.walls.len()
+            )));
+        }
+        if self.step != 0 {
+            return Err(EngineError::InvalidInput(
+                "driven discs can only be added before the first step".into(),
+            ));
+        }
+        let kind = DiscKind::Driven {
+            wall: wall as u16,
+            anchor: d.position,
+            theta0: 0.0,
+        };
+        self.add_disc_of_kind(d, kind)
+    }
+
+    fn add_disc_of_kind(&mut self, d: DiscInit, kind: DiscKind) -> Result<u32, EngineError> {
         if !(d.radius.is_finite() && d.radius > 0.0) {
             return Err(EngineError::InvalidInput(format!(
                 "disc radius {} m must be > 0",
@@ -265,7 +312,7 @@ impl World {
         self.next_id = self.next_id.checked_add(1).ok_or_else(|| {
             EngineError::InvalidInput("more than 2^32 discs inserted over the run".into())
         })?;
-        self.particles.push(id, &d, m, inertia);
+        self.particles.push(id, &d, m, inertia, kind);
         self.x_build.push(d.position);
         self.build_box = None;
         self.r_min = self.r_min.min(d.radius);
@@ -453,6 +500,9 @@ impl World {
         let t = self.time();
         self.walls.move_to(t, dt);
         self.update_wall_ends();
+        if self.driven > 0 {
+            self.place_driven(t);
+        }
         self.update_broad_phase()?;
         let law = LawOptions {
             normal: self.params.normal_force,
@@ -462,6 +512,10 @@ impl World {
         let (pair_stats, wall_stats, disc_stats) = self.sweep(law, want);
         self.sum_wall_forces();
         self.walls.servo_step(dt);
+        if self.driven > 0 {
+            self.sum_driven_forces();
+            self.place_driven(t + dt);
+        }
         let summary = StepSummary {
             step: self.step,
             time: t,
@@ -493,6 +547,99 @@ impl World {
         self.apply_sinks();
         self.apply_sources();
         Ok(summary)
+    }
+
+    /// Puts every driven disc where its wall's motion carries it at time `t` (s), with the
+    /// wall's velocity at that point at t − Δt/2 (the discs' half step) and its spin; on a
+    /// periodic axis at the image nearest its position at the last build. Adds the displacement
+    /// to the skin test.
+    fn place_driven(&mut self, t: f64) {
+        let dt = self.params.dt;
+        let p = &mut self.particles;
+        for i in 0..p.len() {
+            let DiscKind::Driven {
+                wall,
+                anchor,
+                theta0,
+            } = p.kind[i]
+            else {
+                continue;
+            };
+            let motion = &self.walls.walls[wall as usize].motion;
+            let (mut x, _) = motion.end_points(anchor, anchor, t);
+            let (omega, centre) = motion.spin(t);
+            let v = motion.velocity(t - 0.5 * dt) + omega * (x - centre).perp();
+            let xb = self.x_build[i];
+            if let Some(b) = &self.boundary {
+                if b.px {
+                    x.x -= b.l.x * ((x.x - xb.x) / b.l.x).round();
+                }
+                if b.py && !b.sheared() {
+                    x.y -= b.l.y * ((x.y - xb.y) / b.l.y).round();
+                }
+            }
+            p.position[i] = x;
+            p.velocity[i] = v;
+            p.omega[i] = omega;
+            p.theta[i] = theta0 + omega * t;
+            self.max_disp2 = self.max_disp2.max((x - xb).length_squared());
+        }
+    }
+
+    /// Sums, per wall, the force and torque of the last step's contacts on the discs it drives.
+    fn sum_driven_forces(&mut self) {
+        let nw = self.walls.len();
+        let offset = self.image_offset();
+        self.driven_force.clear();
+        self.driven_force.resize(nw, Vec2::ZERO);
+        self.driven_torque.clear();
+        self.driven_torque.resize(nw, 0.0);
+        let p = &self.particles;
+        let walls = &self.walls;
+        let (force, torque) = (&mut self.driven_force, &mut self.driven_torque);
+        // The force `f` on disc `i` at its contact point `at`.
+        let mut add = |i: usize, f: Vec2, at: Vec2| {
+            if let DiscKind::Driven { wall, .. } = p.kind[i] {
+                let w = wall as usize;
+                let about = if walls.omega[w] != 0.0 {
+                    walls.centre[w]
+                } else {
+                    walls.p[w]
+                };
+                force[w] += f;
+                torque[w] += (at - about).perp_dot(f);
+            }
+        };
+        let pairs = &self.pairs;
+        for i in 0..pairs.discs() {
+            for q in pairs.row(i) {
+                let j = pairs.j[q] as usize;
+                let f = pairs.state[q].force;
+                if f == Vec2::ZERO {
+                    continue;
+                }
+                // The contact point on the line of centres, at R_i from i.
+                let d = p.position[j] - p.position[i];
+                let at = p.position[i] + d * (p.radius[i] / (p.radius[i] + p.radius[j]));
+                add(i, f, at);
+                add(j, -f, at);
+            }
+        }
+        if let Some(b) = &self.boundary {
+            let img = &self.images;
+            for k in 0..img.len() {
+                let (i, j) = (img.i[k] as usize, img.j[k] as usize);
+                let f = img.state[k].force;
+                if f == Vec2::ZERO {
+                    continue;
+                }
+                let xj = p.position[j] + b.shift(img.image[k], offset);
+                let d = xj - p.position[i];
+                let at_i = p.position[i] + d * (p.radius[i] / (p.radius[i] + p.radius[j]));
+                add(i, f, at_i);
+                add(j, -f, at_i + (p.position[j] - xj));
+            }
+        }
     }
 
     fn skin(&self) -> f64 {
@@ -569,6 +716,12 @@ impl World {
         };
         let skin = self.skin();
         self.build_skin = skin;
+        if self.needs_rebuild {
+            self.held = self.particles.held();
+            self.driven = (self.particles.kind.iter())
+                .filter(|k| matches!(k, DiscKind::Driven { .. }))
+                .count();
+        }
         if !linked
             && self.params.reorder_interval > 0
             && self
@@ -631,6 +784,14 @@ impl World {
             skin,
             &mut self.wall_contacts,
         );
+        if self.held > 0 {
+            // Held discs never touch each other or a wall: those candidates are dropped.
+            let kind = &self.particles.kind;
+            let held = |i: usize, j: usize| kind[i].is_held() && kind[j].is_held();
+            self.pairs.drop_pairs(held);
+            self.images.drop_pairs(held);
+            self.wall_contacts.drop_discs(|i| kind[i].is_held());
+        }
         self.x_build.clear();
         self.x_build.extend_from_slice(&self.particles.position);
         self.build_box = None;
@@ -683,7 +844,11 @@ impl World {
         let (&mat, &m) = (p.material.first()?, p.mass.first()?);
         let pc = self.materials.pair(mat as usize, mat as usize);
         let same_mass = || p.mass.iter().all(|&x| x == m);
-        if p.material.iter().any(|&x| x != mat) || (pc.zeta_factor != 0.0 && !same_mass()) {
+        // A held disc's contacts see the free disc's mass alone, so with ζ they differ.
+        let held = || p.inv_mass.contains(&0.0);
+        if p.material.iter().any(|&x| x != mat)
+            || (pc.zeta_factor != 0.0 && (!same_mass() || held()))
+        {
             return None;
         }
         let beta = if pc.zeta_factor == 0.0 {
@@ -1178,7 +1343,7 @@ impl World {
                 let (m, inertia) = self.params.mass_model.mass_inertia(d.radius, rho);
                 let id = self.next_id;
                 self.next_id = self.next_id.wrapping_add(1);
-                self.particles.push(id, &d, m, inertia);
+                self.particles.push(id, &d, m, inertia, DiscKind::Free);
                 self.x_build.push(d.position);
                 self.build_box = None;
                 self.r_min = self.r_min.min(d.radius);
@@ -1232,6 +1397,7 @@ impl World {
             p.inv_mass.len(),
             p.inv_inertia.len(),
             p.material.len(),
+            p.kind.len(),
             s.x_build.len(),
         ];
         if lens.iter().any(|&l| l != n) {
@@ -1282,12 +1448,23 @@ impl World {
         {
             return Err(bad("sources or walls"));
         }
-        for w in s.walls {
-            world.add_wall(w)?;
-        }
         for src in &s.sources {
             world.check_source(src)?;
         }
+        let driven_ok = p.kind.iter().all(|k| match k {
+            DiscKind::Driven { wall, .. } => (*wall as usize) < s.walls.len(),
+            _ => true,
+        });
+        if !driven_ok {
+            return Err(bad("driven disc of a wall that does not exist"));
+        }
+        for w in s.walls {
+            world.add_wall(w)?;
+        }
+        world.held = s.particles.held();
+        world.driven = (s.particles.kind.iter())
+            .filter(|k| matches!(k, DiscKind::Driven { .. }))
+            .count();
         world.r_min = s.particles.min_radius();
         world.particles = s.particles;
         let incremental = world.pairs.incremental;
@@ -1355,6 +1532,13 @@ impl World {
     }
 
     // ----- reading the state --------------------------------------------------------------
+
+    /// Per wall, the force (N) the free discs exerted in the last step on the discs the wall
+    /// drives, and its torque (N·m) about the wall's centre of rotation (its start point for a
+    /// translating wall); empty when no disc is driven.
+    pub fn driven_forces(&self) -> (&[Vec2], &[f64]) {
+        (&self.driven_force, &self.driven_torque)
+    }
 
     /// Current time t_N = N Δt (s).
     pub fn time(&self) -> f64 {

@@ -64,6 +64,31 @@ impl ImagePairs {
         }
     }
 
+    /// Drops the pairs (i, j) with `drop(i, j)`, keeping the order of the rest.
+    pub(crate) fn drop_pairs(&mut self, drop: impl Fn(usize, usize) -> bool) {
+        let incremental = !self.f_n.is_empty();
+        let mut k = 0;
+        for p in 0..self.len() {
+            if !drop(self.i[p] as usize, self.j[p] as usize) {
+                self.i[k] = self.i[p];
+                self.j[k] = self.j[p];
+                self.image[k] = self.image[p];
+                self.state[k] = self.state[p];
+                if incremental {
+                    self.f_n[k] = self.f_n[p];
+                }
+                k += 1;
+            }
+        }
+        self.i.truncate(k);
+        self.j.truncate(k);
+        self.image.truncate(k);
+        self.state.truncate(k);
+        if incremental {
+            self.f_n.truncate(k);
+        }
+    }
+
     /// Renumbers discs as [`super::store::PairList::remap`] does (`map[old] = new`, or
     /// `u32::MAX` for a removed disc); a pair whose order flips gets the opposite image.
     pub(crate) fn remap(&mut self, map: &[u32]) {

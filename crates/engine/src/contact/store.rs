@@ -106,6 +106,66 @@ impl PairList {
     }
 }
 
+impl PairList {
+    /// Drops the candidates (i, j) with `drop(i, j)`, keeping the order and history of the rest.
+    pub(crate) fn drop_pairs(&mut self, drop: impl Fn(usize, usize) -> bool) {
+        let mut k = 0;
+        let mut start = 0;
+        for i in 0..self.discs() {
+            let end = self.first[i + 1] as usize;
+            for p in start..end {
+                if !drop(i, self.j[p] as usize) {
+                    self.j[k] = self.j[p];
+                    self.state[k] = self.state[p];
+                    if self.incremental {
+                        self.f_n[k] = self.f_n[p];
+                    }
+                    k += 1;
+                }
+            }
+            start = end;
+            self.first[i + 1] = k as u32;
+        }
+        self.j.truncate(k);
+        self.state.truncate(k);
+        if self.incremental {
+            self.f_n.truncate(k);
+        }
+    }
+}
+
+impl WallContactList {
+    /// Drops every candidate of the discs with `drop(i)`.
+    pub(crate) fn drop_discs(&mut self, drop: impl Fn(usize) -> bool) {
+        let mut k = 0;
+        let mut start = 0;
+        for i in 0..self.first.len().saturating_sub(1) {
+            let end = self.first[i + 1] as usize;
+            if !drop(i) {
+                for p in start..end {
+                    self.wall[k] = self.wall[p];
+                    self.disc[k] = self.disc[p];
+                    self.state[k] = self.state[p];
+                    self.side[k] = self.side[p];
+                    if self.incremental {
+                        self.f_n[k] = self.f_n[p];
+                    }
+                    k += 1;
+                }
+            }
+            start = end;
+            self.first[i + 1] = k as u32;
+        }
+        self.wall.truncate(k);
+        self.disc.truncate(k);
+        self.state.truncate(k);
+        self.side.truncate(k);
+        if self.incremental {
+            self.f_n.truncate(k);
+        }
+    }
+}
+
 /// Disc–wall candidate contacts with history, CSR by disc.
 #[derive(Debug, Clone, Default)]
 pub struct WallContactList {

@@ -1,0 +1,189 @@
+//! Fixed and driven discs: bodies of infinite mass that never move under their forces (fixed) or
+//! follow a wall's motion exactly (driven); contacts among them are never computed.
+
+mod common;
+
+use common::*;
+use dem2d_engine::*;
+
+/// A floor of `n` touching fixed discs of radius R along x from x = R, centres at y = R.
+fn fixed_floor(world: &mut World, n: usize) {
+    for k in 0..n {
+        let x = Vec2::new(R + 2.0 * R * k as f64, R);
+        world.add_fixed_disc(DiscInit::at_rest(x, R, 0)).unwrap();
+    }
+}
+
+fn gravity_params(dt: f64, gravity: Vec2) -> Params {
+    Params {
+        gravity,
+        broad_phase: BroadPhase::VerletCells { skin: None },
+        ..free_params(dt)
+    }
+}
+
+#[test]
+fn fixed_discs_do_not_move_under_load_and_do_not_touch_each_other() {
+    let dt = 2e-5;
+    let mut world = World::new(
+        gravity_params(dt, Vec2::new(0.0, -9.81)),
+        table(0.3, 0.5, 0.0),
+    )
+    .unwrap();
+    fixed_floor(&mut world, 12);
+    // A heap of free discs dropped on the floor, two layers of five.
+    for layer in 0..2 {
+        for k in 0..5 {
+            let x = Vec2::new(
+                4.0 * R + 4.0 * R * k as f64 + 2.0 * R * layer as f64,
+                3.2 * R + 2.5 * R * layer as f64,
+            );
+            world.add_disc(DiscInit::at_rest(x, R, 0)).unwrap();
+        }
+    }
+    let before: Vec<[u64; 2]> = (0..12)
+        .map(|i| {
+            let x = world.particles().position[i];
+            [x.x.to_bits(), x.y.to_bits()]
+        })
+        .collect();
+    let mut loaded = false;
+    for step in 0..100_000 {
+        let s = if step % 1000 == 0 {
+            Some(world.step_with_summary().unwrap())
+        } else {
+            world.step().unwrap();
+            None
+        };
+        if let Some(s) = s {
+            // Contacts counted: free–fixed and free–free only (11 floor pairs touch but are
+            // never computed).
+            assert!(s.contacts <= 10 * 6, "{} contacts", s.contacts);
+            loaded |= s.contacts >= 10;
+        }
+    }
+    assert!(loaded, "the heap never rested on the floor");
+    let p = world.particles();
+    for (i, b) in before.iter().enumerate() {
+        let x = p.position[p.index_of_id(i as u32).unwrap()];
+        assert_eq!([x.x.to_bits(), x.y.to_bits()], *b, "fixed disc {i} moved");
+    }
+    // No candidate pair joins two fixed discs.
+    let held = |i: usize| p.kind[i].is_held();
+    for i in 0..world.pairs().discs() {
+        for q in world.pairs().row(i) {
+            assert!(!(held(i) && held(world.pairs().j[q] as usize)));
+        }
+    }
+    // The free discs rest on the floor: y above the floor's top, all within the floor's span.
+    for i in 0..p.len() {
+        if !held(i) {
+            assert!(p.position[i].y > 2.0 * R && p.velocity[i].length() < 1e-6);
+        }
+    }
+}
+
+#[test]
+fn a_fixed_disc_is_an_infinite_mass_for_the_damping_and_the_time_step() {
+    // A free disc bouncing on one fixed disc rebounds with the restitution of ζ for the
+    // free disc's mass (as on a wall), not for the reduced mass of two free discs.
+    let zeta = 0.3;
+    let dt = 1e-6;
+    let mut world = World::new(free_params(dt), table(zeta, 0.0, 0.0)).unwrap();
+    world
+        .add_fixed_disc(DiscInit::at_rest(Vec2::ZERO, R, 0))
+        .unwrap();
+    let v0 = 0.1;
+    world
+        .add_disc(disc(Vec2::new(0.0, 2.0 * R + 1e-6), Vec2::new(0.0, -v0), R))
+        .unwrap();
+    for _ in 0..4000 {
+        world.step().unwrap();
+    }
+    let p = world.particles();
+    let e = p.velocity[1].y / v0;
+    assert!(rel(e, restitution(zeta)) < 3e-3, "e = {e}");
+    assert_eq!(p.position[0], Vec2::ZERO);
+    // Δt_critical from the free disc's mass alone.
+    let m = disc_mass(R);
+    let expected = critical_time_step(m, K_N);
+    assert_eq!(world.critical_time_step(), Some(expected));
+}
+
+#[test]
+fn driven_discs_follow_a_rotating_wall_for_one_revolution() {
+    let dt = 1e-5;
+    let omega = std::f64::consts::TAU; // one revolution per second
+    let mut world = World::new(free_params(dt), table(0.3, 0.5, 0.0)).unwrap();
+    let centre = Vec2::new(0.01, -0.02);
+    let wall = world
+        .add_wall(Wall {
+            motion: WallMotion::Rotation {
+                centre,
+                omega,
+                translation: Box::new(WallMotion::Fixed),
+            },
+            ..Wall::fixed("rotor", Vec2::new(0.2, 0.0), Vec2::new(0.3, 0.0), 0)
+        })
+        .unwrap();
+    let start = [Vec2::new(0.1, 0.0), Vec2::new(0.1 + 2.0 * R, 0.0)];
+    for x in start {
+        world
+            .add_driven_disc(DiscInit::at_rest(x, R, 0), wall)
+            .unwrap();
+    }
+    // A free disc in the path of the driven ones, which pushes it aside.
+    world
+        .add_disc(DiscInit::at_rest(Vec2::new(0.01, 0.1 - 0.02), R, 0))
+        .unwrap();
+    let steps = 100_000; // t = 1 s: one revolution
+    let mut pushed = false;
+    for k in 0..steps {
+        world.step().unwrap();
+        let t = (k + 1) as f64 * dt;
+        let (s, c) = (omega * t).sin_cos();
+        let p = world.particles();
+        for (i, x0) in start.iter().enumerate() {
+            let r = *x0 - centre;
+            let want = centre + Vec2::new(c * r.x - s * r.y, s * r.x + c * r.y);
+            assert!((p.position[i] - want).length() <= 1e-12 * want.length());
+            assert_eq!(p.omega[i], omega);
+        }
+        pushed |= p.velocity[2].length() > 0.0;
+    }
+    assert!(pushed, "the free disc was never touched");
+    let p = world.particles();
+    for (i, x0) in start.iter().enumerate() {
+        assert!((p.position[i] - *x0).length() <= 1e-12 * x0.length());
+    }
+}
+
+/// A disc in the pocket of two fixed floor discs with gravity tilted by `slope` (rad) down +x;
+/// returns its displacement (m) over 1e5 steps after 2e4 steps of settling.
+fn pocket_creep(slope: f64) -> f64 {
+    let dt = 2e-5;
+    let g = 9.81 * Vec2::new(slope.sin(), -slope.cos());
+    let mut world = World::new(gravity_params(dt, g), table(0.3, 0.5, 0.0)).unwrap();
+    fixed_floor(&mut world, 40);
+    let x = Vec2::new(4.0 * R, R + 3f64.sqrt() * R);
+    let id = world.add_disc(DiscInit::at_rest(x, R, 0)).unwrap();
+    for _ in 0..20_000 {
+        world.step().unwrap();
+    }
+    let at = |w: &World| w.particles().position[w.particles().index_of_id(id).unwrap()];
+    let settled = at(&world);
+    for _ in 0..100_000 {
+        world.step().unwrap();
+    }
+    (at(&world) - settled).length()
+}
+
+#[test]
+fn a_disc_on_a_rough_floor_stays_below_its_repose_angle_and_rolls_above() {
+    // The pocket holds a disc until the line of gravity through its centre passes outside
+    // the downhill support: 30° for equal touching discs.
+    let creep = pocket_creep(20f64.to_radians());
+    assert!(creep < 1e-9, "creep {creep} m at 20°");
+    let rolled = pocket_creep(35f64.to_radians());
+    assert!(rolled > 10.0 * R, "moved only {rolled} m at 35°");
+}
