@@ -163,7 +163,62 @@ fn write_state(w: &mut Writer, s: &WorldState, version: u32) {
         w.f64(p.shear_rate);
         write_images(w, images);
         w.u64(*build_step);
+        write_held(w, &particles.kind);
     }
+}
+
+/// The held discs, after every other version-2 field: a sequence of (disc index u64, tag u8:
+/// 1 fixed, 2 driven followed by wall u16, anchor (m), θ₀ (rad)), free discs omitted.
+fn write_held(w: &mut Writer, kind: &[DiscKind]) {
+    let held: Vec<(usize, DiscKind)> = (kind.iter().copied().enumerate())
+        .filter(|(_, k)| k.is_held())
+        .collect();
+    w.seq(&held, |w, &(i, k)| {
+        w.usize(i);
+        match k {
+            DiscKind::Free => w.u8(0),
+            DiscKind::Fixed => w.u8(1),
+            DiscKind::Driven {
+                wall,
+                anchor,
+                theta0,
+            } => {
+                w.u8(2);
+                w.u16(wall);
+                w.vec2(anchor);
+                w.f64(theta0);
+            }
+        }
+    });
+}
+
+/// The held discs of [`write_held`] for `n` discs; a version-2 file that ends before them
+/// (written before they were added) has none.
+fn read_held(r: &mut Reader, n: usize) -> DecodeResult<Vec<DiscKind>> {
+    let mut kind = vec![DiscKind::Free; n];
+    if r.remaining() == 0 {
+        return Ok(kind);
+    }
+    let held = r.seq(9, "held discs", |r| {
+        let i = r.usize("held disc index")?;
+        let k = match r.tag(3, "held disc kind")? {
+            0 => DiscKind::Free,
+            1 => DiscKind::Fixed,
+            _ => DiscKind::Driven {
+                wall: r.u16("driven disc wall")?,
+                anchor: r.vec2("driven disc anchor")?,
+                theta0: r.f64("driven disc theta0")?,
+            },
+        };
+        Ok((i, k))
+    })?;
+    for (i, k) in held {
+        match kind.get_mut(i) {
+            Some(slot) => *slot = k,
+            None => return Err(format!("held disc index {i} of {n} discs")),
+        }
+    }
+    Ok(kind)
 }
 
 fn write_images(w: &mut Writer, p: &ImagePairs) {
@@ -304,6 +359,7 @@ fn write_particles(w: &mut Writer, p: &Particles) {
         inv_mass,
         inv_inertia,
         material,
+        kind: _, // the held discs are written after the version-2 fields (see write_state)
     } = p;
     w.seq(id, |w, &x| w.u32(x));
     w.seq(position, |w, &x| w.vec2(x));
@@ -815,7 +871,7 @@ fn check_state(s: &WorldState) -> DecodeResult<()> {
 fn read_state(r: &mut Reader, version: u32) -> DecodeResult<WorldState> {
     let mut params = read_params(r)?;
     let materials = r.seq(57, "materials", read_material)?;
-    let particles = read_particles(r)?;
+    let mut particles = read_particles(r)?;
     let walls = r.seq(49, "walls", |r| read_wall(r, version))?;
     let pairs = read_pairs(r)?;
     let wall_contacts = read_wall_contacts(r)?;
@@ -846,6 +902,11 @@ fn read_state(r: &mut Reader, version: u32) -> DecodeResult<WorldState> {
         (read_images(r)?, r.u64("build_step")?)
     } else {
         (ImagePairs::default(), 0)
+    };
+    particles.kind = if version >= 2 {
+        read_held(r, particles.id.len())?
+    } else {
+        vec![DiscKind::Free; particles.id.len()]
     };
     Ok(WorldState {
         params,
@@ -956,6 +1017,7 @@ fn read_particles(r: &mut Reader) -> DecodeResult<Particles> {
             r.f64("particles.inv_inertia")
         })?,
         material: r.seq(2, "particles.material", |r| r.u16("particles.material"))?,
+        kind: Vec::new(), // filled by read_state
     })
 }
 

@@ -29,6 +29,8 @@ pub struct Snapshot {
     pub contact_force: Vec<f64>,
     /// Masses (kg); empty when read from a file written before masses were saved.
     pub mass: Vec<f64>,
+    /// 0 free, 1 fixed, 2 driven by a wall; empty when read from a file written without it.
+    pub fixed: Vec<u8>,
 }
 
 impl Snapshot {
@@ -262,6 +264,13 @@ pub fn read_snapshot(path: &Path) -> Result<Snapshot, OutputError> {
         } else {
             Vec::new()
         },
+        fixed: if f.find("PointData", "fixed").is_ok() {
+            (f.uints("PointData", "fixed")?.into_iter())
+                .map(|x| x as u8)
+                .collect()
+        } else {
+            Vec::new()
+        },
     };
     let n = s.id.len();
     let lens = [
@@ -272,7 +281,10 @@ pub fn read_snapshot(path: &Path) -> Result<Snapshot, OutputError> {
         s.material.len(),
         s.contact_force.len(),
     ];
-    if lens.iter().any(|&l| l != n) || !(s.mass.is_empty() || s.mass.len() == n) {
+    if lens.iter().any(|&l| l != n)
+        || !(s.mass.is_empty() || s.mass.len() == n)
+        || !(s.fixed.is_empty() || s.fixed.len() == n)
+    {
         return Err(OutputError::format(
             path,
             format!(

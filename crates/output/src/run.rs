@@ -8,7 +8,7 @@ use crate::plots::{write_series_plots, Series};
 use crate::pvd::{read_pvd, write_pvd};
 use crate::vtp::{vtp_bytes, WallSegment};
 use crate::vtu::{vtu_bytes, SnapshotData};
-use dem2d_engine::{Partner, StepSummary, World};
+use dem2d_engine::{DiscKind, Partner, StepSummary, World};
 use std::path::{Path, PathBuf};
 
 /// File names inside a run directory, for scripts and for `dem2d render`.
@@ -261,6 +261,13 @@ impl RunOutput {
         let k = self.snapshots.len();
         let p = world.particles();
         let cf = contact_force_sums(world);
+        let fixed: Vec<u8> = (p.kind.iter())
+            .map(|k| match k {
+                DiscKind::Free => 0,
+                DiscKind::Fixed => 1,
+                DiscKind::Driven { .. } => 2,
+            })
+            .collect();
         let data = SnapshotData {
             time: summary.time,
             step: summary.step,
@@ -272,6 +279,7 @@ impl RunOutput {
             material: &p.material,
             contact_force: &cf,
             mass: &p.mass,
+            fixed: &fixed,
         };
         // The contacts first: a reader that sees the particle snapshot in the pvd finds its
         // contacts file complete.

@@ -4,7 +4,8 @@
 //! Points: the disc centres (m), z = 0. Point data: `radius` (m), `velocity` (m/s, 3
 //! components, z = 0), `angular_velocity` (rad/s), `material` (index), `id`, `speed` (m/s),
 //! `contact_force` (N, the sum of the magnitudes of the contact forces on the disc) and `mass`
-//! (kg, as the engine's mass model gives it; needed to coarse-grain the snapshot). Field
+//! (kg, as the engine's mass model gives it; needed to coarse-grain the snapshot) and `fixed`
+//! (0 a free disc, 1 a fixed one, 2 one driven by a wall's motion). Field
 //! data: `TIME` (s) and `CYCLE` (step index).
 
 use crate::vtk::{f64_bytes, i64_bytes, vec3_bytes, Appended, VtkType};
@@ -36,6 +37,8 @@ pub struct SnapshotData<'a> {
     pub contact_force: &'a [f64],
     /// Masses (kg).
     pub mass: &'a [f64],
+    /// 0 free, 1 fixed, 2 driven by a wall, per disc.
+    pub fixed: &'a [u8],
 }
 
 /// The bytes of a `.vtu` file holding `s`.
@@ -71,7 +74,7 @@ pub fn vtu_bytes(s: &SnapshotData<'_>) -> Vec<u8> {
     h.push_str(&a.array(VtkType::UInt8, "types", 1, &vec![VTK_VERTEX; n]));
     h.push_str("\n</Cells>\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n");
     let speed: Vec<f64> = s.velocity.iter().map(|v| v.length()).collect();
-    let arrays: [(VtkType, &str, usize, Vec<u8>); 8] = [
+    let arrays: [(VtkType, &str, usize, Vec<u8>); 9] = [
         (
             VtkType::Float64,
             "radius",
@@ -110,6 +113,7 @@ pub fn vtu_bytes(s: &SnapshotData<'_>) -> Vec<u8> {
             1,
             f64_bytes(s.mass.iter().copied()),
         ),
+        (VtkType::UInt8, "fixed", 1, s.fixed.to_vec()),
     ];
     for (ty, name, comps, bytes) in arrays {
         h.push_str(&a.array(ty, name, comps, &bytes));

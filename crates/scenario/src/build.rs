@@ -1,7 +1,7 @@
 //! The validated [`Scenario`] → an engine [`World`], and the resolved scenario as TOML.
 
 use crate::error::ScenarioError;
-use crate::validate::{ImportHistory, Scenario};
+use crate::validate::{Hold, ImportHistory, Scenario};
 use dem2d_engine::contact::store::WallContactList;
 use dem2d_engine::{EngineError, MaterialTable, World};
 
@@ -26,9 +26,12 @@ pub fn build_world(s: &Scenario) -> Result<World, ScenarioError> {
             .map_err(|e| engine(&format!("walls[{i}]"), e))?;
     }
     for (k, d) in s.discs.iter().enumerate() {
-        world
-            .add_disc(*d)
-            .map_err(|e| engine(&s.disc_origin[k], e))?;
+        match s.disc_hold[k] {
+            Hold::Free => world.add_disc(*d),
+            Hold::Fixed => world.add_fixed_disc(*d),
+            Hold::With(w) => world.add_driven_disc(*d, w),
+        }
+        .map_err(|e| engine(&s.disc_origin[k], e))?;
     }
     for (i, src) in s.sources.iter().enumerate() {
         world

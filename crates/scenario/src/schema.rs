@@ -411,6 +411,14 @@ pub struct DiscFile {
     pub radius: f64,
     /// Material name.
     pub material: String,
+    /// `true`: the discs never move (a rough floor or wall of glued grains). Default false;
+    /// excludes `moves_with`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed: Option<bool>,
+    /// Name of a wall whose motion (translation, rotation, servo) the discs follow rigidly.
+    /// Default none; excludes `fixed = true`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moves_with: Option<String>,
 }
 
 /// Lattice kind.
@@ -455,6 +463,14 @@ pub struct LatticeFile {
     /// Seed of the jitter, the sizes and the velocities (combined with the file's seed).
     /// Default: the lattice's index.
     pub seed: Option<u64>,
+    /// `true`: the discs never move (a rough floor or wall of glued grains). Default false;
+    /// excludes `moves_with`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed: Option<bool>,
+    /// Name of a wall whose motion (translation, rotation, servo) the discs follow rigidly.
+    /// Default none; excludes `fixed = true`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moves_with: Option<String>,
 }
 
 /// `[[fills]]`: random non-overlapping discs in a rectangle.
@@ -483,6 +499,14 @@ pub struct FillFile {
     pub seed: Option<u64>,
     /// Random placements tried per disc before giving up. Default 1000.
     pub attempts: Option<u32>,
+    /// `true`: the discs never move (a rough floor or wall of glued grains). Default false;
+    /// excludes `moves_with`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed: Option<bool>,
+    /// Name of a wall whose motion (translation, rotation, servo) the discs follow rigidly.
+    /// Default none; excludes `fixed = true`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moves_with: Option<String>,
 }
 
 /// `[[sources]]`: an inlet.

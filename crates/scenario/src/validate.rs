@@ -98,6 +98,8 @@ pub struct Scenario {
     pub discs: Vec<DiscInit>,
     /// Which entry of the file made each initial disc, e.g. `lattices[0]`.
     pub disc_origin: Vec<String>,
+    /// How each of `discs` moves: free, fixed, or with a wall (`fixed`, `moves_with`).
+    pub disc_hold: Vec<Hold>,
     /// The contact history carried by the first `[[imports]]` entry from a checkpoint, for
     /// its discs (the first of `discs`).
     pub import_history: Option<ImportHistory>,
@@ -153,6 +155,63 @@ impl Scenario {
     pub(crate) fn error(&self, key: &str, problem: String, allowed: &str) -> ScenarioError {
         self.ctx.error(key, problem, allowed)
     }
+}
+
+/// How a disc of the scenario moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Hold {
+    /// Under its forces.
+    Free,
+    /// Never (`fixed = true`).
+    Fixed,
+    /// Rigidly with the wall of this index (`moves_with = "NAME"`).
+    With(usize),
+}
+
+/// The `fixed` and `moves_with` keys of entry `entry` (e.g. `discs[3]`); `moving` names a key
+/// of the entry that gives the discs a velocity, if any (refused for held discs).
+fn hold_of(
+    v: &V,
+    entry: &str,
+    fixed: Option<bool>,
+    moves_with: &Option<String>,
+    walls: &[Wall],
+    moving: Option<&str>,
+) -> Result<Hold, ScenarioError> {
+    let hold = match (fixed.unwrap_or(false), moves_with) {
+        (true, Some(_)) => {
+            return Err(v.err(
+                &format!("{entry}.moves_with"),
+                "both `fixed = true` and `moves_with` are given".into(),
+                "one of `fixed = true` (never move) or `moves_with = \"WALL\"`",
+            ))
+        }
+        (true, None) => Hold::Fixed,
+        (false, None) => Hold::Free,
+        (false, Some(name)) => match walls.iter().position(|w| &w.name == name) {
+            Some(k) => Hold::With(k),
+            None => {
+                let names: Vec<&str> = walls.iter().map(|w| w.name.as_str()).collect();
+                return Err(v.err(
+                    &format!("{entry}.moves_with"),
+                    format!("no wall is named `{name}`"),
+                    &if names.is_empty() {
+                        "the name of a wall ([[walls]] has none)".to_string()
+                    } else {
+                        format!("the name of a wall: {}", names.join(", "))
+                    },
+                ));
+            }
+        },
+    };
+    if let (Some(key), true) = (moving, hold != Hold::Free) {
+        return Err(v.err(
+            &format!("{entry}.{key}"),
+            "a fixed or driven disc is given a velocity".into(),
+            "no velocity for discs with `fixed = true` or `moves_with` (theirs is the wall's, or 0)",
+        ));
+    }
+    Ok(hold)
 }
 
 fn finite(v: f64) -> bool {
@@ -771,7 +830,22 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         import_ranges.push(start..discs.len());
     }
     let n_imported = discs.len();
+    let mut hold = vec![Hold::Free; n_imported];
     for (i, d) in raw.discs.iter().enumerate() {
+        let moving = match (d.velocity, d.omega) {
+            (Some(_), _) => Some("velocity"),
+            (None, Some(_)) => Some("omega"),
+            _ => None,
+        };
+        let h = hold_of(
+            &v,
+            &format!("discs[{i}]"),
+            d.fixed,
+            &d.moves_with,
+            &walls,
+            moving,
+        )?;
+        hold.push(h);
         let key = |k: &str| format!("discs[{i}].{k}");
         let position = v.pair(&key("position"), d.position)?;
         let velocity = v.pair(&key("velocity"), d.velocity.unwrap_or([0.0, 0.0]))?;
@@ -798,6 +872,19 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     let mut total: u64 = discs.len() as u64;
     for (i, l) in raw.lattices.iter().enumerate() {
         let key = |k: &str| format!("lattices[{i}].{k}");
+        let moving = match (l.velocity, l.velocity_spread) {
+            (Some(_), _) => Some("velocity"),
+            (None, Some(_)) => Some("velocity_spread"),
+            _ => None,
+        };
+        let h = hold_of(
+            &v,
+            &format!("lattices[{i}]"),
+            l.fixed,
+            &l.moves_with,
+            &walls,
+            moving,
+        )?;
         let o = v.pair(&key("origin"), l.origin)?;
         if l.nx == 0 || l.ny == 0 {
             let k = if l.nx == 0 { "nx" } else { "ny" };
@@ -886,6 +973,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             periodic::add_velocity_spread(&mut discs[first..], spread, &mut vel);
             res.lattices[i].velocity_spread = Some(spread);
         }
+        hold.resize(discs.len(), h);
     }
 
     // Overlaps among the discs so far, and with walls, and the bound.
@@ -915,6 +1003,19 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
 
     // Random fills: sequential placement avoiding every disc and wall so far.
     for (i, f) in raw.fills.iter().enumerate() {
+        let moving = match (f.velocity, f.velocity_spread) {
+            (Some(_), _) => Some("velocity"),
+            (None, Some(_)) => Some("velocity_spread"),
+            _ => None,
+        };
+        let h = hold_of(
+            &v,
+            &format!("fills[{i}]"),
+            f.fixed,
+            &f.moves_with,
+            &walls,
+            moving,
+        )?;
         let key = |k: &str| format!("fills[{i}].{k}");
         let region = v.region(&key("region"), f.region)?;
         let material = v.material(&key("material"), &f.material)?;
@@ -1065,6 +1166,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 material,
             });
             origin.push(format!("fills[{i}]"));
+            hold.push(h);
             if let Some(b) = bound {
                 if !inside(b, p, radius, per) {
                     return Err(v.err(
@@ -1355,6 +1457,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         walls,
         discs,
         disc_origin: origin,
+        disc_hold: hold,
         import_history,
         sources,
         sinks,
