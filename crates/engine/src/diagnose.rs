@@ -30,9 +30,13 @@ impl EnergyWatch {
     }
 
     /// Checks one summary. Worlds with an active source or a moving wall are not checked
-    /// (they may gain energy legitimately).
+    /// (they may gain energy legitimately), nor those with gravity along a periodic axis (a
+    /// chute: the potential energy −m g·x jumps when a disc is brought back into the cell).
     pub fn check(&mut self, world: &World, s: &StepSummary) -> Result<(), Box<Diagnosis>> {
-        let supplied = world.walls().any_moving()
+        let (g, per) = (world.params().gravity, &world.params().periodic);
+        let supplied = (per.x && g.x != 0.0)
+            || (per.y && g.y != 0.0)
+            || world.walls().any_moving()
             || world
                 .sources()
                 .any(|(src, _)| s.time >= src.start && s.time < src.end);

@@ -187,3 +187,42 @@ fn a_disc_on_a_rough_floor_stays_below_its_repose_angle_and_rolls_above() {
     let rolled = pocket_creep(35f64.to_radians());
     assert!(rolled > 10.0 * R, "moved only {rolled} m at 35°");
 }
+
+#[test]
+fn the_force_on_a_driven_group_is_the_weight_it_carries() {
+    let dt = 2e-5;
+    let mut world = World::new(
+        gravity_params(dt, Vec2::new(0.0, -9.81)),
+        table(0.3, 0.5, 0.0),
+    )
+    .unwrap();
+    let wall = world
+        .add_wall(Wall::fixed(
+            "plate",
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.1, 0.0),
+            0,
+        ))
+        .unwrap();
+    for k in 0..2 {
+        let x = Vec2::new(0.05 + 2.0 * R * k as f64, R);
+        world
+            .add_driven_disc(DiscInit::at_rest(x, R, 0), wall)
+            .unwrap();
+    }
+    let x = Vec2::new(0.05 + R, R + 3f64.sqrt() * R);
+    world.add_disc(DiscInit::at_rest(x, R, 0)).unwrap();
+    for _ in 0..50_000 {
+        world.step().unwrap();
+    }
+    let (f, _) = world.driven_forces();
+    let weight = disc_mass(R) * 9.81;
+    assert!(f[wall].x.abs() < 1e-9 * weight, "{:?}", f[wall]);
+    assert!(
+        rel(-f[wall].y, weight) < 1e-6,
+        "{:?} against {weight}",
+        f[wall]
+    );
+    // The plate itself is touched by no disc: driven discs do not touch their wall.
+    assert_eq!(world.walls().force[wall], Vec2::ZERO);
+}

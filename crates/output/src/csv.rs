@@ -11,7 +11,10 @@
 //! `max_overlap_ratio` (dimensionless), `stress_xx`, `stress_xy`, `stress_yy` (N/m, the
 //! domain's mean stress, tension positive, NaN without a `[domain]`), `granular_temperature`
 //! (m²/s²; both from [`dem2d_engine::cell_stress`]), then `force_x_<wall>`, `force_y_<wall>` (N) for each
-//! wall, the force the discs exert on it, wall names sanitised by [`sanitize_names`].
+//! wall, the force the discs exert on it, wall names sanitised by [`sanitize_names`]; then, for
+//! each wall that drives discs (`moves_with`), `force_x_<wall>_discs`, `force_y_<wall>_discs`
+//! (N) and `torque_<wall>_discs` (N·m, about the wall's centre of rotation, or its start point
+//! for a translating wall): what the free discs exert on the discs it drives.
 
 use crate::atomic::write_atomic;
 use crate::error::OutputError;
@@ -71,10 +74,21 @@ pub fn sanitize_names<S: AsRef<str>>(names: &[S]) -> Vec<String> {
 
 /// The header row for walls named `names` (already sanitised).
 pub fn header(names: &[String]) -> Vec<String> {
+    header_with_groups(names, &[])
+}
+
+/// The header row for walls named `names` and groups of driven discs named after the walls
+/// `groups` that drive them (both sanitised).
+pub fn header_with_groups(names: &[String], groups: &[String]) -> Vec<String> {
     let mut h: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
     for n in names {
         h.push(format!("force_x_{n}"));
         h.push(format!("force_y_{n}"));
+    }
+    for g in groups {
+        h.push(format!("force_x_{g}_discs"));
+        h.push(format!("force_y_{g}_discs"));
+        h.push(format!("torque_{g}_discs"));
     }
     h
 }
@@ -85,18 +99,29 @@ pub struct CsvWriter {
     path: PathBuf,
     out: BufWriter<std::fs::File>,
     walls: usize,
+    groups: usize,
 }
 
 impl CsvWriter {
     /// Creates (replaces) `path` holding the header for walls named `names` (sanitised),
     /// written atomically, and opens it for appending rows.
     pub fn create(path: &Path, names: &[String]) -> Result<Self, OutputError> {
-        write_atomic(path, format!("{}\n", header(names).join(",")).as_bytes())?;
-        Self::append(path, names.len())
+        Self::create_with_groups(path, names, &[])
     }
 
-    /// Opens an existing `path` with `walls` wall columns for appending rows.
-    fn append(path: &Path, walls: usize) -> Result<Self, OutputError> {
+    /// As [`Self::create`], with the columns of the driven groups of walls `groups`.
+    pub fn create_with_groups(
+        path: &Path,
+        names: &[String],
+        groups: &[String],
+    ) -> Result<Self, OutputError> {
+        let h = header_with_groups(names, groups);
+        write_atomic(path, format!("{}\n", h.join(",")).as_bytes())?;
+        Self::append(path, names.len(), groups.len())
+    }
+
+    /// Opens an existing `path` with `walls` wall and `groups` group columns for appending.
+    fn append(path: &Path, walls: usize, groups: usize) -> Result<Self, OutputError> {
         let f = std::fs::OpenOptions::new()
             .append(true)
             .open(path)
@@ -105,6 +130,7 @@ impl CsvWriter {
             path: path.to_path_buf(),
             out: BufWriter::new(f),
             walls,
+            groups,
         })
     }
 
@@ -118,8 +144,18 @@ impl CsvWriter {
         names: &[String],
         time: f64,
     ) -> Result<(Self, Vec<Vec<f64>>), OutputError> {
+        Self::resume_with_groups(path, names, &[], time)
+    }
+
+    /// As [`Self::resume`], with the columns of the driven groups of walls `groups`.
+    pub fn resume_with_groups(
+        path: &Path,
+        names: &[String],
+        groups: &[String],
+        time: f64,
+    ) -> Result<(Self, Vec<Vec<f64>>), OutputError> {
         let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
-        let head = header(names).join(",");
+        let head = header_with_groups(names, groups).join(",");
         let mut lines = complete_lines(&text);
         match lines.next() {
             Some(h) if h.trim_end() == head => {}
@@ -137,7 +173,8 @@ impl CsvWriter {
             if line.trim().is_empty() {
                 continue;
             }
-            let row = parse_row(path, line, k + 2, BASE_COLUMNS.len() + 2 * names.len())?;
+            let columns = BASE_COLUMNS.len() + 2 * names.len() + 3 * groups.len();
+            let row = parse_row(path, line, k + 2, columns)?;
             if row[0] > time {
                 break;
             }
@@ -146,7 +183,7 @@ impl CsvWriter {
             rows.push(row);
         }
         write_atomic(path, kept.as_bytes())?;
-        Ok((Self::append(path, names.len())?, rows))
+        Ok((Self::append(path, names.len(), groups.len())?, rows))
     }
 
     fn write_line(&mut self, line: &str) -> Result<(), OutputError> {
@@ -157,6 +194,27 @@ impl CsvWriter {
 
     /// Appends the row of `s` with the wall forces `forces` (N), and flushes.
     pub fn row(&mut self, s: &StepSummary, forces: &[Vec2]) -> Result<(), OutputError> {
+        self.row_with_groups(s, forces, &[])
+    }
+
+    /// Appends the row of `s` with the wall forces `forces` (N) and each driven group's force
+    /// (N) and torque (N·m), and flushes.
+    pub fn row_with_groups(
+        &mut self,
+        s: &StepSummary,
+        forces: &[Vec2],
+        groups: &[(Vec2, f64)],
+    ) -> Result<(), OutputError> {
+        if groups.len() != self.groups {
+            return Err(OutputError::format(
+                &self.path,
+                format!(
+                    "{} driven groups for {} group columns",
+                    groups.len(),
+                    self.groups
+                ),
+            ));
+        }
         if forces.len() != self.walls {
             return Err(OutputError::format(
                 &self.path,
@@ -187,6 +245,11 @@ impl CsvWriter {
         for f in forces {
             cells.push(fmt_f64(f.x));
             cells.push(fmt_f64(f.y));
+        }
+        for (f, t) in groups {
+            cells.push(fmt_f64(f.x));
+            cells.push(fmt_f64(f.y));
+            cells.push(fmt_f64(*t));
         }
         let line = cells.join(",");
         self.write_line(&line)

@@ -2,13 +2,13 @@
 
 use crate::atomic::{temp_target, write_atomic};
 use crate::contacts::{contact_records, contacts_vtp_bytes};
-use crate::csv::{header, sanitize_names, CsvWriter};
+use crate::csv::{header_with_groups, sanitize_names, CsvWriter};
 use crate::error::OutputError;
 use crate::plots::{write_series_plots, Series};
 use crate::pvd::{read_pvd, write_pvd};
 use crate::vtp::{vtp_bytes, WallSegment};
 use crate::vtu::{vtu_bytes, SnapshotData};
-use dem2d_engine::{DiscKind, Partner, StepSummary, World};
+use dem2d_engine::{DiscKind, Partner, StepSummary, Vec2, World};
 use std::path::{Path, PathBuf};
 
 /// File names inside a run directory, for scripts and for `dem2d render`.
@@ -101,6 +101,19 @@ pub struct RunOutput {
     wall_snapshots: Vec<(f64, String)>,
     walls_move: bool,
     series: Series,
+    /// The walls that drive discs, in wall order: their groups' columns in the time series.
+    drivers: Vec<usize>,
+}
+
+/// The indices of the walls that drive at least one disc, ascending.
+fn driving_walls(world: &World) -> Vec<usize> {
+    let mut drives = vec![false; world.walls().len()];
+    for k in &world.particles().kind {
+        if let DiscKind::Driven { wall, .. } = k {
+            drives[*wall as usize] = true;
+        }
+    }
+    (0..drives.len()).filter(|&k| drives[k]).collect()
 }
 
 impl RunOutput {
@@ -118,7 +131,11 @@ impl RunOutput {
             &vtp_bytes(&walls, world.time()),
         )?;
         let wall_names: Vec<&str> = walls.iter().map(|w| w.name.as_str()).collect();
-        let csv = CsvWriter::create(&dir.join(names::TIMESERIES), &sanitize_names(&wall_names))?;
+        let wall_names = sanitize_names(&wall_names);
+        let drivers = driving_walls(world);
+        let groups: Vec<String> = drivers.iter().map(|&k| wall_names[k].clone()).collect();
+        let csv =
+            CsvWriter::create_with_groups(&dir.join(names::TIMESERIES), &wall_names, &groups)?;
         write_pvd(&dir.join(names::PARTICLES_PVD), &[])?;
         write_pvd(&dir.join(names::CONTACTS_PVD), &[])?;
         let walls_move = world.walls().any_moving();
@@ -128,6 +145,7 @@ impl RunOutput {
         Ok(Self {
             dir: dir.to_path_buf(),
             csv,
+            drivers,
             snapshots: Vec::new(),
             contact_snapshots: Vec::new(),
             wall_snapshots: Vec::new(),
@@ -164,16 +182,18 @@ impl RunOutput {
         let walls = wall_segments(world);
         let wall_names: Vec<&str> = walls.iter().map(|w| w.name.as_str()).collect();
         let wall_names = sanitize_names(&wall_names);
+        let drivers = driving_walls(world);
+        let groups: Vec<String> = drivers.iter().map(|&k| wall_names[k].clone()).collect();
         let csv_path = dir.join(names::TIMESERIES);
         let mut series = Series::default();
         let csv = if csv_path.exists() {
-            let (csv, rows) = CsvWriter::resume(&csv_path, &wall_names, time)?;
-            if let Some(s) = Series::from_table(&header(&wall_names), &rows) {
+            let (csv, rows) = CsvWriter::resume_with_groups(&csv_path, &wall_names, &groups, time)?;
+            if let Some(s) = Series::from_table(&header_with_groups(&wall_names, &groups), &rows) {
                 series = s;
             }
             csv
         } else {
-            CsvWriter::create(&csv_path, &wall_names)?
+            CsvWriter::create_with_groups(&csv_path, &wall_names, &groups)?
         };
         let snapshots = kept_entries(&dir.join(names::PARTICLES_PVD), time, usize::MAX)?;
         let n = snapshots.len();
@@ -198,6 +218,7 @@ impl RunOutput {
             wall_snapshots,
             walls_move,
             series,
+            drivers,
         })
     }
 
@@ -238,7 +259,17 @@ impl RunOutput {
     /// (the state at `summary.time`) and the force on each wall during the last step
     /// (`world.walls().force`).
     pub fn record_row(&mut self, world: &World, summary: &StepSummary) -> Result<(), OutputError> {
-        self.csv.row(summary, &world.walls().force)?;
+        let (f, t) = world.driven_forces();
+        let groups: Vec<(Vec2, f64)> = (self.drivers.iter())
+            .map(|&k| {
+                (
+                    f.get(k).copied().unwrap_or(Vec2::ZERO),
+                    t.get(k).copied().unwrap_or(0.0),
+                )
+            })
+            .collect();
+        self.csv
+            .row_with_groups(summary, &world.walls().force, &groups)?;
         self.series.push(summary);
         Ok(())
     }
