@@ -830,7 +830,9 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         import_ranges.push(start..discs.len());
     }
     let n_imported = discs.len();
-    let mut hold = vec![Hold::Free; n_imported];
+    let mut hold: Vec<Hold> = (imported.iter().flat_map(|imp| &imp.fixed))
+        .map(|&f| if f { Hold::Fixed } else { Hold::Free })
+        .collect();
     for (i, d) in raw.discs.iter().enumerate() {
         let moving = match (d.velocity, d.omega) {
             (Some(_), _) => Some("velocity"),

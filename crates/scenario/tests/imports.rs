@@ -195,3 +195,42 @@ fn csv_round_trips_and_import_options_apply() {
     assert_eq!(again.discs, t.discs);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn csv_fixed_column_makes_fixed_discs_that_never_move() {
+    let dir = temp("csv-fixed");
+    let file = dir.join("discs.csv");
+    // A floor of three fixed discs and one free disc dropped onto them.
+    let mut rows: Vec<DiscRow> = (0..3)
+        .map(|k| DiscRow {
+            x: 0.1 + 0.01 * k as f64,
+            y: 0.005,
+            radius: 0.005,
+            vx: 0.0,
+            vy: 0.0,
+            omega: 0.0,
+            material: Some("glass".into()),
+            fixed: true,
+            line: 0,
+        })
+        .collect();
+    rows.push(DiscRow {
+        x: 0.115,
+        y: 0.02,
+        fixed: false,
+        ..rows[0].clone()
+    });
+    write_discs_csv(&file, &rows).unwrap();
+    let import = format!("[[imports]]\ncsv = \"{}\"\n", file.display());
+    let mut w = world(&format!("{PHYSICS}{import}"));
+    let kinds: Vec<bool> = w.particles().kind.iter().map(|k| k.is_held()).collect();
+    assert_eq!(kinds, [true, true, true, false]);
+    let before: Vec<_> = w.particles().position[..3].to_vec();
+    steps(&mut w, 5000);
+    assert_eq!(&w.particles().position[..3], &before[..]);
+    assert!(
+        w.particles().position[3].y < 0.02 - 1e-3,
+        "the free disc fell"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

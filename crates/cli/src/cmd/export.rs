@@ -1,5 +1,5 @@
 //! `dem2d export`: the final state of a finished run as a CSV table of discs, the format
-//! `[[imports]] csv = "FILE"` reads (columns x, y, radius, vx, vy, omega, material).
+//! `[[imports]] csv = "FILE"` reads (columns x, y, radius, vx, vy, omega, material, and fixed when a disc is fixed or driven).
 
 use crate::args::ExportArgs;
 use crate::{ExitCode, Failure};
@@ -13,7 +13,8 @@ pub fn export(a: &ExportArgs) -> Result<(), Failure> {
     let rows: Vec<DiscRow> = f
         .discs
         .iter()
-        .map(|(_, d)| DiscRow {
+        .zip(&f.fixed)
+        .map(|((_, d), &fixed)| DiscRow {
             x: d.position.x,
             y: d.position.y,
             radius: d.radius,
@@ -21,7 +22,7 @@ pub fn export(a: &ExportArgs) -> Result<(), Failure> {
             vy: d.velocity.y,
             omega: d.omega,
             material: f.materials.get(d.material).cloned(),
-            fixed: false,
+            fixed: fixed != 0, // a driven disc is written as fixed, where it is now
             line: 0,
         })
         .collect();

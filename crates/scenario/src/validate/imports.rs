@@ -23,7 +23,7 @@ use crate::schema::ImportFile;
 use dem2d_checkpoint::{latest_checkpoint, read_checkpoint};
 use dem2d_engine::contact::geometry::distance_squared_to_segment;
 use dem2d_engine::contact::store::{PairList, WallContactList};
-use dem2d_engine::{Aabb, DiscInit, NormalForceMode, Vec2, Wall, WorldState};
+use dem2d_engine::{Aabb, DiscInit, DiscKind, NormalForceMode, Vec2, Wall, WorldState};
 use std::path::Path;
 
 /// The contact history and bookkeeping carried from a checkpoint (see the module docs).
@@ -66,6 +66,8 @@ pub struct Carried {
 /// The discs of one import, before their checks.
 pub(crate) struct Imported {
     pub discs: Vec<DiscInit>,
+    /// Which of them are fixed (a `fixed` column of 1, or a fixed disc of the run).
+    pub fixed: Vec<bool>,
     /// Where each disc comes from, for messages: a file's line, or a run's disc id.
     pub labels: Vec<String>,
     /// The fraction of the smaller radius two of them, or one and a wall, may overlap.
@@ -101,7 +103,7 @@ pub(crate) fn read_import(
         .as_ref()
         .map(|m| v.material(&key("material"), m))
         .transpose()?;
-    let (mut discs, mut labels, state) = match (&imp.run, &imp.csv) {
+    let (mut discs, mut labels, state, mut fixed) = match (&imp.run, &imp.csv) {
         (Some(_), Some(_)) | (None, None) => {
             return Err(v.err(
                 &format!("imports[{i}]"),
@@ -127,8 +129,9 @@ pub(crate) fn read_import(
             read_run(v, &key("run"), Path::new(dir))?
         }
         (None, Some(file)) => {
-            let (discs, labels) = read_csv(v, &key("csv"), Path::new(file), default_material)?;
-            (discs, labels, None)
+            let (discs, labels, fixed) =
+                read_csv(v, &key("csv"), Path::new(file), default_material)?;
+            (discs, labels, None, fixed)
         }
     };
     let zero = imp.zero_velocities.unwrap_or(false);
@@ -153,6 +156,8 @@ pub(crate) fn read_import(
     discs.retain(|_| *it.next().unwrap_or(&false));
     let mut it = keep.iter();
     labels.retain(|_| *it.next().unwrap_or(&false));
+    let mut it = keep.iter();
+    fixed.retain(|_| *it.next().unwrap_or(&false));
     if discs.is_empty() {
         return Err(v.err(
             &key(if region.is_some() { "region" } else { "run" }),
@@ -162,6 +167,7 @@ pub(crate) fn read_import(
     }
     Ok(Imported {
         discs,
+        fixed,
         labels,
         tolerance,
         state: state.map(|s| (s, map, shift)),
@@ -169,7 +175,7 @@ pub(crate) fn read_import(
 }
 
 /// The discs of a run's final state: its newest checkpoint, else its newest snapshot.
-type RunDiscs = (Vec<DiscInit>, Vec<String>, Option<WorldState>);
+type RunDiscs = (Vec<DiscInit>, Vec<String>, Option<WorldState>, Vec<bool>);
 
 /// The final state of a finished dem2d run, as [`read_final_state`] finds it.
 #[derive(Debug, Clone)]
@@ -182,6 +188,9 @@ pub struct FinalState {
     pub discs: Vec<(u32, DiscInit)>,
     /// The complete state, when read from a checkpoint.
     pub state: Option<WorldState>,
+    /// Per disc: 0 free, 1 fixed, 2 driven by a wall (all 0 from a snapshot written without
+    /// the `fixed` array).
+    pub fixed: Vec<u8>,
 }
 
 /// The final state of the run in output folder `dir`: its newest checkpoint
@@ -212,11 +221,19 @@ pub fn read_final_state(dir: &Path) -> Result<FinalState, String> {
                 (p.id[k], d)
             })
             .collect();
+        let fixed = (p.kind.iter())
+            .map(|k| match k {
+                DiscKind::Free => 0,
+                DiscKind::Fixed => 1,
+                DiscKind::Driven { .. } => 2,
+            })
+            .collect();
         return Ok(FinalState {
             source: path,
             materials: state.materials.iter().map(|m| m.name.clone()).collect(),
             discs,
             state: Some(state),
+            fixed,
         });
     }
     let snapshot = newest_snapshot(dir).ok_or_else(|| {
@@ -247,11 +264,17 @@ pub fn read_final_state(dir: &Path) -> Result<FinalState, String> {
         };
         discs.push((s.id[k], d));
     }
+    let fixed = if s.fixed.is_empty() {
+        vec![0; s.len()]
+    } else {
+        s.fixed.clone()
+    };
     Ok(FinalState {
         source: snapshot,
         materials,
         discs,
         state: None,
+        fixed,
     })
 }
 
@@ -266,14 +289,25 @@ fn read_run(v: &V<'_>, key: &str, dir: &Path) -> Result<RunDiscs, ScenarioError>
     let map = material_map(v, key, &f.materials, &f.source)?;
     let mut discs = Vec::with_capacity(f.discs.len());
     let mut labels = Vec::with_capacity(f.discs.len());
-    for (id, d) in &f.discs {
+    for (k, (id, d)) in f.discs.iter().enumerate() {
+        if f.fixed[k] == 2 {
+            return Err(v.err(
+                key,
+                format!(
+                    "disc id {id} of {} moves with a wall: driven discs are not imported",
+                    f.source.display()
+                ),
+                "a run without `moves_with` discs (fixed and free discs are imported)",
+            ));
+        }
         discs.push(DiscInit {
             material: map[d.material],
             ..*d
         });
         labels.push(format!("disc id {id} of {}", f.source.display()));
     }
-    Ok((discs, labels, f.state))
+    let fixed = f.fixed.iter().map(|&k| k == 1).collect();
+    Ok((discs, labels, f.state, fixed))
 }
 
 /// The snapshot with the highest number in `dir`.
@@ -349,7 +383,7 @@ fn read_csv(
     key: &str,
     path: &Path,
     default_material: Option<usize>,
-) -> Result<(Vec<DiscInit>, Vec<String>), ScenarioError> {
+) -> Result<(Vec<DiscInit>, Vec<String>, Vec<bool>), ScenarioError> {
     let rows = dem2d_output::read_discs_csv(path).map_err(|e| {
         v.err(
             key,
@@ -361,13 +395,6 @@ fn read_csv(
     let mut discs = Vec::with_capacity(rows.len());
     for r in &rows {
         let row = || format!("{}, line {}", path.display(), r.line);
-        if r.fixed {
-            return Err(v.err(
-                key,
-                format!("{}: fixed = 1, but this build has no fixed discs", row()),
-                "fixed = 0 (or no `fixed` column)",
-            ));
-        }
         let material = match (&r.material, default_material) {
             (Some(name), _) => v.names.iter().position(|m| m == name).ok_or_else(|| {
                 v.err(
@@ -399,7 +426,8 @@ fn read_csv(
     let labels = (rows.iter())
         .map(|r| format!("{} line {}", path.display(), r.line))
         .collect();
-    Ok((discs, labels))
+    let fixed = rows.iter().map(|r| r.fixed).collect();
+    Ok((discs, labels, fixed))
 }
 
 /// Checks the imported discs `range` of `discs` against each other (through `grid`, which
