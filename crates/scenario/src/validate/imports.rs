@@ -378,12 +378,15 @@ fn material_map(
         .collect()
 }
 
+/// The discs of a CSV table, their labels (file and line) and which are fixed.
+type CsvDiscs = (Vec<DiscInit>, Vec<String>, Vec<bool>);
+
 fn read_csv(
     v: &V<'_>,
     key: &str,
     path: &Path,
     default_material: Option<usize>,
-) -> Result<(Vec<DiscInit>, Vec<String>, Vec<bool>), ScenarioError> {
+) -> Result<CsvDiscs, ScenarioError> {
     let rows = dem2d_output::read_discs_csv(path).map_err(|e| {
         v.err(
             key,
