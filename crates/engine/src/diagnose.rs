@@ -30,10 +30,15 @@ impl EnergyWatch {
     }
 
     /// Checks one summary. Worlds with an active source, a moving wall or an adhesive contact
-    /// model are not checked (they may gain energy legitimately).
+    /// model are not checked (they may gain energy legitimately), nor those with gravity along
+    /// a periodic axis (a chute: the potential energy −m g·x jumps when a disc is brought back
+    /// into the cell).
     pub fn check(&mut self, world: &World, s: &StepSummary) -> Result<(), Box<Diagnosis>> {
+        let (g, per) = (world.params().gravity, &world.params().periodic);
         // Adhesion releases energy that the summary does not count (its potential).
-        let supplied = world.walls().any_moving()
+        let supplied = (per.x && g.x != 0.0)
+            || (per.y && g.y != 0.0)
+            || world.walls().any_moving()
             || world.materials().has_adhesion()
             || world
                 .sources()

@@ -228,6 +228,7 @@ fn sweep<const WANT: bool>(inp: &SweepInput, m: GeneralMut) -> SweepStats {
             w_r: m.omega[i] * r,
             r,
             m: inp.mass[i],
+            inv_m: inp.inv_mass[i],
             mat: inp.material[i],
         };
         let (mut f_row, mut t_row, mut m_row) = (Vec2::ZERO, 0.0, 0.0);

@@ -601,6 +601,14 @@ pub struct DiscFile {
     pub radius: f64,
     /// Material name.
     pub material: String,
+    /// `true`: the discs never move (a rough floor or wall of glued grains). Default false;
+    /// excludes `moves_with`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed: Option<bool>,
+    /// Name of a wall whose motion (translation, rotation, servo) the discs follow rigidly.
+    /// Default none; excludes `fixed = true`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moves_with: Option<String>,
 }
 
 /// Lattice kind.
@@ -648,6 +656,14 @@ pub struct LatticeFile {
     /// Default: the lattice's index.
     #[serde(default, deserialize_with = "whole::opt_u64")]
     pub seed: Option<u64>,
+    /// `true`: the discs never move (a rough floor or wall of glued grains). Default false;
+    /// excludes `moves_with`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed: Option<bool>,
+    /// Name of a wall whose motion (translation, rotation, servo) the discs follow rigidly.
+    /// Default none; excludes `fixed = true`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moves_with: Option<String>,
 }
 
 /// `[[fills]]`: random non-overlapping discs in a rectangle.
@@ -679,6 +695,14 @@ pub struct FillFile {
     /// Random placements tried per disc before giving up. Default 1000.
     #[serde(default, deserialize_with = "whole::opt_u32")]
     pub attempts: Option<u32>,
+    /// `true`: the discs never move (a rough floor or wall of glued grains). Default false;
+    /// excludes `moves_with`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed: Option<bool>,
+    /// Name of a wall whose motion (translation, rotation, servo) the discs follow rigidly.
+    /// Default none; excludes `fixed = true`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moves_with: Option<String>,
 }
 
 /// `[[sources]]`: an inlet.
