@@ -80,11 +80,9 @@ pub(crate) fn advance<const WANT: bool>(
     *omega = w_new;
     *x = x_new;
     *theta += w_new * inp.dt;
-    // The displacement since the last build, less the Lees–Edwards cell's affine flow
-    // (`affine` = 0 otherwise: subtracting ±0 leaves every value as it was).
-    let at_build = inp.x_build[i];
-    let flow = Vec2::new(inp.affine * (at_build.y - inp.affine_y_mid), 0.0);
-    let disp2 = (x_new - at_build - flow).length_squared();
+    // The displacement since the last build (in a Lees–Edwards cell `x_build` has been moved
+    // along the affine flow: see `World::sweep`).
+    let disp2 = (x_new - inp.x_build[i]).length_squared();
     // Plain comparisons (one instruction each): a NaN is caught by `finite_check` instead.
     st.max_disp2 = fmax(st.max_disp2, disp2);
     st.max_speed2 = fmax(st.max_speed2, v_new.length_squared());

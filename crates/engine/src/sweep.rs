@@ -61,11 +61,6 @@ pub(crate) struct SweepInput<'a> {
     pub inv_inertia: &'a [f64],
     pub material: &'a [u16],
     pub x_build: &'a [Vec2],
-    /// γ̇ (t_{N+1} − t_build) (dimensionless) and y_mid (m) of a Lees–Edwards cell: the skin
-    /// test measures displacements from the affine flow (γ̇ (y − y_mid) t, 0), which moves
-    /// neighbours apart by at most γ̇ · cut-off · t. Zero without shear.
-    pub affine: f64,
-    pub affine_y_mid: f64,
     /// Pair list rows and second discs.
     pub first: &'a [u32],
     pub j: &'a [u32],

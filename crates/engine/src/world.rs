@@ -164,6 +164,9 @@ pub struct World {
     build_offset: f64,
     /// 2 R_max + skin at the last build (m): the reach of a candidate pair.
     build_reach: f64,
+    /// Lees–Edwards: the positions of the last build carried along the affine flow to the end
+    /// of the step (scratch, refilled every step).
+    x_affine: Vec<Vec2>,
     /// Per wall: whether it spans the periodic cell along x, along y (it is then an infinite
     /// line along that axis), and the end points the contact law and the broad phase use.
     wall_span: Vec<[bool; 2]>,
@@ -273,6 +276,7 @@ impl World {
             build_step: 0,
             build_offset: 0.0,
             build_reach: 0.0,
+            x_affine: Vec::new(),
             wall_span: Vec::new(),
             wall_p_eff: Vec::new(),
             wall_q_eff: Vec::new(),
@@ -1007,12 +1011,23 @@ impl World {
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let offset = self.image_offset();
-        let (affine, affine_y_mid) = match &self.boundary {
-            Some(b) if b.sheared() => (
-                b.shear_rate * ((self.step + 1 - self.build_step) as f64 * self.params.dt),
-                0.5 * (b.lo.y + b.hi.y),
-            ),
-            _ => (0.0, 0.0),
+        // In a Lees–Edwards cell the skin test measures displacements from the affine flow
+        // (γ̇ (y − y_mid) t, 0): the positions of the last build carried along it to t_{N+1}
+        // (one pass over the discs, sheared cells only; the open path reads `x_build`).
+        if let Some(b) = self.boundary.filter(|b| b.sheared()) {
+            let a = b.shear_rate * ((self.step + 1 - self.build_step) as f64 * self.params.dt);
+            let y_mid = 0.5 * (b.lo.y + b.hi.y);
+            self.x_affine.clear();
+            self.x_affine.extend(
+                self.x_build
+                    .iter()
+                    .map(|x| Vec2::new(x.x + a * (x.y - y_mid), x.y)),
+            );
+        }
+        let x_build = if self.boundary.is_some_and(|b| b.sheared()) {
+            &self.x_affine
+        } else {
+            &self.x_build
         };
         let (wall_p, wall_q) = if self.boundary.is_some() {
             (&self.wall_p_eff, &self.wall_q_eff)
@@ -1039,9 +1054,7 @@ impl World {
             inv_mass: &p.inv_mass,
             inv_inertia: &p.inv_inertia,
             material: &p.material,
-            x_build: &self.x_build,
-            affine,
-            affine_y_mid,
+            x_build,
             first: &self.pairs.first,
             j: &self.pairs.j,
             wall_first: &wc.first,
@@ -1194,10 +1207,8 @@ impl World {
             inv_mass: &p.inv_mass,
             inv_inertia: &p.inv_inertia,
             material: &p.material,
-            x_build: &self.x_build,
             // No shear: the general models are refused with periodic boundaries.
-            affine: 0.0,
-            affine_y_mid: 0.0,
+            x_build: &self.x_build,
             first: &self.pairs.first,
             j: &self.pairs.j,
             wall_first: &wc.first,
