@@ -59,7 +59,13 @@ impl RunFields {
         };
         // Profiles average over the region the discs occupy, `fields.region` (by default the
         // box of the walls, the initial discs and the sources' regions).
+        // Along a periodic axis the grid covers the cell exactly once: average over all of it.
+        let periodic_across = cell.as_ref().is_some_and(|c| match profile {
+            Some(Axis::X) => c.y,
+            _ => c.x,
+        });
         let across = match profile {
+            _ if periodic_across => Across::Grid,
             Some(Axis::X) => Across::Occupied {
                 from: s.region.min.y,
                 to: s.region.max.y,

@@ -525,8 +525,16 @@ pub fn prepare(dir: &Path, cfg: &PostFieldsConfig) -> Result<Prepared, PostError
         Some(cell) => cell.grid(lo - Vec2::splat(c), hi + Vec2::splat(c), spacing),
         None => Grid::covering(lo - Vec2::splat(c), hi + Vec2::splat(c), spacing),
     };
+    // Along a periodic axis the grid covers the cell exactly once: the profile averages over it.
+    let periodic_across = |profile: Option<Axis>| {
+        cell.as_ref().is_some_and(|c| match profile {
+            Some(Axis::X) => c.y,
+            _ => c.x,
+        })
+    };
     let across = match (cfg.region, cfg.profile) {
         (Some((from, to)), _) => Across::Nodes { from, to },
+        (None, profile) if periodic_across(profile) => Across::Grid,
         (None, Some(Axis::X)) if disc_lo.is_finite() => Across::Occupied {
             from: disc_lo.y,
             to: disc_hi.y,

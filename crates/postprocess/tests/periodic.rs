@@ -67,7 +67,8 @@ fn sheared_layer() -> World {
 /// Columns of a CSV by name.
 fn csv_columns(path: &Path, names: &[&str]) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
+    // A profile CSV opens with a `#` line saying what was averaged.
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let idx: Vec<usize> = names
         .iter()
