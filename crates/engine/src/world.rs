@@ -1457,6 +1457,12 @@ impl World {
                 keep[i] = false;
             }
         }
+        self.retain_discs(&keep);
+    }
+
+    /// Keeps the discs with `keep[i]` (sinks, scripts): the contacts of the others are
+    /// renumbered with their history, and the next step rebuilds the neighbour lists.
+    pub(crate) fn retain_discs(&mut self, keep: &[bool]) {
         let mut map = vec![u32::MAX; keep.len()];
         let mut n = 0u32;
         for (i, &k) in keep.iter().enumerate() {
@@ -1465,7 +1471,7 @@ impl World {
                 n += 1;
             }
         }
-        self.particles.retain(&keep);
+        self.particles.retain(keep);
         self.pairs.remap(&map, n as usize);
         self.wall_contacts.remap(&map, n as usize);
         self.images.remap(&map);

@@ -241,23 +241,8 @@ impl World {
         if removed == 0 {
             return Ok(0);
         }
-        let mut map = vec![u32::MAX; keep.len()];
-        let mut n = 0u32;
-        for (i, &k) in keep.iter().enumerate() {
-            if k {
-                map[i] = n;
-                n += 1;
-            }
-        }
-        self.particles.retain(&keep);
-        self.pairs.remap(&map, n as usize);
-        self.wall_contacts.remap(&map, n as usize);
-        self.images.remap(&map);
-        self.x_build.clear();
-        self.x_build.extend_from_slice(&self.particles.position);
-        self.build_box = None;
+        self.retain_discs(&keep);
         self.r_min = self.particles.min_radius();
-        self.needs_rebuild = true;
         Ok(removed)
     }
 
