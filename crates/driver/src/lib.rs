@@ -23,6 +23,7 @@ pub mod interrupt;
 pub mod progress;
 pub mod run;
 mod schedule;
+pub mod setup;
 
 pub use failure::{ExitCode, Failure};
 pub use guard::run_folder_contents;
@@ -32,5 +33,16 @@ pub use run::{Run, RunOptions, Stop, CHECKPOINTS, ENERGY_TOLERANCE};
 /// Loads and validates a scenario file with `--set` overrides; any refusal is an input
 /// error (exit 2).
 pub fn load(path: &std::path::Path, set: &[String]) -> Result<dem2d_scenario::Scenario, Failure> {
-    dem2d_scenario::load(path, set).map_err(|e| Failure::new(ExitCode::Input, e))
+    load_reporting(path, set, false)
+}
+
+/// [`load`], showing the progress of long set-up work on stderr unless `quiet`
+/// ([`setup::reporter`]).
+pub fn load_reporting(
+    path: &std::path::Path,
+    set: &[String],
+    quiet: bool,
+) -> Result<dem2d_scenario::Scenario, Failure> {
+    dem2d_scenario::load_with_progress(path, set, setup::reporter(quiet))
+        .map_err(|e| Failure::new(ExitCode::Input, e))
 }

@@ -43,11 +43,13 @@ pub mod load;
 mod models;
 pub mod paths;
 mod periodic;
+pub mod progress;
 pub mod schema;
 pub mod validate;
 
 pub use build::{build_world, resolved_toml};
 pub use error::{Origin, ScenarioError};
+pub use progress::SetupProgress;
 pub use schema::ScenarioFile;
 pub use validate::{
     read_final_state, FieldsSettings, FinalState, OutputSettings, Scenario, OVERLAP_TOLERANCE,
@@ -58,6 +60,16 @@ use std::path::Path;
 /// Reads and validates the scenario file at `path`, applying the `--set key=value`
 /// `overrides` in order.
 pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, ScenarioError> {
+    load_with_progress(path, overrides, SetupProgress::default())
+}
+
+/// [`load`], reporting long set-up work (random fills, overlap checks of many discs) to
+/// `progress` as it goes.
+pub fn load_with_progress(
+    path: &Path,
+    overrides: &[String],
+    progress: SetupProgress,
+) -> Result<Scenario, ScenarioError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
         file: file.clone(),
@@ -66,7 +78,9 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, ScenarioError
         problem: format!("cannot read the file: {e}"),
         allowed: "a readable UTF-8 TOML file".into(),
     })?;
-    parse_str(&text, &file, overrides)
+    let (raw, mut ctx) = load::read_file(&text, &file, overrides)?;
+    ctx.progress = progress;
+    validate::validate(&raw, ctx)
 }
 
 /// Validates scenario `text`; `file` names it in messages and gives the default output

@@ -14,6 +14,8 @@ pub struct Context {
     pub file: String,
     spans: SpanMap,
     overrides: Vec<(Vec<Seg>, String)>,
+    /// Where long set-up work is reported (nowhere by default).
+    pub progress: crate::SetupProgress,
 }
 
 impl Context {

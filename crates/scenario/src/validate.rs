@@ -14,7 +14,8 @@ use dem2d_engine::{
     MassModel, Material, MaterialModel, MaterialTable, ModelChoice, NormalForceMode, Params, Rng,
     Sink, SizeDistribution, Source, Vec2, Wall, WallMotion,
 };
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
+use std::sync::Arc;
 
 mod imports;
 mod motion;
@@ -103,7 +104,7 @@ pub struct Scenario {
     /// Initial discs: `[[discs]]`, then `[[lattices]]`, then `[[fills]]`.
     pub discs: Vec<DiscInit>,
     /// Which entry of the file made each initial disc, e.g. `lattices[0]`.
-    pub disc_origin: Vec<String>,
+    pub disc_origin: Vec<Arc<str>>,
     /// How each of `discs` moves: free, fixed, or with a wall (`fixed`, `moves_with`).
     pub disc_hold: Vec<Hold>,
     /// The contact history carried by the first `[[imports]]` entry from a checkpoint, for
@@ -411,7 +412,7 @@ impl V<'_> {
 /// Uniform hash grid of disc indices, for overlap checks and random fills.
 struct Grid {
     cell: f64,
-    cells: HashMap<(i64, i64), Vec<u32>>,
+    cells: FxHashMap<(i64, i64), Vec<u32>>,
     /// The periodic cell: queries also look at the images of the point.
     boundary: Option<Boundary>,
 }
@@ -424,7 +425,7 @@ impl Grid {
             } else {
                 1.0
             },
-            cells: HashMap::new(),
+            cells: FxHashMap::default(),
             boundary: None,
         }
     }
@@ -889,12 +890,12 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
 
     // ----- initial discs -----
     let mut discs: Vec<DiscInit> = Vec::new();
-    let mut origin: Vec<String> = Vec::new();
+    let mut origin: Vec<Arc<str>> = Vec::new();
     let mut import_ranges = Vec::new();
     for (i, imp) in imported.iter().enumerate() {
         let start = discs.len();
         discs.extend_from_slice(&imp.discs);
-        origin.resize(discs.len(), format!("imports[{i}]"));
+        origin.resize(discs.len(), Arc::from(format!("imports[{i}]")));
         import_ranges.push(start..discs.len());
     }
     let n_imported = discs.len();
@@ -937,10 +938,11 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             radius: d.radius,
             material,
         });
-        origin.push(format!("discs[{i}]"));
+        origin.push(Arc::from(format!("discs[{i}]")));
     }
     let mut total: u64 = discs.len() as u64;
     for (i, l) in raw.lattices.iter().enumerate() {
+        let lattice_origin: Arc<str> = Arc::from(format!("lattices[{i}]"));
         let key = |k: &str| format!("lattices[{i}].{k}");
         let moving = match (l.velocity, l.velocity_spread) {
             (Some(_), _) => Some("velocity"),
@@ -1034,7 +1036,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                     radius: size.sample(&mut rng),
                     material,
                 });
-                origin.push(format!("lattices[{i}]"));
+                origin.push(lattice_origin.clone());
             }
         }
         if spread > 0.0 {
@@ -1066,13 +1068,18 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             bound_name,
         )?;
     }
+    let to_check = (discs.len() - n_imported) as u64;
     for k in n_imported..discs.len() {
         check_disc(&v, &discs, &origin, &grid, k, &walls, bound, bound_name)?;
         grid.insert(k, discs[k].position);
+        let done = (k + 1 - n_imported) as u64;
+        ctx.progress
+            .tick(|| "checking the initial discs".into(), done, to_check);
     }
 
     // Random fills: sequential placement avoiding every disc and wall so far.
     for (i, f) in raw.fills.iter().enumerate() {
+        let fill_origin: Arc<str> = Arc::from(format!("fills[{i}]"));
         let moving = match (f.velocity, f.velocity_spread) {
             (Some(_), _) => Some("velocity"),
             (None, Some(_)) => Some("velocity_spread"),
@@ -1237,7 +1244,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 radius,
                 material,
             });
-            origin.push(format!("fills[{i}]"));
+            origin.push(fill_origin.clone());
             hold.push(h);
             if let Some(b) = bound {
                 if !inside(b, p, radius, per) {
@@ -1252,6 +1259,22 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             placed += 1;
             total += 1;
             covered += std::f64::consts::PI * radius * radius;
+            match count {
+                Some(n) => ctx
+                    .progress
+                    .tick(|| format!("placing fills[{i}]"), placed, n),
+                None => ctx.progress.tick(
+                    || {
+                        format!(
+                            "placing fills[{i}]: area fraction {:.3} of {:.3}",
+                            covered / area,
+                            target_area / area
+                        )
+                    },
+                    placed,
+                    0,
+                ),
+            }
         }
         if count.is_none() {
             res.fills[i].fraction = Some(target_area / area);
@@ -1593,7 +1616,7 @@ fn inside(b: Aabb, p: Vec2, r: f64, per: [bool; 2]) -> bool {
 fn check_disc(
     v: &V<'_>,
     discs: &[DiscInit],
-    origin: &[String],
+    origin: &[Arc<str>],
     grid: &Grid,
     k: usize,
     walls: &[Wall],
@@ -1601,14 +1624,14 @@ fn check_disc(
     bound_name: &str,
 ) -> Result<(), ScenarioError> {
     let d = &discs[k];
-    let key = match origin[k].as_str() {
+    let key = match &*origin[k] {
         o if o.starts_with("discs[") => format!("{o}.position"),
         o if o.starts_with("lattices[") => format!("{o}.origin"),
         o => o.to_string(),
     };
     let which = |j: usize| {
         if origin[j].starts_with("discs[") {
-            origin[j].clone()
+            origin[j].to_string()
         } else {
             let first = origin.iter().position(|o| *o == origin[j]).unwrap_or(j);
             format!("disc {} of {}", j - first, origin[j])

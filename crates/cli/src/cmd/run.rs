@@ -23,7 +23,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let mut r = match (&a.resume, &a.scenario) {
         (Some(dir), _) => Run::resume(dir, &a.set, &opts)?,
         (None, Some(path)) => {
-            let scenario = super::load(path, &a.set)?;
+            let scenario = dem2d_driver::load_reporting(path, &a.set, a.quiet)?;
             let dir: PathBuf = a
                 .out
                 .clone()
