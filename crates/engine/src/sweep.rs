@@ -84,8 +84,13 @@ pub(crate) struct SweepInput<'a> {
     pub overlap_floor: f64,
     /// The disc–disc coefficients when they are the same for every pair.
     pub uniform: Option<ContactCoeffs>,
-    /// The discs' shared size and mass when they are all alike (and `uniform` is set).
+    /// The discs' shared size and mass when they are all alike (and `uniform` is set); with
+    /// `held_uniform`, the free discs' (held discs then only share the radius and material).
     pub mono: Option<Mono>,
+    /// With `mono`: the coefficients of a pair with a held (fixed or driven) disc, whose
+    /// dashpots see the free disc's mass alone; `uniform` then holds those of two free discs.
+    /// A held disc is recognised by its zero inverse mass and is not advanced by the sweep.
+    pub held_uniform: Option<ContactCoeffs>,
     /// Whether the AVX-512 compilation may compute the law in eight-lane groups where it
     /// applies ([`crate::lanes`]; same bits either way).
     pub lanes: bool,
@@ -672,24 +677,30 @@ fn sweep_block_portable(inp: &SweepInput, b: BlockMut, want: bool) {
 #[inline(always)]
 fn sweep_block_generic<const LANES: bool>(inp: &SweepInput, b: BlockMut, want: bool) {
     // The monodisperse case only exists with shared coefficients (one material).
-    let shape = match (inp.uniform.is_some(), inp.mono.is_some()) {
-        (false, _) => 0,
-        (true, false) => 1,
-        (true, true) => 2,
+    // The monodisperse case with held discs only exists with `mono` set.
+    let shape = match (inp.uniform.is_some(), inp.mono.is_some(), inp.held_uniform) {
+        (false, _, _) => 0,
+        (true, false, _) => 1,
+        (true, true, None) => 2,
+        (true, true, Some(_)) => 3,
     };
     match (want, !b.pair_f_n.is_empty(), shape) {
-        (false, false, 0) => sweep::<false, false, false, false, false>(inp, b),
-        (false, false, 1) => sweep::<false, false, true, false, false>(inp, b),
-        (false, false, _) => sweep::<false, false, true, true, LANES>(inp, b),
-        (false, true, 0) => sweep::<false, true, false, false, false>(inp, b),
-        (false, true, 1) => sweep::<false, true, true, false, false>(inp, b),
-        (false, true, _) => sweep::<false, true, true, true, false>(inp, b),
-        (true, false, 0) => sweep::<true, false, false, false, false>(inp, b),
-        (true, false, 1) => sweep::<true, false, true, false, false>(inp, b),
-        (true, false, _) => sweep::<true, false, true, true, false>(inp, b),
-        (true, true, 0) => sweep::<true, true, false, false, false>(inp, b),
-        (true, true, 1) => sweep::<true, true, true, false, false>(inp, b),
-        (true, true, _) => sweep::<true, true, true, true, false>(inp, b),
+        (false, false, 0) => sweep::<false, false, false, false, false, false>(inp, b),
+        (false, false, 1) => sweep::<false, false, true, false, false, false>(inp, b),
+        (false, false, 2) => sweep::<false, false, true, true, LANES, false>(inp, b),
+        (false, false, _) => sweep::<false, false, true, true, false, true>(inp, b),
+        (false, true, 0) => sweep::<false, true, false, false, false, false>(inp, b),
+        (false, true, 1) => sweep::<false, true, true, false, false, false>(inp, b),
+        (false, true, 2) => sweep::<false, true, true, true, false, false>(inp, b),
+        (false, true, _) => sweep::<false, true, true, true, false, true>(inp, b),
+        (true, false, 0) => sweep::<true, false, false, false, false, false>(inp, b),
+        (true, false, 1) => sweep::<true, false, true, false, false, false>(inp, b),
+        (true, false, 2) => sweep::<true, false, true, true, false, false>(inp, b),
+        (true, false, _) => sweep::<true, false, true, true, false, true>(inp, b),
+        (true, true, 0) => sweep::<true, true, false, false, false, false>(inp, b),
+        (true, true, 1) => sweep::<true, true, true, false, false, false>(inp, b),
+        (true, true, 2) => sweep::<true, true, true, true, false, false>(inp, b),
+        (true, true, _) => sweep::<true, true, true, true, false, true>(inp, b),
     }
 }
 
@@ -713,7 +724,10 @@ const ROW_PAIRS: usize = 16;
 /// `UNI`: shared contact coefficients (`inp.uniform`); `MONO`: discs all alike (`inp.mono`,
 /// only with `UNI`), so no per-disc radius, mass or material is read. `LANES`: groups of
 /// [`GROUP`] rows have their pairs' law computed eight at a time ([`crate::lanes`]); only in
-/// the AVX-512 compilation, with `UNI`, `MONO`, not `INC` and not `WANT`.
+/// the AVX-512 compilation, with `UNI`, `MONO`, not `INC` and not `WANT`. `HELD` (only with
+/// `MONO`, not with `LANES`): some discs are held (`inp.held_uniform`); those are read by their
+/// zero inverse mass, their pairs take the held coefficients and they keep their own (zero)
+/// mass terms in the leapfrog, as in the general sweep.
 #[inline(always)]
 fn sweep<
     const WANT: bool,
@@ -721,6 +735,7 @@ fn sweep<
     const UNI: bool,
     const MONO: bool,
     const LANES: bool,
+    const HELD: bool,
 >(
     inp: &SweepInput,
     b: BlockMut,
@@ -744,8 +759,11 @@ fn sweep<
     let uni = inp.uniform.unwrap_or(NO_COEFFS);
     let mono = inp.mono.unwrap_or(NO_MONO);
     let radius_of = |l: usize| if MONO { mono.r } else { radius[l] };
+    let held_uni = inp.held_uniform.unwrap_or(NO_COEFFS);
     let mass_of = |l: usize| {
-        if MONO {
+        if HELD && inp.inv_mass[i0 + l] == 0.0 {
+            DiscMass::of(inp, i0 + l)
+        } else if MONO {
             DiscMass {
                 m: mono.m,
                 inv_inertia: mono.inv_inertia,
@@ -769,7 +787,7 @@ fn sweep<
         no_tension: inp.law.no_tension,
         overlap_floor: inp.overlap_floor,
     };
-    let lanes = LANES && UNI && MONO && !INC && !WANT;
+    let lanes = LANES && UNI && MONO && !HELD && !INC && !WANT;
     let mut rows = [0u32; GROUP_PAIRS + ROW_PAIRS];
     let mut overlaps = [0.0f64; GROUP_PAIRS];
     let (mut out_x, mut out_y, mut out_t) =
@@ -893,7 +911,7 @@ fn sweep<
                 w_r: omega[li] * r,
                 r,
                 m: if MONO { mono.m } else { mass[li] },
-                inv_m: if UNI { 1.0 } else { inp.inv_mass[i] },
+                inv_m: if UNI && !HELD { 1.0 } else { inp.inv_mass[i] },
                 mat: if MONO { mono.mat } else { material[li] },
             };
             // Row i: forces summed in the row's order, their reactions added to acc[j].
@@ -915,7 +933,12 @@ fn sweep<
                 let lj = j - i0;
                 let (x_b, v_b, w_b, r_b) = (x[lj], v[lj], omega[lj], radius_of(lj));
                 let f_n = if INC { &mut f_ns[k] } else { &mut dummy };
-                let overlap = pair_law::<INC, UNI>(inp, &uni, &a, x_b, v_b, w_b, r_b, j, s, f_n);
+                let c = if HELD && (a.inv_m == 0.0 || inp.inv_mass[j] == 0.0) {
+                    &held_uni
+                } else {
+                    &uni
+                };
+                let overlap = pair_law::<INC, UNI>(inp, c, &a, x_b, v_b, w_b, r_b, j, s, f_n);
                 if overlap >= 0.0 {
                     f_row += s.force;
                     t_row += s.f_t;

@@ -59,7 +59,11 @@ pub(crate) fn image_pairs(
         } else {
             &mut dummy
         };
-        let overlap = match (incremental, inp.uniform.is_some()) {
+        // With held discs the shared coefficients are not those of every pair: the table.
+        let overlap = match (
+            incremental,
+            inp.uniform.is_some() && inp.held_uniform.is_none(),
+        ) {
             (false, true) => pair_law::<false, true>(inp, &uni, &a, x_b, v_b, w_b, r_b, j, s, f_n),
             (false, false) => {
                 pair_law::<false, false>(inp, &uni, &a, x_b, v_b, w_b, r_b, j, s, f_n)

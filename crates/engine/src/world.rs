@@ -140,6 +140,10 @@ pub struct World {
     uniform: Option<ContactCoeffs>,
     /// Whether, besides, every disc has the same radius, mass and inertia (see `all_alike`).
     alike: bool,
+    /// With held discs: the coefficients of two free discs and of a free and a held disc, when
+    /// all discs share one material and radius and the free ones one mass and inertia, so that
+    /// the monodisperse compilation serves them (see `held_alike`); and the first free disc.
+    held_alike: Option<(ContactCoeffs, ContactCoeffs, usize)>,
     /// Whether the sweep may use its monodisperse compilation when `alike` (same bits).
     mono_path: bool,
     /// Whether the law runs in eight-lane groups where it can, and the timing behind `Auto`.
@@ -264,6 +268,7 @@ impl World {
             r_min: f64::INFINITY,
             uniform: None,
             alike: false,
+            held_alike: None,
             mono_path: true,
             lanes: Lanes::Auto,
             tuner: Tuner::default(),
@@ -568,7 +573,7 @@ impl World {
 
     /// Whether the last step's sweep used the monodisperse compilation.
     pub fn monodisperse_path(&self) -> bool {
-        self.alike && self.mono_path
+        self.mono_path && (self.alike || self.held_alike.is_some())
     }
 
     // ----- the step -----------------------------------------------------------------------
@@ -907,6 +912,7 @@ impl World {
             // The disc set may have changed (set-up, sources, sinks, restore).
             self.uniform = self.uniform_coeffs();
             self.alike = self.all_alike();
+            self.held_alike = self.held_alike();
         }
         self.needs_rebuild = false;
         self.builds += 1;
@@ -966,6 +972,37 @@ impl World {
             && p.mass.iter().all(|&m| m == p.mass[0])
             && p.inv_mass.iter().all(|&m| m == p.inv_mass[0])
             && p.inv_inertia.iter().all(|&i| i == p.inv_inertia[0])
+    }
+
+    /// With held discs, when the discs share one material and radius and the free ones one
+    /// mass and inertia: the coefficients of two free discs (as [`Self::uniform_coeffs`] gives
+    /// them without held discs), of a free and a held disc (the free disc's mass alone, as
+    /// the general sweep's `reduced_mass`), and the index of the first free disc. O(N); called
+    /// when the disc set changes.
+    fn held_alike(&self) -> Option<(ContactCoeffs, ContactCoeffs, usize)> {
+        if self.held == 0 {
+            return None;
+        }
+        let p = &self.particles;
+        let f = p.inv_mass.iter().position(|&x| x != 0.0)?;
+        let (mat, r, m) = (p.material[f], p.radius[f], p.mass[f]);
+        let (inv_m, inv_i) = (p.inv_mass[f], p.inv_inertia[f]);
+        let alike = (0..p.len()).all(|i| {
+            p.material[i] == mat
+                && p.radius[i] == r
+                && (p.inv_mass[i] == 0.0
+                    || (p.mass[i] == m && p.inv_mass[i] == inv_m && p.inv_inertia[i] == inv_i))
+        });
+        if !alike {
+            return None;
+        }
+        let pc = self.materials.pair(mat as usize, mat as usize);
+        let (free, held) = if pc.zeta_factor == 0.0 {
+            (pc.beta, pc.beta)
+        } else {
+            (pc.beta_for(0.5 * m), pc.beta_for(m))
+        };
+        Some((pc.with_beta(free), pc.with_beta(held), f))
     }
 
     /// Contact law, force sums and leapfrog in one sweep over the discs (see [`crate::sweep`]).
@@ -1035,14 +1072,17 @@ impl World {
             (&self.walls.p, &self.walls.q)
         };
         let p = &mut self.particles;
-        let mono = (self.alike && self.mono_path).then(|| {
+        // All alike, or all alike but the held discs (then the first free disc's values).
+        let held_alike = self.held_alike.filter(|_| self.mono_path && !self.alike);
+        let first = held_alike.map_or(0, |h| h.2);
+        let mono = (self.alike && self.mono_path || held_alike.is_some()).then(|| {
             let g = self.params.gravity;
             Mono::new(
-                p.radius[0],
-                p.mass[0],
-                p.inv_mass[0],
-                p.inv_inertia[0],
-                p.material[0],
+                p.radius[first],
+                p.mass[first],
+                p.inv_mass[first],
+                p.inv_inertia[first],
+                p.material[first],
                 kick,
                 g,
             )
@@ -1070,8 +1110,9 @@ impl World {
             law,
             overlap_limit: self.params.max_overlap_ratio,
             overlap_floor: self.overlap_floor,
-            uniform: self.uniform,
+            uniform: held_alike.map_or(self.uniform, |h| Some(h.0)),
             mono,
+            held_uniform: held_alike.map(|h| h.1),
             lanes: false,
             gravity: self.params.gravity,
             keep,
@@ -1080,7 +1121,11 @@ impl World {
         };
         let incremental = self.pairs.incremental;
         let kernels = self.kernels;
-        let lanes_apply = kernels == Kernels::Avx512 && inp.mono.is_some() && !incremental && !want;
+        let lanes_apply = kernels == Kernels::Avx512
+            && inp.mono.is_some()
+            && inp.held_uniform.is_none()
+            && !incremental
+            && !want;
         let inp = SweepInput {
             lanes: lanes_apply && self.tuner.next(self.lanes),
             ..inp
@@ -1226,6 +1271,7 @@ impl World {
             overlap_floor: 0.0,
             uniform: None,
             mono: None,
+            held_uniform: None,
             lanes: false,
             gravity: self.params.gravity,
             keep,
