@@ -87,10 +87,11 @@ pub(crate) struct SweepInput<'a> {
     /// The discs' shared size and mass when they are all alike (and `uniform` is set); with
     /// `held_uniform`, the free discs' (held discs then only share the radius and material).
     pub mono: Option<Mono>,
-    /// With `mono`: the coefficients of a pair with a held (fixed or driven) disc, whose
-    /// dashpots see the free disc's mass alone; `uniform` then holds those of two free discs.
-    /// A held disc is recognised by its zero inverse mass and is not advanced by the sweep.
-    pub held_uniform: Option<ContactCoeffs>,
+    /// With `mono`, when some discs are held (fixed or driven): β_held/β, the factor on the
+    /// dashpots of a pair with a held disc, which see the free disc's mass alone (`uniform`
+    /// then holds the coefficients of two free discs). A held disc is recognised by its zero
+    /// inverse mass and keeps its own (zero) mass terms in the leapfrog.
+    pub held_damping: Option<f64>,
     /// Whether the AVX-512 compilation may compute the law in eight-lane groups where it
     /// applies ([`crate::lanes`]; same bits either way).
     pub lanes: bool,
@@ -265,12 +266,14 @@ pub(crate) fn reduced_mass(m_a: f64, inv_a: f64, m_b: f64, inv_b: f64) -> f64 {
 /// The disc–disc law (P2–P15, P23–P25) for one candidate, a first and b (radius `r_b`) second;
 /// writes the pair's history and force. Returns the overlap δ (m), or −1 when the discs do not
 /// touch (history dropped). `INC`: incremental normal force; `UNI`: the coefficients are
-/// `uni` for every pair (`inp.uniform`).
+/// `uni` for every pair (`inp.uniform`); `HELD` (with `UNI`): a pair with a held disc (zero
+/// inverse mass) has its dashpots scaled by `held` = β_held/β (`SweepInput::held_damping`).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pair_law<const INC: bool, const UNI: bool>(
+pub(crate) fn pair_law<const INC: bool, const UNI: bool, const HELD: bool>(
     inp: &SweepInput,
     uni: &ContactCoeffs,
+    held: f64,
     a: &Body,
     x_b: Vec2,
     v_b: Vec2,
@@ -298,7 +301,20 @@ pub(crate) fn pair_law<const INC: bool, const UNI: bool>(
     let v_n = dv.dot(e); // (P6)
     let v_s = dv.dot(t) - (a.w_r + w_b * r_b); // (P7)
     let c = if UNI {
-        *uni
+        if HELD {
+            // A pair with a held disc: its dashpots scaled by β_held/β, a select and two
+            // products rather than a second set of coefficients, so that the shared ones stay
+            // in registers; × 1 changes no bits.
+            let held_pair = a.inv_m == 0.0 || inp.inv_mass[b] == 0.0;
+            let scale = if held_pair { held } else { 1.0 };
+            ContactCoeffs {
+                c_n: uni.c_n * scale,
+                c_s: uni.c_s * scale,
+                ..*uni
+            }
+        } else {
+            *uni
+        }
     } else {
         let pc = inp.table.pair(a.mat as usize, inp.material[b] as usize);
         let beta = if pc.zeta_factor == 0.0 {
@@ -539,9 +555,13 @@ pub(crate) fn cross_pairs(
                 let s = &mut m.pairs[p];
                 let (x_b, v_b, w_b, r_b) = (m.x[j], m.v[j], m.omega[j], inp.radius[j]);
                 let overlap = if incremental {
-                    pair_law::<true, false>(inp, &NO_COEFFS, &a, x_b, v_b, w_b, r_b, j, s, f_n)
+                    pair_law::<true, false, false>(
+                        inp, &NO_COEFFS, 1.0, &a, x_b, v_b, w_b, r_b, j, s, f_n,
+                    )
                 } else {
-                    pair_law::<false, false>(inp, &NO_COEFFS, &a, x_b, v_b, w_b, r_b, j, s, f_n)
+                    pair_law::<false, false, false>(
+                        inp, &NO_COEFFS, 1.0, &a, x_b, v_b, w_b, r_b, j, s, f_n,
+                    )
                 };
                 if overlap >= 0.0 {
                     let acc = &mut m.acc[j];
@@ -678,7 +698,7 @@ fn sweep_block_portable(inp: &SweepInput, b: BlockMut, want: bool) {
 fn sweep_block_generic<const LANES: bool>(inp: &SweepInput, b: BlockMut, want: bool) {
     // The monodisperse case only exists with shared coefficients (one material).
     // The monodisperse case with held discs only exists with `mono` set.
-    let shape = match (inp.uniform.is_some(), inp.mono.is_some(), inp.held_uniform) {
+    let shape = match (inp.uniform.is_some(), inp.mono.is_some(), inp.held_damping) {
         (false, _, _) => 0,
         (true, false, _) => 1,
         (true, true, None) => 2,
@@ -725,7 +745,7 @@ const ROW_PAIRS: usize = 16;
 /// only with `UNI`), so no per-disc radius, mass or material is read. `LANES`: groups of
 /// [`GROUP`] rows have their pairs' law computed eight at a time ([`crate::lanes`]); only in
 /// the AVX-512 compilation, with `UNI`, `MONO`, not `INC` and not `WANT`. `HELD` (only with
-/// `MONO`, not with `LANES`): some discs are held (`inp.held_uniform`); those are read by their
+/// `MONO`, not with `LANES`): some discs are held (`inp.held_damping`); those are read by their
 /// zero inverse mass, their pairs take the held coefficients and they keep their own (zero)
 /// mass terms in the leapfrog, as in the general sweep.
 #[inline(always)]
@@ -759,7 +779,7 @@ fn sweep<
     let uni = inp.uniform.unwrap_or(NO_COEFFS);
     let mono = inp.mono.unwrap_or(NO_MONO);
     let radius_of = |l: usize| if MONO { mono.r } else { radius[l] };
-    let held_uni = inp.held_uniform.unwrap_or(NO_COEFFS);
+    let held_damping = inp.held_damping.unwrap_or(1.0);
     let mass_of = |l: usize| {
         if HELD && inp.inv_mass[i0 + l] == 0.0 {
             DiscMass::of(inp, i0 + l)
@@ -933,12 +953,19 @@ fn sweep<
                 let lj = j - i0;
                 let (x_b, v_b, w_b, r_b) = (x[lj], v[lj], omega[lj], radius_of(lj));
                 let f_n = if INC { &mut f_ns[k] } else { &mut dummy };
-                let c = if HELD && (a.inv_m == 0.0 || inp.inv_mass[j] == 0.0) {
-                    &held_uni
-                } else {
-                    &uni
-                };
-                let overlap = pair_law::<INC, UNI>(inp, c, &a, x_b, v_b, w_b, r_b, j, s, f_n);
+                let overlap = pair_law::<INC, UNI, HELD>(
+                    inp,
+                    &uni,
+                    held_damping,
+                    &a,
+                    x_b,
+                    v_b,
+                    w_b,
+                    r_b,
+                    j,
+                    s,
+                    f_n,
+                );
                 if overlap >= 0.0 {
                     f_row += s.force;
                     t_row += s.f_t;

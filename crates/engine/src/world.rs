@@ -140,10 +140,11 @@ pub struct World {
     uniform: Option<ContactCoeffs>,
     /// Whether, besides, every disc has the same radius, mass and inertia (see `all_alike`).
     alike: bool,
-    /// With held discs: the coefficients of two free discs and of a free and a held disc, when
-    /// all discs share one material and radius and the free ones one mass and inertia, so that
-    /// the monodisperse compilation serves them (see `held_alike`); and the first free disc.
-    held_alike: Option<(ContactCoeffs, ContactCoeffs, usize)>,
+    /// With held discs: the coefficients of two free discs, the factor β_held/β on the dashpots
+    /// of a pair with a held disc, and the first free disc, when all discs share one material
+    /// and radius and the free ones one mass and inertia, so that the monodisperse compilation
+    /// serves them (see `held_alike`).
+    held_alike: Option<(ContactCoeffs, f64, usize)>,
     /// Whether the sweep may use its monodisperse compilation when `alike` (same bits).
     mono_path: bool,
     /// Whether the law runs in eight-lane groups where it can, and the timing behind `Auto`.
@@ -976,10 +977,10 @@ impl World {
 
     /// With held discs, when the discs share one material and radius and the free ones one
     /// mass and inertia: the coefficients of two free discs (as [`Self::uniform_coeffs`] gives
-    /// them without held discs), of a free and a held disc (the free disc's mass alone, as
-    /// the general sweep's `reduced_mass`), and the index of the first free disc. O(N); called
-    /// when the disc set changes.
-    fn held_alike(&self) -> Option<(ContactCoeffs, ContactCoeffs, usize)> {
+    /// them without held discs), the factor β_held/β on the dashpots of a free and a held disc
+    /// (whose β sees the free disc's mass alone, as the general sweep's `reduced_mass`), and
+    /// the index of the first free disc. O(N); called when the disc set changes.
+    fn held_alike(&self) -> Option<(ContactCoeffs, f64, usize)> {
         if self.held == 0 {
             return None;
         }
@@ -1002,7 +1003,8 @@ impl World {
         } else {
             (pc.beta_for(0.5 * m), pc.beta_for(m))
         };
-        Some((pc.with_beta(free), pc.with_beta(held), f))
+        let ratio = if free == 0.0 { 1.0 } else { held / free };
+        Some((pc.with_beta(free), ratio, f))
     }
 
     /// Contact law, force sums and leapfrog in one sweep over the discs (see [`crate::sweep`]).
@@ -1112,7 +1114,7 @@ impl World {
             overlap_floor: self.overlap_floor,
             uniform: held_alike.map_or(self.uniform, |h| Some(h.0)),
             mono,
-            held_uniform: held_alike.map(|h| h.1),
+            held_damping: held_alike.map(|h| h.1),
             lanes: false,
             gravity: self.params.gravity,
             keep,
@@ -1123,7 +1125,7 @@ impl World {
         let kernels = self.kernels;
         let lanes_apply = kernels == Kernels::Avx512
             && inp.mono.is_some()
-            && inp.held_uniform.is_none()
+            && inp.held_damping.is_none()
             && !incremental
             && !want;
         let inp = SweepInput {
@@ -1271,7 +1273,7 @@ impl World {
             overlap_floor: 0.0,
             uniform: None,
             mono: None,
-            held_uniform: None,
+            held_damping: None,
             lanes: false,
             gravity: self.params.gravity,
             keep,
