@@ -164,6 +164,9 @@ fn write_state(w: &mut Writer, s: &WorldState, version: u32) {
         write_images(w, images);
         w.u64(*build_step);
         write_held(w, &particles.kind);
+        // The mass each sink removed, after the held discs (a file that ends before it was
+        // written before sinks counted mass: 0).
+        w.seq(sinks, |w, s| w.f64(s.mass_removed));
     }
 }
 
@@ -579,6 +582,7 @@ fn write_sink(w: &mut Writer, s: &Sink) {
         name,
         region,
         removed,
+        mass_removed: _, // written after the held discs (see write_state)
     } = s;
     w.str(name);
     w.aabb(region);
@@ -915,6 +919,20 @@ fn read_state(r: &mut Reader, version: u32) -> DecodeResult<WorldState> {
     } else {
         vec![DiscKind::Free; particles.id.len()]
     };
+    let mut sinks = sinks;
+    if version >= 2 && r.remaining() > 0 {
+        let mass = r.seq(8, "sink masses removed", |r| r.f64("sink.mass_removed"))?;
+        if mass.len() != sinks.len() {
+            return Err(format!(
+                "{} sink masses for {} sinks",
+                mass.len(),
+                sinks.len()
+            ));
+        }
+        for (s, m) in sinks.iter_mut().zip(mass) {
+            s.mass_removed = m;
+        }
+    }
     Ok(WorldState {
         params,
         materials,
@@ -1193,6 +1211,7 @@ fn read_sink(r: &mut Reader) -> DecodeResult<Sink> {
         name: r.string("sink.name")?,
         region: r.aabb("sink.region")?,
         removed: r.u64("sink.removed")?,
+        mass_removed: 0.0, // read after the held discs (see read_state)
     })
 }
 

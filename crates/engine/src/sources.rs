@@ -4,7 +4,7 @@
 //! and size distribution, only where a new disc overlaps no disc and no wall (the cascade's
 //! inlet, paper §3.2). When the region is full the insertion waits and retries the next step;
 //! the count of failed attempts is kept. A sink removes the discs whose centre enters its
-//! region and counts them. Both act between steps; each source draws from its own seeded
+//! region and counts them and their mass. Both act between steps; each source draws from its own seeded
 //! generator, so runs repeat exactly.
 
 use crate::contact::geometry::distance_squared_to_segment;
@@ -172,6 +172,21 @@ pub struct Sink {
     pub region: Aabb,
     /// Discs removed so far.
     pub removed: u64,
+    /// Mass of the discs removed so far (kg; the discs' masses as the mass model gives them,
+    /// per `contact.thickness` for the disc model), summed in the order of removal.
+    pub mass_removed: f64,
+}
+
+impl Sink {
+    /// A sink named `name` over `region` (m) that has removed nothing yet.
+    pub fn new(name: impl Into<String>, region: Aabb) -> Self {
+        Self {
+            name: name.into(),
+            region,
+            removed: 0,
+            mass_removed: 0.0,
+        }
+    }
 }
 
 /// Whether a disc of radius `r` at `p` would overlap any disc or wall; `near(p, x)` is the

@@ -153,6 +153,11 @@ impl World {
         }
         for s in self.sinks() {
             h.u64(s.removed);
+            // Only once a disc was removed, so that the hash of a run without removals is
+            // unchanged.
+            if s.removed > 0 {
+                h.f64(s.mass_removed);
+            }
         }
         // Held discs only, so that the hash of a run without one is unchanged.
         for (i, k) in p.kind.iter().enumerate() {

@@ -284,11 +284,18 @@ impl Walls {
 
     /// Advances every servo wall's state by one step from the force of the step just computed
     /// (see [`Servo`]): its speed for the next half step and its displacement at the next
-    /// step. Called once per step, after the wall forces are summed.
-    pub(crate) fn servo_step(&mut self, dt: f64) {
+    /// step. Called once per step, after the wall forces are summed. `carried[k]` is the force
+    /// (N) the free discs exert on the discs wall `k` drives (empty: none); a servo wall
+    /// holds its pressure against the sum, so that a rough plate of driven discs works as a
+    /// smooth one.
+    pub(crate) fn servo_step(&mut self, dt: f64, carried: &[Vec2]) {
         for (k, w) in self.walls.iter_mut().enumerate() {
             if let WallMotion::Servo(s) = &mut w.motion {
-                let p = s.pressure_of(self.force[k], w.p, w.q);
+                let f = match carried.get(k) {
+                    Some(&c) => self.force[k] + c,
+                    None => self.force[k],
+                };
+                let p = s.pressure_of(f, w.p, w.q);
                 let v = (s.gain * (s.pressure - p)).clamp(-s.max_speed, s.max_speed);
                 s.speed = v;
                 s.displacement += v * dt;
@@ -436,13 +443,13 @@ mod tests {
         // Discs push up with 40 N on 0.5 m: 80 N/m, below 100: the lid advances down at
         // g (P − p) = 0.02 m/s.
         walls.force[0] = Vec2::new(3.0, 40.0);
-        walls.servo_step(dt);
+        walls.servo_step(dt, &[]);
         walls.move_to(dt, dt);
         assert!((walls.velocity[0] - Vec2::new(0.2, -0.02)).length() < 1e-15);
         assert!((walls.p[0] - Vec2::new(0.2 * dt, 1.0 - 0.02 * dt)).length() < 1e-15);
         // Far too much force: it retreats at the speed limit.
         walls.force[0] = Vec2::new(0.0, 1e6);
-        walls.servo_step(dt);
+        walls.servo_step(dt, &[]);
         walls.move_to(2.0 * dt, dt);
         assert!((walls.velocity[0] - Vec2::new(0.2, 0.05)).length() < 1e-15);
         let y = 1.0 - 0.02 * dt + 0.05 * dt;

@@ -603,10 +603,13 @@ impl World {
         };
         let (pair_stats, wall_stats, disc_stats) = self.sweep(law, want);
         self.sum_wall_forces();
-        self.walls.servo_step(dt);
+        // A servo wall senses the force on the discs it drives as well as its own.
         if self.driven > 0 {
             self.sum_driven_forces();
+            self.walls.servo_step(dt, &self.driven_force);
             self.place_driven(t + dt);
+        } else {
+            self.walls.servo_step(dt, &[]);
         }
         let summary = StepSummary {
             step: self.step,
@@ -1454,6 +1457,8 @@ impl World {
         for (i, &x) in p.position.iter().enumerate() {
             if let Some(s) = self.sinks.iter_mut().find(|s| s.region.contains(x)) {
                 s.removed += 1;
+                // Held discs have a finite mass too (their inverse mass is 0): counted alike.
+                s.mass_removed += p.mass[i];
                 keep[i] = false;
             }
         }

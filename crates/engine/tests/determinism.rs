@@ -62,6 +62,7 @@ fn inlet_run() -> (StateBits, Vec<StepSummary>, u64, u64) {
         name: "corner".into(),
         region: Aabb::from_corners(Vec2::new(0.16, 0.0), Vec2::new(0.2, 0.04)),
         removed: 0,
+        mass_removed: 0.0,
     });
     let mut summaries = Vec::new();
     for _ in 0..4000 {

@@ -188,6 +188,7 @@ fn removing_discs_keeps_the_others_history() {
         name: "top".into(),
         region,
         removed: 0,
+        mass_removed: 0.0,
     });
     // The sink acts at the end of a step: step both, then remove from `a` by id.
     a.step().unwrap();

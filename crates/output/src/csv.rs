@@ -14,7 +14,12 @@
 //! wall, the force the discs exert on it, wall names sanitised by [`sanitize_names`]; then, for
 //! each wall that drives discs (`moves_with`), `force_x_<wall>_discs`, `force_y_<wall>_discs`
 //! (N) and `torque_<wall>_discs` (N·m, about the wall's centre of rotation, or its start point
-//! for a translating wall): what the free discs exert on the discs it drives.
+//! for a translating wall): what the free discs exert on the discs it drives; then, when the
+//! run has sinks, `sink_removed` (discs removed by all sinks since t = 0, cumulative),
+//! `sink_mass_removed` (their mass, kg), `sink_rate` (discs/s) and `sink_mass_rate` (kg/s):
+//! the discharge over the output interval, (count − count at the row before) / (time − time
+//! of the row before), NaN in the first row. The counts are those at the end of the step
+//! that starts at the row's time.
 
 use crate::atomic::write_atomic;
 use crate::error::OutputError;
@@ -93,6 +98,33 @@ pub fn header_with_groups(names: &[String], groups: &[String]) -> Vec<String> {
     h
 }
 
+/// The columns of the sinks' discharge, after the driven groups' (when the run has sinks).
+pub const SINK_COLUMNS: [&str; 4] = [
+    "sink_removed",
+    "sink_mass_removed",
+    "sink_rate",
+    "sink_mass_rate",
+];
+
+/// The header row for walls `names`, driven groups `groups` (both sanitised) and, if
+/// `sinks`, the [`SINK_COLUMNS`].
+pub fn header_full(names: &[String], groups: &[String], sinks: bool) -> Vec<String> {
+    let mut h = header_with_groups(names, groups);
+    if sinks {
+        h.extend(SINK_COLUMNS.iter().map(|s| s.to_string()));
+    }
+    h
+}
+
+/// What the sinks of a run have removed so far, for a time-series row.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SinkTotals {
+    /// Discs removed by all sinks since t = 0.
+    pub removed: u64,
+    /// Their mass (kg).
+    pub mass: f64,
+}
+
 /// An open `timeseries.csv`.
 #[derive(Debug)]
 pub struct CsvWriter {
@@ -100,6 +132,10 @@ pub struct CsvWriter {
     out: BufWriter<std::fs::File>,
     walls: usize,
     groups: usize,
+    /// Whether the rows carry the [`SINK_COLUMNS`].
+    sinks: bool,
+    /// Time (s), count and mass (kg) of the sinks at the last row written or kept.
+    sink_prev: Option<(f64, f64, f64)>,
 }
 
 impl CsvWriter {
@@ -115,13 +151,24 @@ impl CsvWriter {
         names: &[String],
         groups: &[String],
     ) -> Result<Self, OutputError> {
-        let h = header_with_groups(names, groups);
-        write_atomic(path, format!("{}\n", h.join(",")).as_bytes())?;
-        Self::append(path, names.len(), groups.len())
+        Self::create_full(path, names, groups, false)
     }
 
-    /// Opens an existing `path` with `walls` wall and `groups` group columns for appending.
-    fn append(path: &Path, walls: usize, groups: usize) -> Result<Self, OutputError> {
+    /// As [`Self::create_with_groups`], with the [`SINK_COLUMNS`] if `sinks`.
+    pub fn create_full(
+        path: &Path,
+        names: &[String],
+        groups: &[String],
+        sinks: bool,
+    ) -> Result<Self, OutputError> {
+        let h = header_full(names, groups, sinks);
+        write_atomic(path, format!("{}\n", h.join(",")).as_bytes())?;
+        Self::append(path, names.len(), groups.len(), sinks)
+    }
+
+    /// Opens an existing `path` with `walls` wall and `groups` group columns (and the sink
+    /// columns if `sinks`) for appending.
+    fn append(path: &Path, walls: usize, groups: usize, sinks: bool) -> Result<Self, OutputError> {
         let f = std::fs::OpenOptions::new()
             .append(true)
             .open(path)
@@ -131,6 +178,8 @@ impl CsvWriter {
             out: BufWriter::new(f),
             walls,
             groups,
+            sinks,
+            sink_prev: None,
         })
     }
 
@@ -154,8 +203,22 @@ impl CsvWriter {
         groups: &[String],
         time: f64,
     ) -> Result<(Self, Vec<Vec<f64>>), OutputError> {
+        Self::resume_full(path, names, groups, false, time)
+    }
+
+    /// As [`Self::resume_with_groups`], with the [`SINK_COLUMNS`] if `sinks`: the discharge
+    /// rate of the next row is taken against the last row kept.
+    pub fn resume_full(
+        path: &Path,
+        names: &[String],
+        groups: &[String],
+        sinks: bool,
+        time: f64,
+    ) -> Result<(Self, Vec<Vec<f64>>), OutputError> {
         let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
-        let head = header_with_groups(names, groups).join(",");
+        let header = header_full(names, groups, sinks);
+        let columns = header.len();
+        let head = header.join(",");
         let mut lines = complete_lines(&text);
         match lines.next() {
             Some(h) if h.trim_end() == head => {}
@@ -173,7 +236,6 @@ impl CsvWriter {
             if line.trim().is_empty() {
                 continue;
             }
-            let columns = BASE_COLUMNS.len() + 2 * names.len() + 3 * groups.len();
             let row = parse_row(path, line, k + 2, columns)?;
             if row[0] > time {
                 break;
@@ -183,7 +245,12 @@ impl CsvWriter {
             rows.push(row);
         }
         write_atomic(path, kept.as_bytes())?;
-        Ok((Self::append(path, names.len(), groups.len())?, rows))
+        let mut w = Self::append(path, names.len(), groups.len(), sinks)?;
+        if sinks {
+            let at = columns - SINK_COLUMNS.len();
+            w.sink_prev = rows.last().map(|r| (r[0], r[at], r[at + 1]));
+        }
+        Ok((w, rows))
     }
 
     fn write_line(&mut self, line: &str) -> Result<(), OutputError> {
@@ -205,6 +272,28 @@ impl CsvWriter {
         forces: &[Vec2],
         groups: &[(Vec2, f64)],
     ) -> Result<(), OutputError> {
+        self.row_full(s, forces, groups, None)
+    }
+
+    /// As [`Self::row_with_groups`], with what the sinks removed so far (required by a
+    /// writer with sink columns, refused by one without).
+    pub fn row_full(
+        &mut self,
+        s: &StepSummary,
+        forces: &[Vec2],
+        groups: &[(Vec2, f64)],
+        sinks: Option<SinkTotals>,
+    ) -> Result<(), OutputError> {
+        if sinks.is_some() != self.sinks {
+            return Err(OutputError::format(
+                &self.path,
+                format!(
+                    "sink totals {} for a time series {} sink columns",
+                    if sinks.is_some() { "given" } else { "missing" },
+                    if self.sinks { "with" } else { "without" }
+                ),
+            ));
+        }
         if groups.len() != self.groups {
             return Err(OutputError::format(
                 &self.path,
@@ -250,6 +339,20 @@ impl CsvWriter {
             cells.push(fmt_f64(f.x));
             cells.push(fmt_f64(f.y));
             cells.push(fmt_f64(*t));
+        }
+        if let Some(k) = sinks {
+            let (n, m) = (k.removed as f64, k.mass);
+            let (rate, mass_rate) = match self.sink_prev {
+                Some((t0, n0, m0)) if s.time > t0 => {
+                    ((n - n0) / (s.time - t0), (m - m0) / (s.time - t0))
+                }
+                _ => (f64::NAN, f64::NAN),
+            };
+            cells.push(k.removed.to_string());
+            cells.push(fmt_f64(m));
+            cells.push(fmt_f64(rate));
+            cells.push(fmt_f64(mass_rate));
+            self.sink_prev = Some((s.time, n, m));
         }
         let line = cells.join(",");
         self.write_line(&line)
@@ -346,6 +449,45 @@ mod tests {
         // Another run's walls are refused.
         let e = CsvWriter::resume(&p, &sanitize_names(&["x"]), 1.0).unwrap_err();
         assert!(e.to_string().contains("does not match"), "{e}");
+    }
+
+    #[test]
+    fn sink_columns_give_the_discharge_over_each_interval_and_resume() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.csv");
+        let names = sanitize_names(&["w"]);
+        let mut w = CsvWriter::create_full(&p, &names, &[], true).unwrap();
+        let row = |w: &mut CsvWriter, k: u64, removed: u64| {
+            let s = StepSummary {
+                step: k,
+                time: k as f64 * 0.5,
+                ..StepSummary::default()
+            };
+            let t = SinkTotals {
+                removed,
+                mass: removed as f64 * 0.25,
+            };
+            w.row_full(&s, &[Vec2::ZERO], &[], Some(t)).unwrap();
+        };
+        for (k, n) in [(0, 0), (1, 10), (2, 13)] {
+            row(&mut w, k, n);
+        }
+        // A row without the totals is refused.
+        assert!(w.row(&StepSummary::default(), &[Vec2::ZERO]).is_err());
+        drop(w);
+        let (h, rows) = read_timeseries(&p).unwrap();
+        assert_eq!(&h[h.len() - 4..], SINK_COLUMNS);
+        let r: Vec<&[f64]> = rows.iter().map(|r| &r[r.len() - 4..]).collect();
+        assert!(r[0][2].is_nan() && r[0][3].is_nan());
+        assert_eq!(r[1], [10.0, 2.5, 20.0, 5.0]);
+        assert_eq!(r[2], [13.0, 3.25, 6.0, 1.5]);
+        // Resumed after the row at 0.5 s, the next rate is taken against that row.
+        let full = std::fs::read_to_string(&p).unwrap();
+        let (mut w, kept) = CsvWriter::resume_full(&p, &names, &[], true, 0.5).unwrap();
+        assert_eq!(kept.len(), 2);
+        row(&mut w, 2, 13);
+        drop(w);
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), full);
     }
 
     #[test]

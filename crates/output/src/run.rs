@@ -2,7 +2,7 @@
 
 use crate::atomic::{temp_target, write_atomic};
 use crate::contacts::{contact_records, contacts_vtp_bytes};
-use crate::csv::{header_with_groups, sanitize_names, CsvWriter};
+use crate::csv::{header_full, sanitize_names, CsvWriter, SinkTotals};
 use crate::error::OutputError;
 use crate::plots::{write_series_plots, CellPlots, Series};
 use crate::pvd::{read_pvd, write_pvd};
@@ -136,8 +136,9 @@ impl RunOutput {
         let wall_names = sanitize_names(&wall_names);
         let drivers = driving_walls(world);
         let groups: Vec<String> = drivers.iter().map(|&k| wall_names[k].clone()).collect();
+        let sinks = !world.sinks().is_empty();
         let csv =
-            CsvWriter::create_with_groups(&dir.join(names::TIMESERIES), &wall_names, &groups)?;
+            CsvWriter::create_full(&dir.join(names::TIMESERIES), &wall_names, &groups, sinks)?;
         write_pvd(&dir.join(names::PARTICLES_PVD), &[])?;
         write_pvd(&dir.join(names::CONTACTS_PVD), &[])?;
         let walls_move = world.walls().any_moving();
@@ -189,14 +190,15 @@ impl RunOutput {
         let groups: Vec<String> = drivers.iter().map(|&k| wall_names[k].clone()).collect();
         let csv_path = dir.join(names::TIMESERIES);
         let mut series = Series::default();
+        let sinks = !world.sinks().is_empty();
         let csv = if csv_path.exists() {
-            let (csv, rows) = CsvWriter::resume_with_groups(&csv_path, &wall_names, &groups, time)?;
-            if let Some(s) = Series::from_table(&header_with_groups(&wall_names, &groups), &rows) {
+            let (csv, rows) = CsvWriter::resume_full(&csv_path, &wall_names, &groups, sinks, time)?;
+            if let Some(s) = Series::from_table(&header_full(&wall_names, &groups, sinks), &rows) {
                 series = s;
             }
             csv
         } else {
-            CsvWriter::create_with_groups(&csv_path, &wall_names, &groups)?
+            CsvWriter::create_full(&csv_path, &wall_names, &groups, sinks)?
         };
         let snapshots = kept_entries(&dir.join(names::PARTICLES_PVD), time, usize::MAX)?;
         let n = snapshots.len();
@@ -272,8 +274,12 @@ impl RunOutput {
                 )
             })
             .collect();
+        let sinks = (!world.sinks().is_empty()).then(|| SinkTotals {
+            removed: world.sinks().iter().map(|k| k.removed).sum(),
+            mass: world.sinks().iter().map(|k| k.mass_removed).sum(),
+        });
         self.csv
-            .row_with_groups(summary, &world.walls().force, &groups)?;
+            .row_full(summary, &world.walls().force, &groups, sinks)?;
         self.series.push(summary);
         self.cells.push(world, summary);
         Ok(())

@@ -1362,6 +1362,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             name,
             region,
             removed: 0,
+            mass_removed: 0.0,
         });
     }
 

@@ -113,6 +113,7 @@ pub fn world(discs: usize, threads: usize) -> World {
         name: "corner".into(),
         region: Aabb::from_corners(Vec2::new(0.26, 0.0), Vec2::new(0.3, 0.03)),
         removed: 0,
+        mass_removed: 0.0,
     });
     w
 }

@@ -1,12 +1,16 @@
 //! PNG plots of the time series, drawn with plotters on [`backend::RgbCanvas`]:
 //! - `energy.png`: total energy and its gravitational potential part (top panel), kinetic,
 //!   rotational and elastic energy (bottom panel), in J against time (s);
-//! - `particles.png`: disc count and contact count against time (s).
+//! - `particles.png`: disc count and contact count against time (s);
+//!
+//! and [`XyPlot`], a general chart for the analyses of finished runs.
 
 mod backend;
 mod cell;
+mod xy;
 
 pub use cell::{CellPlots, HaffReference};
+pub use xy::{XyPlot, XySeries, XyStyle};
 
 use crate::csv::read_timeseries;
 use crate::error::OutputError;
