@@ -40,6 +40,55 @@ pub enum Command {
     Fields(FieldsArgs),
     /// Write a finished run's final discs as a CSV table ([[imports]] csv = "FILE" reads it).
     Export(ExportArgs),
+    /// A silo's discharge rate from its sinks (runs with [[sinks]]); a Beverloo fit over outlets.
+    Discharge(DischargeArgs),
+    /// Effective friction μ and inertial number I of plane-shear runs; a μ(I) plot.
+    Shear(ShearArgs),
+}
+
+/// `dem2d discharge`.
+#[derive(Debug, Args)]
+#[command(
+    override_usage = "dem2d discharge DIR... [--outlets D1,D2,... --diameter d --density RHO2D \
+                      [--gravity g] [--plot FILE]]"
+)]
+pub struct DischargeArgs {
+    /// Output folders of runs with sinks (timeseries.csv with `sink_removed`).
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// The outlet width of each run, in the order of the folders (m): fits Beverloo's law.
+    #[arg(long, value_delimiter = ',', value_name = "D1,D2,...")]
+    pub outlets: Vec<f64>,
+    /// Mean disc diameter d (m), for the fit's k.
+    #[arg(long, value_name = "d")]
+    pub diameter: Option<f64>,
+    /// Bulk density of the packing ρ_2D = φ ρ × thickness (kg/m²), for the fit's C.
+    #[arg(long, value_name = "RHO2D")]
+    pub density: Option<f64>,
+    /// Gravity g (m/s²).
+    #[arg(long, default_value_t = 9.81)]
+    pub gravity: f64,
+    /// Where to draw the fit (PNG): W^{2/3} against D.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+}
+
+/// `dem2d shear`.
+#[derive(Debug, Args)]
+#[command(override_usage = "dem2d shear DIR... [--wall NAME] [--from T] [--plot FILE]")]
+pub struct ShearArgs {
+    /// Output folders of plane-shear runs (fixed bottom plate, top plate driven by a wall).
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// The wall that drives the top plate.
+    #[arg(long, default_value = "lid")]
+    pub wall: String,
+    /// Start of the steady window (s); default: the second half of each run.
+    #[arg(long, value_name = "T")]
+    pub from: Option<f64>,
+    /// Where to draw μ against I (PNG, log axis of I), with the line μ_1 + b I fitted.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
 }
 
 /// `dem2d export`.

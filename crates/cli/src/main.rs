@@ -36,6 +36,8 @@ fn main() -> std::process::ExitCode {
         args::Command::Bench(a) => cmd::bench::bench(&a),
         args::Command::Fields(a) => cmd::fields::fields(&a),
         args::Command::Export(a) => cmd::export::export(&a),
+        args::Command::Discharge(a) => cmd::discharge::discharge(&a),
+        args::Command::Shear(a) => cmd::shear::shear(&a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -31,6 +31,7 @@
 
 #![warn(missing_docs)]
 
+pub mod flows;
 pub mod maps;
 pub mod periodic;
 

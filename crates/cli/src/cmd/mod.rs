@@ -2,9 +2,11 @@
 
 pub mod bench;
 pub mod check;
+pub mod discharge;
 pub mod export;
 pub mod fields;
 pub mod render;
 pub mod run;
+pub mod shear;
 
 pub use dem2d_driver::load;
