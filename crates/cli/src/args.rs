@@ -13,7 +13,7 @@ use std::path::PathBuf;
     name = "dem2d",
     version,
     about = "dem2d: a 2D soft-disc DEM simulator (Cundall–Strack contacts, after Choi & Sah). \
-             Commands: run, check, render, fields, bench (docs/cli.md).",
+             Commands: run, check, render, fields, bench, export, discharge, shear (docs/cli.md).",
     long_about = None,
     after_help = "Exit codes: 0 success; 1 the run stopped on a physics check (blow-up); 2 bad \
                   input (scenario file, --set, flags); 3 output could not be written; 130 \

@@ -430,3 +430,59 @@ fn render_of_a_folder_without_a_run_says_so_once() {
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("holds no run (no particles.pvd)"), "{err}");
 }
+
+#[test]
+fn discharge_and_shear_refuse_what_they_cannot_measure() {
+    // A run with a sink in a corner no disc reaches: its time series has the sink columns.
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().to_str().unwrap();
+    let o = dem2d(&[
+        "run",
+        &scenario("smoke.toml"),
+        "--out",
+        dir,
+        "--set",
+        "sinks=[{ name = \"corner\", region = [[0.0, 0.0], [0.002, 0.002]] }]",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (h, rows) = series(out.path());
+    let n = col(&h, "sink_removed");
+    assert_eq!(
+        &h[n..],
+        [
+            "sink_removed",
+            "sink_mass_removed",
+            "sink_rate",
+            "sink_mass_rate"
+        ]
+    );
+    assert!(rows[0][n + 2].is_nan());
+    // Too few discs removed for a rate, or none: refused with the reason, exit 2.
+    let o = dem2d(&["discharge", dir]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains("too few to measure a rate"),
+        "{}",
+        text(&o)
+    );
+    // One outlet width per folder.
+    let o = dem2d(&["discharge", dir, dir, "--outlets", "0.01"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains("1 widths for 2 run folders"),
+        "{}",
+        text(&o)
+    );
+    // No wall of that name, and a run without sinks.
+    let o = dem2d(&["shear", dir, "--wall", "nowhere"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("no wall named `nowhere`"), "{}", text(&o));
+    let plain = tempfile::tempdir().unwrap();
+    let p = plain.path().to_str().unwrap();
+    assert!(dem2d(&["run", &scenario("smoke.toml"), "--out", p])
+        .status
+        .success());
+    let o = dem2d(&["discharge", p]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("has no [[sinks]]"), "{}", text(&o));
+}

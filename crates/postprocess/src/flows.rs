@@ -310,14 +310,11 @@ pub fn plane_shear(dir: &Path, wall: &str, from: Option<f64>) -> Result<PlaneShe
         .parse()
         .map_err(|e| PostError::Invalid(format!("{}: {e}", toml_path.display())))?;
     let bad = |what: &str| PostError::Invalid(format!("{}: {what}", toml_path.display()));
-    let walls = run
-        .get("walls")
-        .and_then(|w| w.as_array())
-        .ok_or_else(|| bad("no [[walls]]"))?;
-    let w = walls
-        .iter()
-        .find(|w| w.get("name").and_then(|n| n.as_str()) == Some(wall))
-        .ok_or_else(|| bad(&format!("no wall named `{wall}`")))?;
+    let w = (run.get("walls").and_then(|w| w.as_array()))
+        .and_then(|walls| {
+            (walls.iter()).find(|w| w.get("name").and_then(|n| n.as_str()) == Some(wall))
+        })
+        .ok_or_else(|| bad(&format!("no wall named `{wall}` among its [[walls]]")))?;
     let point = |k: &str| -> Option<[f64; 2]> {
         let a = w.get(k)?.as_array()?;
         let f = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
