@@ -84,7 +84,7 @@ pub fn discharge(time: &[f64], removed: &[f64], mass: &[f64]) -> Result<Discharg
         ));
     }
     let total = removed.iter().copied().fold(0.0, f64::max);
-    if !(total >= 16.0) {
+    if total.is_nan() || total < 16.0 {
         return Err(PostError::Invalid(format!(
             "discharge: {total} discs removed, too few to measure a rate (at least 16)"
         )));
@@ -177,7 +177,7 @@ pub fn beverloo_fit(
     g: f64,
 ) -> Result<Beverloo, PostError> {
     let n = widths.len();
-    if n < 2 || rates.len() != n || rates.iter().any(|&w| !(w > 0.0)) {
+    if n < 2 || rates.len() != n || rates.iter().any(|&w| w.is_nan() || w <= 0.0) {
         return Err(PostError::Invalid(
             "Beverloo fit: give at least two outlet widths, each with a positive mass rate".into(),
         ));
@@ -193,7 +193,7 @@ pub fn beverloo_fit(
     let my = y.iter().sum::<f64>() / n as f64;
     let sxy: f64 = (0..n).map(|i| (widths[i] - mx) * (y[i] - my)).sum();
     let sxx: f64 = widths.iter().map(|x| (x - mx).powi(2)).sum();
-    if !(sxx > 0.0) {
+    if sxx.is_nan() || sxx <= 0.0 {
         return Err(PostError::Invalid(
             "Beverloo fit: the outlet widths must differ".into(),
         ));
