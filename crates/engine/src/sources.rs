@@ -4,8 +4,8 @@
 //! and size distribution, only where a new disc overlaps no disc and no wall (the cascade's
 //! inlet, paper §3.2). When the region is full the insertion waits and retries the next step;
 //! the count of failed attempts is kept. A sink removes the discs whose centre enters its
-//! region and counts them and their mass. Both act between steps; each source draws from its own seeded
-//! generator, so runs repeat exactly.
+//! region and counts them and their mass. Both act between steps; each source draws from its
+//! own seeded generator, so runs repeat exactly.
 
 use crate::contact::geometry::distance_squared_to_segment;
 use crate::math::{Aabb, Vec2};
