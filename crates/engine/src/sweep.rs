@@ -87,11 +87,9 @@ pub(crate) struct SweepInput<'a> {
     /// The discs' shared size and mass when they are all alike (and `uniform` is set); with
     /// `held_uniform`, the free discs' (held discs then only share the radius and material).
     pub mono: Option<Mono>,
-    /// With `mono`, when some discs are held (fixed or driven): β_held/β, the factor on the
-    /// dashpots of a pair with a held disc, which see the free disc's mass alone (`uniform`
-    /// then holds the coefficients of two free discs). A held disc is recognised by its zero
-    /// inverse mass and keeps its own (zero) mass terms in the leapfrog.
-    pub held_damping: Option<f64>,
+    /// With `mono`, when some discs are held (fixed or driven) and numbered after every free
+    /// disc: see [`HeldLast`].
+    pub held: Option<HeldLast>,
     /// Whether the AVX-512 compilation may compute the law in eight-lane groups where it
     /// applies ([`crate::lanes`]; same bits either way).
     pub lanes: bool,
@@ -101,6 +99,20 @@ pub(crate) struct SweepInput<'a> {
     /// Δt/(1 + αΔt/2)
     pub kick: f64,
     pub dt: f64,
+}
+
+/// Held (fixed or driven) discs numbered after every free disc, all of one radius and material
+/// with the free ones: the monodisperse compilation then serves them. A free disc's partners
+/// (sorted) are its free ones, then its held ones; a held disc has none after it (held discs
+/// never touch each other), and the sweep neither advances it (a fixed disc stays, a driven
+/// one is placed by its wall) nor reads its sums.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct HeldLast {
+    /// Index of the first held disc.
+    pub from: usize,
+    /// The coefficients of a free and a held disc: the dashpots see the free disc's mass
+    /// alone, as a wall's (`uniform` holds those of two free discs).
+    pub coeffs: ContactCoeffs,
 }
 
 /// How a block is cut, fixed between neighbour-list builds.
@@ -266,14 +278,12 @@ pub(crate) fn reduced_mass(m_a: f64, inv_a: f64, m_b: f64, inv_b: f64) -> f64 {
 /// The disc–disc law (P2–P15, P23–P25) for one candidate, a first and b (radius `r_b`) second;
 /// writes the pair's history and force. Returns the overlap δ (m), or −1 when the discs do not
 /// touch (history dropped). `INC`: incremental normal force; `UNI`: the coefficients are
-/// `uni` for every pair (`inp.uniform`); `HELD` (with `UNI`): a pair with a held disc (zero
-/// inverse mass) has its dashpots scaled by `held` = β_held/β (`SweepInput::held_damping`).
+/// `uni` for every pair (`inp.uniform`).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pair_law<const INC: bool, const UNI: bool, const HELD: bool>(
+pub(crate) fn pair_law<const INC: bool, const UNI: bool>(
     inp: &SweepInput,
     uni: &ContactCoeffs,
-    held: f64,
     a: &Body,
     x_b: Vec2,
     v_b: Vec2,
@@ -301,20 +311,7 @@ pub(crate) fn pair_law<const INC: bool, const UNI: bool, const HELD: bool>(
     let v_n = dv.dot(e); // (P6)
     let v_s = dv.dot(t) - (a.w_r + w_b * r_b); // (P7)
     let c = if UNI {
-        if HELD {
-            // A pair with a held disc: its dashpots scaled by β_held/β, a select and two
-            // products rather than a second set of coefficients, so that the shared ones stay
-            // in registers; × 1 changes no bits.
-            let held_pair = a.inv_m == 0.0 || inp.inv_mass[b] == 0.0;
-            let scale = if held_pair { held } else { 1.0 };
-            ContactCoeffs {
-                c_n: uni.c_n * scale,
-                c_s: uni.c_s * scale,
-                ..*uni
-            }
-        } else {
-            *uni
-        }
+        *uni
     } else {
         let pc = inp.table.pair(a.mat as usize, inp.material[b] as usize);
         let beta = if pc.zeta_factor == 0.0 {
@@ -555,13 +552,9 @@ pub(crate) fn cross_pairs(
                 let s = &mut m.pairs[p];
                 let (x_b, v_b, w_b, r_b) = (m.x[j], m.v[j], m.omega[j], inp.radius[j]);
                 let overlap = if incremental {
-                    pair_law::<true, false, false>(
-                        inp, &NO_COEFFS, 1.0, &a, x_b, v_b, w_b, r_b, j, s, f_n,
-                    )
+                    pair_law::<true, false>(inp, &NO_COEFFS, &a, x_b, v_b, w_b, r_b, j, s, f_n)
                 } else {
-                    pair_law::<false, false, false>(
-                        inp, &NO_COEFFS, 1.0, &a, x_b, v_b, w_b, r_b, j, s, f_n,
-                    )
+                    pair_law::<false, false>(inp, &NO_COEFFS, &a, x_b, v_b, w_b, r_b, j, s, f_n)
                 };
                 if overlap >= 0.0 {
                     let acc = &mut m.acc[j];
@@ -698,7 +691,7 @@ fn sweep_block_portable(inp: &SweepInput, b: BlockMut, want: bool) {
 fn sweep_block_generic<const LANES: bool>(inp: &SweepInput, b: BlockMut, want: bool) {
     // The monodisperse case only exists with shared coefficients (one material).
     // The monodisperse case with held discs only exists with `mono` set.
-    let shape = match (inp.uniform.is_some(), inp.mono.is_some(), inp.held_damping) {
+    let shape = match (inp.uniform.is_some(), inp.mono.is_some(), inp.held) {
         (false, _, _) => 0,
         (true, false, _) => 1,
         (true, true, None) => 2,
@@ -745,9 +738,7 @@ const ROW_PAIRS: usize = 16;
 /// only with `UNI`), so no per-disc radius, mass or material is read. `LANES`: groups of
 /// [`GROUP`] rows have their pairs' law computed eight at a time ([`crate::lanes`]); only in
 /// the AVX-512 compilation, with `UNI`, `MONO`, not `INC` and not `WANT`. `HELD` (only with
-/// `MONO`, not with `LANES`): some discs are held (`inp.held_damping`); those are read by their
-/// zero inverse mass, their pairs take the held coefficients and they keep their own (zero)
-/// mass terms in the leapfrog, as in the general sweep.
+/// `MONO`, not with `LANES`): the discs from `inp.held` on are held ([`HeldLast`]).
 #[inline(always)]
 fn sweep<
     const WANT: bool,
@@ -779,11 +770,11 @@ fn sweep<
     let uni = inp.uniform.unwrap_or(NO_COEFFS);
     let mono = inp.mono.unwrap_or(NO_MONO);
     let radius_of = |l: usize| if MONO { mono.r } else { radius[l] };
-    let held_damping = inp.held_damping.unwrap_or(1.0);
+    let (held_from, held_uni) = inp
+        .held
+        .map_or((usize::MAX, NO_COEFFS), |h| (h.from, h.coeffs));
     let mass_of = |l: usize| {
-        if HELD && inp.inv_mass[i0 + l] == 0.0 {
-            DiscMass::of(inp, i0 + l)
-        } else if MONO {
+        if MONO {
             DiscMass {
                 m: mono.m,
                 inv_inertia: mono.inv_inertia,
@@ -923,6 +914,12 @@ fn sweep<
                     continue;
                 }
             }
+            if HELD && i0 + li >= held_from {
+                // A held disc: no partner after it, not advanced, its sums never read.
+                acc[li] = Acc::default();
+                li += 1;
+                continue;
+            }
             let i = i0 + li;
             let r = radius_of(li);
             let a = Body {
@@ -931,7 +928,7 @@ fn sweep<
                 w_r: omega[li] * r,
                 r,
                 m: if MONO { mono.m } else { mass[li] },
-                inv_m: if UNI && !HELD { 1.0 } else { inp.inv_mass[i] },
+                inv_m: if UNI { 1.0 } else { inp.inv_mass[i] },
                 mat: if MONO { mono.mat } else { material[li] },
             };
             // Row i: forces summed in the row's order, their reactions added to acc[j].
@@ -948,31 +945,38 @@ fn sweep<
             let n_in = in_block(js, li >= cross_from, i1);
             let (in_js, cross_js) = js.split_at(n_in);
             let (in_states, cross_states) = states.split_at_mut(n_in);
-            for (k, (&j, s)) in in_js.iter().zip(in_states.iter_mut()).enumerate() {
-                let j = j as usize;
-                let lj = j - i0;
-                let (x_b, v_b, w_b, r_b) = (x[lj], v[lj], omega[lj], radius_of(lj));
-                let f_n = if INC { &mut f_ns[k] } else { &mut dummy };
-                let overlap = pair_law::<INC, UNI, HELD>(
-                    inp,
-                    &uni,
-                    held_damping,
-                    &a,
-                    x_b,
-                    v_b,
-                    w_b,
-                    r_b,
-                    j,
-                    s,
-                    f_n,
-                );
-                if overlap >= 0.0 {
-                    f_row += s.force;
-                    t_row += s.f_t;
-                    let acc = &mut acc[lj];
-                    acc.f -= s.force;
-                    acc.t += s.f_t;
-                    pair_stats::<WANT>(inp, &mut st.pairs, &a, j, r_b, overlap, s.f_s, i);
+            // One pair of the row within the block, with coefficients `$c`.
+            macro_rules! in_block_pair {
+                ($k:expr, $j:expr, $s:expr, $c:expr) => {
+                    let (k, j, s) = ($k, $j as usize, $s);
+                    let lj = j - i0;
+                    let (x_b, v_b, w_b, r_b) = (x[lj], v[lj], omega[lj], radius_of(lj));
+                    let f_n = if INC { &mut f_ns[k] } else { &mut dummy };
+                    let overlap = pair_law::<INC, UNI>(inp, $c, &a, x_b, v_b, w_b, r_b, j, s, f_n);
+                    if overlap >= 0.0 {
+                        f_row += s.force;
+                        t_row += s.f_t;
+                        let acc = &mut acc[lj];
+                        acc.f -= s.force;
+                        acc.t += s.f_t;
+                        pair_stats::<WANT>(inp, &mut st.pairs, &a, j, r_b, overlap, s.f_s, i);
+                    }
+                };
+            }
+            if HELD {
+                // Free partners with the shared coefficients, then held ones with theirs.
+                let n_free = in_js.partition_point(|&j| (j as usize) < held_from);
+                let (free_js, held_js) = in_js.split_at(n_free);
+                let (free_states, held_states) = in_states.split_at_mut(n_free);
+                for (k, (&j, s)) in free_js.iter().zip(free_states.iter_mut()).enumerate() {
+                    in_block_pair!(k, j, s, &uni);
+                }
+                for (k, (&j, s)) in held_js.iter().zip(held_states.iter_mut()).enumerate() {
+                    in_block_pair!(n_free + k, j, s, &held_uni);
+                }
+            } else {
+                for (k, (&j, s)) in in_js.iter().zip(in_states.iter_mut()).enumerate() {
+                    in_block_pair!(k, j, s, &uni);
                 }
             }
             for (&j, s) in cross_js.iter().zip(cross_states.iter()) {

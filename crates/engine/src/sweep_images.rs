@@ -60,22 +60,13 @@ pub(crate) fn image_pairs(
             &mut dummy
         };
         // With held discs the shared coefficients are not those of every pair: the table.
-        let overlap = match (
-            incremental,
-            inp.uniform.is_some() && inp.held_damping.is_none(),
-        ) {
-            (false, true) => {
-                pair_law::<false, true, false>(inp, &uni, 1.0, &a, x_b, v_b, w_b, r_b, j, s, f_n)
-            }
+        let overlap = match (incremental, inp.uniform.is_some() && inp.held.is_none()) {
+            (false, true) => pair_law::<false, true>(inp, &uni, &a, x_b, v_b, w_b, r_b, j, s, f_n),
             (false, false) => {
-                pair_law::<false, false, false>(inp, &uni, 1.0, &a, x_b, v_b, w_b, r_b, j, s, f_n)
+                pair_law::<false, false>(inp, &uni, &a, x_b, v_b, w_b, r_b, j, s, f_n)
             }
-            (true, true) => {
-                pair_law::<true, true, false>(inp, &uni, 1.0, &a, x_b, v_b, w_b, r_b, j, s, f_n)
-            }
-            (true, false) => {
-                pair_law::<true, false, false>(inp, &uni, 1.0, &a, x_b, v_b, w_b, r_b, j, s, f_n)
-            }
+            (true, true) => pair_law::<true, true>(inp, &uni, &a, x_b, v_b, w_b, r_b, j, s, f_n),
+            (true, false) => pair_law::<true, false>(inp, &uni, &a, x_b, v_b, w_b, r_b, j, s, f_n),
         };
         if overlap >= 0.0 {
             acc[i].f += s.force;

@@ -31,8 +31,8 @@ use crate::state::WorldState;
 use crate::stats::ChunkStats;
 use crate::summary::StepSummary;
 use crate::sweep::{
-    chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut, Kernels,
-    Mono, SweepInput, SweepStats, DISC_CHUNK,
+    chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut,
+    HeldLast, Kernels, Mono, SweepInput, SweepStats, DISC_CHUNK,
 };
 use crate::sweep_general::{sweep_general, GeneralMut};
 use crate::sweep_images::{image_pairs, ImageInput};
@@ -140,11 +140,11 @@ pub struct World {
     uniform: Option<ContactCoeffs>,
     /// Whether, besides, every disc has the same radius, mass and inertia (see `all_alike`).
     alike: bool,
-    /// With held discs: the coefficients of two free discs, the factor β_held/β on the dashpots
-    /// of a pair with a held disc, and the first free disc, when all discs share one material
-    /// and radius and the free ones one mass and inertia, so that the monodisperse compilation
-    /// serves them (see `held_alike`).
-    held_alike: Option<(ContactCoeffs, f64, usize)>,
+    /// With held discs (numbered after the free ones): the coefficients of two free discs and
+    /// the held discs' [`HeldLast`], when all discs share one material and radius and the free
+    /// ones one mass and inertia, so that the monodisperse compilation serves them (see
+    /// `held_alike`).
+    held_alike: Option<(ContactCoeffs, HeldLast)>,
     /// Whether the sweep may use its monodisperse compilation when `alike` (same bits).
     mono_path: bool,
     /// Whether the law runs in eight-lane groups where it can, and the timing behind `Auto`.
@@ -832,6 +832,10 @@ impl World {
         {
             self.reorder_by_cell(skin);
         }
+        // As the cell order, only where it pays: a small world keeps its discs' numbering.
+        if self.needs_rebuild && self.held > 0 && self.particles.len() > DISC_CHUNK {
+            self.number_held_last();
+        }
         if self.needs_rebuild && self.materials.is_general() {
             self.reach = self.materials.reach(self.particles.max_radius());
         }
@@ -925,12 +929,25 @@ impl World {
 
     /// Sorts the discs by cell (for locality), keeping every contact's history.
     fn reorder_by_cell(&mut self, skin: f64) {
-        let Some(order) =
+        let Some(mut order) =
             self.builder
                 .cell_order(&self.particles.position, &self.particles.radius, skin)
         else {
             return;
         };
+        if self.held > 0 {
+            // Held discs stay numbered last (see `number_held_last`).
+            let kind = &self.particles.kind;
+            let (free, held): (Vec<u32>, Vec<u32>) =
+                order.iter().partition(|&&i| !kind[i as usize].is_held());
+            order = free;
+            order.extend(held);
+        }
+        self.apply_order(&order);
+    }
+
+    /// Renumbers the discs: new disc k is old disc `order[k]`; every contact's history kept.
+    fn apply_order(&mut self, order: &[u32]) {
         if order.iter().enumerate().all(|(k, &o)| k as u32 == o) {
             return;
         }
@@ -938,7 +955,7 @@ impl World {
         for (new, &old) in order.iter().enumerate() {
             map[old as usize] = new as u32;
         }
-        self.particles.permute(&order);
+        self.particles.permute(order);
         self.pairs.remap(&map, order.len());
         self.wall_contacts.remap(&map, order.len());
         self.images.remap(&map);
@@ -978,23 +995,27 @@ impl World {
             && p.inv_inertia.iter().all(|&i| i == p.inv_inertia[0])
     }
 
-    /// With held discs, when the discs share one material and radius and the free ones one
-    /// mass and inertia: the coefficients of two free discs (as [`Self::uniform_coeffs`] gives
-    /// them without held discs), the factor β_held/β on the dashpots of a free and a held disc
-    /// (whose β sees the free disc's mass alone, as the general sweep's `reduced_mass`), and
-    /// the index of the first free disc. O(N); called when the disc set changes.
-    fn held_alike(&self) -> Option<(ContactCoeffs, f64, usize)> {
-        if self.held == 0 {
+    /// With held discs numbered after every free one, when the discs share one material and
+    /// radius and the free ones one mass and inertia: the coefficients of two free discs (as
+    /// [`Self::uniform_coeffs`] gives them without held discs) and the held discs'
+    /// [`HeldLast`] (a free–held pair's β sees the free disc's mass alone, as the general
+    /// sweep's `reduced_mass`). Not in a Lees–Edwards cell, where the skin test measures held
+    /// discs from the affine flow too. O(N); called when the disc set changes.
+    fn held_alike(&self) -> Option<(ContactCoeffs, HeldLast)> {
+        if self.held == 0 || self.boundary.is_some_and(|b| b.sheared()) {
             return None;
         }
         let p = &self.particles;
-        let f = p.inv_mass.iter().position(|&x| x != 0.0)?;
-        let (mat, r, m) = (p.material[f], p.radius[f], p.mass[f]);
-        let (inv_m, inv_i) = (p.inv_mass[f], p.inv_inertia[f]);
+        let from = p.len() - self.held;
+        if from == 0 || !(0..p.len()).all(|i| p.kind[i].is_held() == (i >= from)) {
+            return None;
+        }
+        let (mat, r, m) = (p.material[0], p.radius[0], p.mass[0]);
+        let (inv_m, inv_i) = (p.inv_mass[0], p.inv_inertia[0]);
         let alike = (0..p.len()).all(|i| {
             p.material[i] == mat
                 && p.radius[i] == r
-                && (p.inv_mass[i] == 0.0
+                && (i >= from
                     || (p.mass[i] == m && p.inv_mass[i] == inv_m && p.inv_inertia[i] == inv_i))
         });
         if !alike {
@@ -1006,8 +1027,24 @@ impl World {
         } else {
             (pc.beta_for(0.5 * m), pc.beta_for(m))
         };
-        let ratio = if free == 0.0 { 1.0 } else { held / free };
-        Some((pc.with_beta(free), ratio, f))
+        let coeffs = pc.with_beta(held);
+        Some((pc.with_beta(free), HeldLast { from, coeffs }))
+    }
+
+    /// Numbers the held discs after every free disc (order kept within each), keeping every
+    /// contact's history, so that the monodisperse compilation can serve them ([`HeldLast`]).
+    fn number_held_last(&mut self) {
+        let kind = &self.particles.kind;
+        let n = kind.len();
+        let from = n - self.held;
+        if (0..n).all(|i| kind[i].is_held() == (i >= from)) {
+            return;
+        }
+        let order: Vec<u32> = (0..n as u32)
+            .filter(|&i| !kind[i as usize].is_held())
+            .chain((0..n as u32).filter(|&i| kind[i as usize].is_held()))
+            .collect();
+        self.apply_order(&order);
     }
 
     /// Contact law, force sums and leapfrog in one sweep over the discs (see [`crate::sweep`]).
@@ -1077,17 +1114,16 @@ impl World {
             (&self.walls.p, &self.walls.q)
         };
         let p = &mut self.particles;
-        // All alike, or all alike but the held discs (then the first free disc's values).
+        // All alike, or all alike but the held discs (numbered last: disc 0 is free).
         let held_alike = self.held_alike.filter(|_| self.mono_path && !self.alike);
-        let first = held_alike.map_or(0, |h| h.2);
         let mono = (self.alike && self.mono_path || held_alike.is_some()).then(|| {
             let g = self.params.gravity;
             Mono::new(
-                p.radius[first],
-                p.mass[first],
-                p.inv_mass[first],
-                p.inv_inertia[first],
-                p.material[first],
+                p.radius[0],
+                p.mass[0],
+                p.inv_mass[0],
+                p.inv_inertia[0],
+                p.material[0],
                 kick,
                 g,
             )
@@ -1117,7 +1153,7 @@ impl World {
             overlap_floor: self.overlap_floor,
             uniform: held_alike.map_or(self.uniform, |h| Some(h.0)),
             mono,
-            held_damping: held_alike.map(|h| h.1),
+            held: held_alike.map(|h| h.1),
             lanes: false,
             gravity: self.params.gravity,
             keep,
@@ -1128,7 +1164,7 @@ impl World {
         let kernels = self.kernels;
         let lanes_apply = kernels == Kernels::Avx512
             && inp.mono.is_some()
-            && inp.held_damping.is_none()
+            && inp.held.is_none()
             && !incremental
             && !want;
         let inp = SweepInput {
@@ -1276,7 +1312,7 @@ impl World {
             overlap_floor: 0.0,
             uniform: None,
             mono: None,
-            held_damping: None,
+            held: None,
             lanes: false,
             gravity: self.params.gravity,
             keep,

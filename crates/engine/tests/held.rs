@@ -227,8 +227,9 @@ fn the_force_on_a_driven_group_is_the_weight_it_carries() {
     assert_eq!(world.walls().force[wall], Vec2::ZERO);
 }
 
-/// A floor of 40 fixed discs under 200 free discs of the same size, stepped `steps` times on
-/// the monodisperse compilation (`mono`) or the general sweep; the final state.
+/// A floor of 150 fixed discs under 1350 free discs of the same size (10 % held: enough discs
+/// for the engine to number the held ones last), stepped `steps` times on the monodisperse
+/// compilation (`mono`) or the general sweep; the final state.
 fn heap_on_a_fixed_floor(damping: Damping, mono: bool, steps: usize) -> (World, bool, usize) {
     let dt = 2e-5;
     let m = Material {
@@ -238,15 +239,15 @@ fn heap_on_a_fixed_floor(damping: Damping, mono: bool, steps: usize) -> (World, 
     let table = MaterialTable::new(vec![m]).unwrap();
     let mut world = World::new(gravity_params(dt, Vec2::new(0.0, -9.81)), table).unwrap();
     world.set_monodisperse_path(mono);
-    fixed_floor(&mut world, 40);
-    for k in 0..200 {
-        let (row, col) = (k / 20, k % 20);
+    for k in 0..1350 {
+        let (row, col) = (k / 135, k % 135);
         let x = Vec2::new(
-            3.0 * R + 4.0 * R * col as f64 + R * (row % 2) as f64,
+            3.0 * R + 2.2 * R * col as f64 + R * (row % 2) as f64,
             3.3 * R + 2.2 * R * row as f64,
         );
         world.add_disc(DiscInit::at_rest(x, R, 0)).unwrap();
     }
+    fixed_floor(&mut world, 150);
     world.step().unwrap();
     let used = world.monodisperse_path();
     for _ in 2..steps {
@@ -259,8 +260,8 @@ fn heap_on_a_fixed_floor(damping: Damping, mono: bool, steps: usize) -> (World, 
 #[test]
 fn held_discs_keep_the_monodisperse_compilation_with_the_general_sweeps_physics() {
     // With β damping every pair has the same coefficients: the same bits both ways.
-    let (a, used, contacts) = heap_on_a_fixed_floor(Damping::Beta(2e-5), true, 20_000);
-    let (b, _, _) = heap_on_a_fixed_floor(Damping::Beta(2e-5), false, 20_000);
+    let (a, used, contacts) = heap_on_a_fixed_floor(Damping::Beta(2e-5), true, 10_000);
+    let (b, _, _) = heap_on_a_fixed_floor(Damping::Beta(2e-5), false, 10_000);
     assert!(
         used,
         "the monodisperse compilation was not used with fixed discs"
@@ -274,8 +275,8 @@ fn held_discs_keep_the_monodisperse_compilation_with_the_general_sweeps_physics(
     // than between two free discs): the compilations agree to rounding (β of two free discs
     // from 0.5 m rather than m·m/(m + m)), and a wrong held β (that of two free discs) would
     // change the settled heap by far more than 1e-9 m.
-    let (a, used, _) = heap_on_a_fixed_floor(Damping::Ratio(0.3), true, 20_000);
-    let (b, _, _) = heap_on_a_fixed_floor(Damping::Ratio(0.3), false, 20_000);
+    let (a, used, _) = heap_on_a_fixed_floor(Damping::Ratio(0.3), true, 10_000);
+    let (b, _, _) = heap_on_a_fixed_floor(Damping::Ratio(0.3), false, 10_000);
     assert!(used);
     let (pa, pb) = (a.particles(), b.particles());
     let mut worst: f64 = 0.0;
