@@ -30,8 +30,9 @@ pub const MAGIC: &[u8; 8] = b"DEM2DCKP";
 /// refused. Version 2 added rotating and servo walls (motion tags 4, 5) and `wall_q_build`,
 /// and, after the fields of version 1, the periodic boundaries (periodic axes, shear rate), the
 /// pairs across a periodic seam and the step of the last neighbour-list build; a version-1 file
-/// reads as an open domain without those walls.
-pub const FORMAT_VERSION: u32 = 2;
+/// reads as an open domain without those walls. Version 3 added, after every version-2 field,
+/// the shapes of the circular-arc walls (a version-2 file has straight walls only).
+pub const FORMAT_VERSION: u32 = 3;
 
 /// The oldest format version this build reads.
 pub const OLDEST_READABLE_VERSION: u32 = 1;
@@ -165,6 +166,54 @@ fn write_state(w: &mut Writer, s: &WorldState, version: u32) {
         w.u64(*build_step);
         write_held(w, &particles.kind);
     }
+    if version >= 3 {
+        write_arcs(w, walls);
+    }
+}
+
+/// The arc walls, after every version-2 field: a sequence of (wall index u64, centre (m),
+/// radius (m), start (rad), span (rad), side u8: 0 inside, 1 outside), straight walls omitted.
+fn write_arcs(w: &mut Writer, walls: &[Wall]) {
+    let arcs: Vec<(usize, Arc)> = (walls.iter().enumerate())
+        .filter_map(|(k, wall)| wall.as_arc().map(|a| (k, *a)))
+        .collect();
+    w.seq(&arcs, |w, (k, a)| {
+        w.usize(*k);
+        w.vec2(a.centre);
+        w.f64(a.radius);
+        w.f64(a.start);
+        w.f64(a.span);
+        w.u8(match a.side {
+            ArcSide::Inside => 0,
+            ArcSide::Outside => 1,
+        });
+    });
+}
+
+/// Reads the arcs of [`write_arcs`] into `walls`.
+fn read_arcs(r: &mut Reader, walls: &mut [Wall]) -> DecodeResult<()> {
+    let arcs = r.seq(49, "arc walls", |r| {
+        let k = r.usize("arc wall index")?;
+        let arc = Arc {
+            centre: r.vec2("arc.centre")?,
+            radius: r.f64("arc.radius")?,
+            start: r.f64("arc.start")?,
+            span: r.f64("arc.span")?,
+            side: match r.tag(2, "arc.side")? {
+                0 => ArcSide::Inside,
+                _ => ArcSide::Outside,
+            },
+        };
+        Ok((k, arc))
+    })?;
+    let n = walls.len();
+    for (k, arc) in arcs {
+        match walls.get_mut(k) {
+            Some(w) => w.shape = WallShape::Arc(arc),
+            None => return Err(format!("arc wall index {k} of {n} walls")),
+        }
+    }
+    Ok(())
 }
 
 /// The held discs, after every other version-2 field: a sequence of (disc index u64, tag u8:
@@ -380,6 +429,7 @@ fn write_wall(w: &mut Writer, wall: &Wall) {
         q,
         material,
         motion,
+        shape: _, // the arcs are written after the version-2 fields (see write_state)
     } = wall;
     w.str(name);
     w.vec2(*p);
@@ -879,7 +929,7 @@ fn read_state(r: &mut Reader, version: u32) -> DecodeResult<WorldState> {
     let mut params = read_params(r)?;
     let materials = r.seq(57, "materials", read_material)?;
     let mut particles = read_particles(r)?;
-    let walls = r.seq(49, "walls", |r| read_wall(r, version))?;
+    let mut walls = r.seq(49, "walls", |r| read_wall(r, version))?;
     let pairs = read_pairs(r)?;
     let wall_contacts = read_wall_contacts(r)?;
     let sources = r.seq(122, "sources", read_source)?;
@@ -915,6 +965,9 @@ fn read_state(r: &mut Reader, version: u32) -> DecodeResult<WorldState> {
     } else {
         vec![DiscKind::Free; particles.id.len()]
     };
+    if version >= 3 {
+        read_arcs(r, &mut walls)?;
+    }
     Ok(WorldState {
         params,
         materials,
@@ -1040,6 +1093,7 @@ fn read_wall(r: &mut Reader, version: u32) -> DecodeResult<Wall> {
         q,
         material,
         motion,
+        shape: WallShape::Segment, // arcs from version 3 on, set by read_state
     })
 }
 

@@ -26,6 +26,7 @@ fn world_with_servo_and_rotation() -> World {
             displacement: 0.0,
             speed: 0.0,
         }),
+        shape: dem2d_engine::WallShape::Segment,
     })
     .unwrap();
     w.add_wall(Wall {
@@ -42,6 +43,7 @@ fn world_with_servo_and_rotation() -> World {
                 phase: 0.0,
             }),
         },
+        shape: dem2d_engine::WallShape::Segment,
     })
     .unwrap();
     w

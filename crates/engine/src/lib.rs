@@ -54,6 +54,7 @@ pub mod world;
 pub use boundary::{Boundary, Image, Periodicity};
 pub use broad_phase::BroadPhase;
 pub use cell_stress::CellStress;
+pub use contact::geometry::ArcGeometry;
 pub use contact::model::{
     AdhesionModel, Interaction, MaterialModel, ModelChoice, ModelState, NormalModel, RollingModel,
     TangentialModel,
@@ -73,5 +74,5 @@ pub use sweep::Kernels;
 pub use threads::Threads;
 pub use timestep::critical_time_step;
 pub use tuner::Lanes;
-pub use walls::{Servo, Wall, WallMotion, Walls};
+pub use walls::{Arc, ArcSide, Servo, Wall, WallMotion, WallShape, Walls};
 pub use world::{ContactView, Partner, World};

@@ -7,7 +7,7 @@
 //! region and counts them. Both act between steps; each source draws from its own seeded
 //! generator, so runs repeat exactly.
 
-use crate::contact::geometry::distance_squared_to_segment;
+use crate::contact::geometry::{distance_squared_to_segment, ArcGeometry};
 use crate::math::{Aabb, Vec2};
 use crate::rng::Rng;
 
@@ -183,6 +183,7 @@ pub(crate) fn is_free(
     radius: &[f64],
     wall_p: &[Vec2],
     wall_q: &[Vec2],
+    arcs: &[Option<ArcGeometry>],
     near: impl Fn(Vec2, Vec2) -> Vec2,
 ) -> bool {
     let discs_clear = positions.iter().zip(radius).all(|(&x, &rx)| {
@@ -190,10 +191,13 @@ pub(crate) fn is_free(
         near(p, x).length_squared() >= c * c
     });
     discs_clear
-        && wall_p
-            .iter()
-            .zip(wall_q)
-            .all(|(&a, &b)| distance_squared_to_segment(p, a, b) >= r * r)
+        && wall_p.iter().zip(wall_q).zip(arcs).all(|((&a, &b), arc)| {
+            let d2 = match arc {
+                Some(arc) => (arc.closest_point(p) - p).length_squared(),
+                None => distance_squared_to_segment(p, a, b),
+            };
+            d2 >= r * r
+        })
 }
 
 /// A random centre for a disc of radius `r` wholly inside `region`; `None` if it cannot fit.

@@ -23,7 +23,7 @@ use std::ops::Range;
 use crate::contact::cundall_strack::{
     contact_force, elastic_energy, law, ContactCoeffs, LawOptions,
 };
-use crate::contact::geometry::{closest_point_on_segment, tangent};
+use crate::contact::geometry::{closest_point_on_segment, tangent, ArcGeometry};
 use crate::contact::store::{side_of, ContactState};
 use crate::integrate::{advance, DiscMass};
 use crate::lanes::LaneLaw;
@@ -75,6 +75,10 @@ pub(crate) struct SweepInput<'a> {
     pub wall_omega: &'a [f64],
     pub wall_centre: &'a [Vec2],
     pub wall_material: &'a [u16],
+    /// The geometry of each arc wall (`None` for a segment), read only when `arcs` is set.
+    pub wall_arc: &'a [Option<ArcGeometry>],
+    /// Whether any wall is an arc.
+    pub arcs: bool,
     pub table: &'a MaterialTable,
     pub law: LawOptions,
     /// Overlap ratios above this are always recorded (the diagnosis limit).
@@ -402,6 +406,35 @@ pub(crate) const NO_COEFFS: ContactCoeffs = ContactCoeffs {
     cohesion: 0.0,
 };
 
+/// The closest point of wall `w` to `x` (m): the one place where the shape of a wall matters
+/// to the law (a segment, or an arc when any wall is one).
+#[inline(always)]
+pub(crate) fn wall_closest_point(inp: &SweepInput, w: usize, x: Vec2) -> Vec2 {
+    if inp.arcs {
+        if let Some(arc) = &inp.wall_arc[w] {
+            return arc.closest_point(x);
+        }
+    }
+    closest_point_on_segment(x, inp.wall_p[w], inp.wall_q[w])
+}
+
+/// Whether a disc centred at `x` touching wall `w` (candidate `q`) has passed through it: for a
+/// segment, its centre changed sides within the segment since the candidate appeared; for an
+/// arc (one-sided), its centre lies on the untouched side of the circle within the span.
+#[inline(always)]
+pub(crate) fn wall_crossed(inp: &SweepInput, q: usize, w: usize, x: Vec2) -> bool {
+    if inp.arcs {
+        if let Some(arc) = &inp.wall_arc[w] {
+            return arc.side(x) < 0 && arc.within(x);
+        }
+    }
+    let (p, pq) = (inp.wall_p[w], inp.wall_q[w]);
+    let side = side_of(x, p, pq);
+    let along = (x - p).dot(pq - p);
+    let was = inp.wall_side[q];
+    was != 0 && side != 0 && side != was && along > 0.0 && along < (pq - p).length_squared()
+}
+
 /// The disc–wall law for candidate `q` of disc `i`: the wall is body b with its velocity (plus
 /// ω × r at the contact point for a rotating wall) and infinite mass (spec §3, "Decision — walls"). Returns the force on the disc and
 /// F_s + D_s when touching.
@@ -416,8 +449,7 @@ fn wall_law<const WANT: bool, const INC: bool>(
     f_n: &mut f64,
 ) -> Option<(Vec2, f64)> {
     let w = inp.wall[q] as usize;
-    let (p, pq) = (inp.wall_p[w], inp.wall_q[w]);
-    let d = closest_point_on_segment(a.x, p, pq) - a.x;
+    let d = wall_closest_point(inp, w, a.x) - a.x;
     let dist2 = d.length_squared();
     if dist2 >= a.r * a.r {
         *s = ContactState::default();
@@ -426,17 +458,7 @@ fn wall_law<const WANT: bool, const INC: bool>(
         }
         return None;
     }
-    // The centre changed sides of the wall within the segment: the disc passed through.
-    let side = side_of(a.x, p, pq);
-    let along = (a.x - p).dot(pq - p);
-    let was = inp.wall_side[q];
-    if st.crossed.is_none()
-        && was != 0
-        && side != 0
-        && side != was
-        && along > 0.0
-        && along < (pq - p).length_squared()
-    {
+    if st.crossed.is_none() && wall_crossed(inp, q, w, a.x) {
         st.crossed = Some((i, w));
     }
     let dist = dist2.sqrt();

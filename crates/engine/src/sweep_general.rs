@@ -14,15 +14,14 @@
 //! kinematics once ([`crate::contact::model::kinematics`]) and calling
 //! [`crate::contact::model::model_law`] with the pair's resolved model.
 
-use crate::contact::geometry::closest_point_on_segment;
 use crate::contact::model::kinematics::{disc_disc, disc_wall, DiscMotion};
 use crate::contact::model::law::ContactBodies;
 use crate::contact::model::{model_law, ModelState};
-use crate::contact::store::{side_of, ContactState};
+use crate::contact::store::ContactState;
 use crate::integrate::{advance, DiscMass};
 use crate::math::Vec2;
 use crate::stats::ChunkStats;
-use crate::sweep::{Acc, Body, SweepInput, SweepStats};
+use crate::sweep::{wall_closest_point, wall_crossed, Acc, Body, SweepInput, SweepStats};
 
 /// The whole system's mutable arrays for the general sweep.
 pub(crate) struct GeneralMut<'a> {
@@ -141,7 +140,7 @@ pub(crate) fn wall_law_model(
     h: &mut ModelState,
 ) -> Option<(Vec2, f64, f64, f64)> {
     let w = inp.wall[q] as usize;
-    let (p, pq) = (inp.wall_p[w], inp.wall_q[w]);
+    let at = wall_closest_point(inp, w, a.x);
     let pm = inp
         .table
         .pair_model(a.mat as usize, inp.wall_material[w] as usize);
@@ -154,22 +153,13 @@ pub(crate) fn wall_law_model(
     let mut v_wall = inp.wall_velocity[w];
     if inp.wall_omega[w] != 0.0 {
         // A rotating wall: ω × r at the closest point of the wall, as `sweep::wall_law`.
-        let d = closest_point_on_segment(a.x, p, pq) - a.x;
+        let d = at - a.x;
         v_wall += inp.wall_omega[w] * (a.x + d - inp.wall_centre[w]).perp();
     }
-    let hit = disc_wall(&da, p, pq, v_wall, pm.reach(a.r)).and_then(|k| {
+    let hit = disc_wall(&da, at, v_wall, pm.reach(a.r)).and_then(|k| {
         if k.overlap > 0.0 {
-            // The centre changed sides of the wall within the segment: the disc passed through.
-            let side = side_of(a.x, p, pq);
-            let along = (a.x - p).dot(pq - p);
-            let was = inp.wall_side[q];
-            if st.crossed.is_none()
-                && was != 0
-                && side != 0
-                && side != was
-                && along > 0.0
-                && along < (pq - p).length_squared()
-            {
+            // A disc through the wall (see `sweep::wall_crossed`).
+            if st.crossed.is_none() && wall_crossed(inp, q, w, a.x) {
                 st.crossed = Some((i, w));
             }
             let ratio = k.overlap / a.r;

@@ -8,8 +8,100 @@
 //! of the step before. The contact law uses the wall's velocity at the half step t − Δt/2, the
 //! same instant as the discs' velocities; at a contact point x the wall's velocity is
 //! v + ω × (x − C(t)). The engine sums the force each wall receives from the discs.
+//!
+//! A wall is a segment or a circular arc ([`WallShape`]); an arc moves rigidly as a segment
+//! does (its centre and end points carried by the motion, its span turned by ωt). The contact
+//! law sees a wall only through its closest point to a disc's centre.
 
+use crate::contact::geometry::ArcGeometry;
 use crate::math::Vec2;
+use std::f64::consts::TAU;
+
+/// Which side of a circular arc the discs touch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ArcSide {
+    /// From inside the circle (a drum, a curved hopper's floor).
+    Inside,
+    /// From outside the circle (a cylinder in the flow).
+    Outside,
+}
+
+/// A circular arc at t = 0: the points C + R (cos θ, sin θ) for θ from `start` to
+/// `start + span`, counter-clockwise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arc {
+    /// Centre C₀ (m).
+    pub centre: Vec2,
+    /// Radius R (m), > 0.
+    pub radius: f64,
+    /// Start angle θ₀ (rad), counter-clockwise from +x.
+    pub start: f64,
+    /// Angular extent φ (rad), 0 < φ ≤ 2π; 2π is a whole circle.
+    pub span: f64,
+    /// The side the discs touch.
+    pub side: ArcSide,
+}
+
+impl Arc {
+    /// Whether the arc is a whole circle (φ ≥ 2π).
+    pub fn is_full(&self) -> bool {
+        self.span >= TAU
+    }
+
+    /// The point of the circle at angle `a` (rad) about the centre `c` (m).
+    fn at(&self, c: Vec2, a: f64) -> Vec2 {
+        let (sin, cos) = a.sin_cos();
+        c + self.radius * Vec2::new(cos, sin)
+    }
+
+    /// Start point at t = 0 (m).
+    pub fn start_point(&self) -> Vec2 {
+        self.at(self.centre, self.start)
+    }
+
+    /// End point at t = 0 (m): the start point for a whole circle.
+    pub fn end_point(&self) -> Vec2 {
+        if self.is_full() {
+            self.start_point()
+        } else {
+            self.at(self.centre, self.start + self.span)
+        }
+    }
+
+    /// The arc's geometry once its centre is at `c` (m) and it has turned by `turn` (rad).
+    pub fn geometry(&self, c: Vec2, turn: f64, p: Vec2, q: Vec2) -> ArcGeometry {
+        let half = 0.5 * self.span.min(TAU);
+        let m = self.start + half + turn;
+        ArcGeometry {
+            centre: c,
+            radius: self.radius,
+            mid: Vec2::new(m.cos(), m.sin()),
+            cos_half: if self.is_full() { -2.0 } else { half.cos() },
+            p,
+            q,
+            inside: self.side == ArcSide::Inside,
+        }
+    }
+
+    /// `n` + 1 points along the arc (n ≥ 1 chords) once its centre is at `c` (m) and it has
+    /// turned by `turn` (rad): for drawing and VTK.
+    pub fn polyline(&self, c: Vec2, turn: f64, n: usize) -> Vec<Vec2> {
+        let n = n.max(1);
+        let span = self.span.min(TAU);
+        (0..=n)
+            .map(|k| self.at(c, self.start + turn + span * k as f64 / n as f64))
+            .collect()
+    }
+}
+
+/// The shape of a wall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WallShape {
+    /// The straight segment from the wall's `p` to its `q`.
+    Segment,
+    /// A circular arc (the wall's `p` and `q` are its end points).
+    Arc(Arc),
+}
 
 /// A prescribed rigid motion of a wall.
 #[derive(Debug, Clone, PartialEq)]
@@ -196,6 +288,14 @@ impl WallMotion {
         }
     }
 
+    /// The angle the wall has turned by at time `t` (rad): ωt for a rotation, else 0.
+    pub fn turn(&self, t: f64) -> f64 {
+        match self {
+            WallMotion::Rotation { omega, .. } => omega * t,
+            _ => 0.0,
+        }
+    }
+
     /// Whether the wall ever moves.
     pub fn is_fixed(&self) -> bool {
         matches!(self, WallMotion::Fixed)
@@ -215,6 +315,8 @@ pub struct Wall {
     pub material: usize,
     /// Prescribed motion.
     pub motion: WallMotion,
+    /// Segment or arc.
+    pub shape: WallShape,
 }
 
 impl Wall {
@@ -226,6 +328,42 @@ impl Wall {
             q,
             material,
             motion: WallMotion::Fixed,
+            shape: WallShape::Segment,
+        }
+    }
+
+    /// A circular-arc wall with a motion (its `p`, `q` the arc's end points at t = 0).
+    pub fn arc(name: &str, arc: Arc, material: usize, motion: WallMotion) -> Self {
+        Self {
+            name: name.into(),
+            p: arc.start_point(),
+            q: arc.end_point(),
+            material,
+            motion,
+            shape: WallShape::Arc(arc),
+        }
+    }
+
+    /// The arc, if the wall is one.
+    pub fn as_arc(&self) -> Option<&Arc> {
+        match &self.shape {
+            WallShape::Arc(a) => Some(a),
+            WallShape::Segment => None,
+        }
+    }
+
+    /// The wall as a polyline at time `t` (m): its two end points for a segment, `n` chords for
+    /// an arc. For outputs.
+    pub fn polyline(&self, t: f64, n: usize) -> Vec<Vec2> {
+        match &self.shape {
+            WallShape::Segment => {
+                let (p, q) = self.motion.end_points(self.p, self.q, t);
+                vec![p, q]
+            }
+            WallShape::Arc(a) => {
+                let c = self.motion.end_points(a.centre, a.centre, t).0;
+                a.polyline(c, self.motion.turn(t), n)
+            }
         }
     }
 }
@@ -249,6 +387,13 @@ pub struct Walls {
     pub force: Vec<Vec2>,
     /// Material index of each wall.
     pub material: Vec<u16>,
+    /// The current geometry of each arc wall (`None` for a segment).
+    pub arc: Vec<Option<ArcGeometry>>,
+    /// Whether any wall is an arc (the straight-wall path checks only this).
+    pub any_arc: bool,
+    /// Torque the discs exert on each arc wall about its current centre during the last step
+    /// (N·m, counter-clockwise positive); 0 for a segment.
+    pub torque: Vec<f64>,
 }
 
 impl Walls {
@@ -270,6 +415,12 @@ impl Walls {
         self.centre.push(Vec2::ZERO);
         self.force.push(Vec2::ZERO);
         self.material.push(wall.material as u16);
+        self.torque.push(0.0);
+        self.arc.push(
+            wall.as_arc()
+                .map(|a| a.geometry(a.centre, 0.0, wall.p, wall.q)),
+        );
+        self.any_arc |= wall.as_arc().is_some();
         self.walls.push(wall);
     }
 
@@ -279,6 +430,10 @@ impl Walls {
             (self.p[k], self.q[k]) = w.motion.end_points(w.p, w.q, t);
             self.velocity[k] = w.motion.velocity(t - 0.5 * dt);
             (self.omega[k], self.centre[k]) = w.motion.spin(t);
+            if let WallShape::Arc(a) = &w.shape {
+                let c = w.motion.end_points(a.centre, a.centre, t).0;
+                self.arc[k] = Some(a.geometry(c, w.motion.turn(t), self.p[k], self.q[k]));
+            }
         }
     }
 
@@ -429,6 +584,7 @@ mod tests {
             q: Vec2::new(0.5, 1.0),
             material: 0,
             motion: WallMotion::Servo(servo),
+            shape: WallShape::Segment,
         };
         let mut walls = Walls::default();
         walls.push(lid);

@@ -39,7 +39,7 @@ use crate::sweep_images::{image_pairs, ImageInput};
 use crate::threads::Threads;
 use crate::timestep::critical_time_step;
 use crate::tuner::{Lanes, Tuner};
-use crate::walls::{Wall, Walls};
+use crate::walls::{Wall, WallMotion, Walls};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -405,9 +405,47 @@ impl World {
         Ok(id)
     }
 
-    /// Adds a wall; returns its index.
-    pub fn add_wall(&mut self, w: Wall) -> Result<usize, EngineError> {
-        if !(w.p.is_finite() && w.q.is_finite()) || w.p == w.q {
+    /// The two points the skin test follows for wall `w` with end points `p`, `q` (m): the end
+    /// points of a segment; the centre and the start point of an arc.
+    fn skin_points(w: &Wall, p: Vec2, q: Vec2) -> (Vec2, Vec2) {
+        match w.as_arc() {
+            Some(a) => (a.centre, p),
+            None => (p, q),
+        }
+    }
+
+    /// Adds a wall (a segment or an arc, [`crate::walls::WallShape`]); returns its index.
+    pub fn add_wall(&mut self, mut w: Wall) -> Result<usize, EngineError> {
+        if let Some(a) = w.as_arc().copied() {
+            let ok = a.centre.is_finite()
+                && a.radius.is_finite()
+                && a.radius > 0.0
+                && a.start.is_finite()
+                && a.span.is_finite()
+                && a.span > 0.0
+                && a.span <= std::f64::consts::TAU;
+            if !ok {
+                return Err(EngineError::InvalidInput(format!(
+                    "arc '{}': centre, radius, start and span must be finite, the radius > 0 and \
+                     0 < span ≤ 2π",
+                    w.name
+                )));
+            }
+            if matches!(w.motion, WallMotion::Servo(_)) {
+                return Err(EngineError::InvalidInput(format!(
+                    "arc '{}': a servo motion is for straight walls only",
+                    w.name
+                )));
+            }
+            if self.boundary.is_some() {
+                return Err(EngineError::InvalidInput(format!(
+                    "arc '{}': arcs are not supported in a periodic cell",
+                    w.name
+                )));
+            }
+            // The end points follow from the arc.
+            (w.p, w.q) = (a.start_point(), a.end_point());
+        } else if !(w.p.is_finite() && w.q.is_finite()) || w.p == w.q {
             return Err(EngineError::InvalidInput(format!(
                 "wall '{}': end points must be finite and distinct",
                 w.name
@@ -424,8 +462,9 @@ impl World {
         self.wall_span.push(span);
         self.wall_p_eff.push(w.p);
         self.wall_q_eff.push(w.q);
-        self.wall_p_build.push(w.p);
-        self.wall_q_build.push(w.q);
+        let (pb, qb) = Self::skin_points(&w, w.p, w.q);
+        self.wall_p_build.push(pb);
+        self.wall_q_build.push(qb);
         self.walls.push(w);
         self.needs_rebuild = true;
         self.dt_checked = false; // a servo's gain is checked with the time step
@@ -783,6 +822,17 @@ impl World {
         let linked = matches!(self.params.broad_phase, BroadPhase::LinkedList);
         let (wall_p, wall_q) = self.wall_ends();
         let walls_moved = (0..self.walls.len()).any(|k| {
+            if let Some(arc) = &self.walls.arc[k] {
+                // An arc's points move by at most |δC| + |δP − δC| (a translation of its
+                // centre and a turn about it, the turn moving every point of the circle by
+                // the same distance as the start point P); a whole circle only by |δC|.
+                let dc = arc.centre - self.wall_p_build[k];
+                let mut moved = dc.length();
+                if !self.walls.walls[k].as_arc().is_some_and(|a| a.is_full()) {
+                    moved += (arc.p - self.wall_q_build[k] - dc).length();
+                }
+                return moved * moved > half2;
+            }
             (wall_p[k] - self.wall_p_build[k]).length_squared() > half2
                 || (wall_q[k] - self.wall_q_build[k]).length_squared() > half2
         });
@@ -879,6 +929,7 @@ impl World {
             &p.radius,
             wall_p,
             wall_q,
+            self.walls.any_arc.then_some(&self.walls.arc[..]),
             cut,
             &mut self.wall_contacts,
         );
@@ -902,6 +953,13 @@ impl World {
         self.wall_p_build.extend_from_slice(wall_p);
         self.wall_q_build.clear();
         self.wall_q_build.extend_from_slice(wall_q);
+        if self.walls.any_arc {
+            for (k, arc) in self.walls.arc.iter().enumerate() {
+                if let Some(arc) = arc {
+                    (self.wall_p_build[k], self.wall_q_build[k]) = (arc.centre, arc.p);
+                }
+            }
+        }
         self.max_disp2 = 0.0;
         if self.needs_rebuild {
             // The disc set may have changed (set-up, sources, sinks, restore).
@@ -1066,6 +1124,8 @@ impl World {
             wall_omega: &self.walls.omega,
             wall_centre: &self.walls.centre,
             wall_material: &self.walls.material,
+            wall_arc: &self.walls.arc,
+            arcs: self.walls.any_arc,
             table: &self.materials,
             law,
             overlap_limit: self.params.max_overlap_ratio,
@@ -1220,6 +1280,8 @@ impl World {
             wall_omega: &self.walls.omega,
             wall_centre: &self.walls.centre,
             wall_material: &self.walls.material,
+            wall_arc: &self.walls.arc,
+            arcs: self.walls.any_arc,
             table: &self.materials,
             law,
             overlap_limit: self.params.max_overlap_ratio,
@@ -1259,6 +1321,42 @@ impl World {
         let wc = &self.wall_contacts;
         for (s, &w) in wc.state.iter().zip(&wc.wall) {
             self.walls.force[w as usize] -= s.force;
+        }
+        if self.walls.any_arc {
+            self.sum_arc_torques();
+        }
+    }
+
+    /// The torque (N·m) on each arc wall about its centre. Within the span the normal force
+    /// is radial, so only the tangential force F_s + D_s acts, at arm R: τ = −R (F_s + D_s) for
+    /// a disc inside the circle (e × t = −1 with e the outward radius), +R (F_s + D_s) outside.
+    /// At an end point P the whole force acts there: τ = (P − C) × F.
+    fn sum_arc_torques(&mut self) {
+        let walls = &mut self.walls;
+        for t in &mut walls.torque {
+            *t = 0.0;
+        }
+        let wc = &self.wall_contacts;
+        let x = &self.particles.position;
+        for k in 0..wc.len() {
+            let w = wc.wall[k] as usize;
+            let (Some(arc), s) = (&walls.arc[w], &wc.state[k]) else {
+                continue;
+            };
+            if s.force == Vec2::ZERO {
+                continue;
+            }
+            let xi = x[wc.disc[k] as usize];
+            walls.torque[w] += if arc.within(xi) {
+                let inside = (xi - arc.centre).length() < arc.radius;
+                if inside {
+                    -arc.radius * s.f_t
+                } else {
+                    arc.radius * s.f_t
+                }
+            } else {
+                (arc.closest_point(xi) - arc.centre).perp_dot(-s.force)
+            };
         }
     }
 
@@ -1512,7 +1610,8 @@ impl World {
                         Some(bd) => bd.nearest(a, b, bd.offset_at(t)),
                         None => b - a,
                     };
-                    if is_free(c, r, &p.position, &p.radius, wall_p, wall_q, near) {
+                    let arcs = &self.walls.arc;
+                    if is_free(c, r, &p.position, &p.radius, wall_p, wall_q, arcs, near) {
                         placed = Some(DiscInit {
                             position: c,
                             velocity: s.velocity,
@@ -1882,11 +1981,14 @@ impl World {
             if i >= p.len() {
                 continue;
             }
-            let c = crate::contact::geometry::closest_point_on_segment(
-                p.position[i],
-                wall_p[w],
-                wall_q[w],
-            );
+            let c = match &self.walls.arc[w] {
+                Some(arc) => arc.closest_point(p.position[i]),
+                None => crate::contact::geometry::closest_point_on_segment(
+                    p.position[i],
+                    wall_p[w],
+                    wall_q[w],
+                ),
+            };
             let d = c - p.position[i];
             let dist = d.length();
             let overlap = p.radius[i] - dist;

@@ -35,6 +35,7 @@ fn hit(zeta: f64, broad_phase: BroadPhase) -> (f64, f64) {
             q: Vec2::new(x_wall, 0.1),
             material: 0,
             motion: WallMotion::Constant(Vec2::new(V, 0.0)),
+            shape: dem2d_engine::WallShape::Segment,
         })
         .unwrap();
     world.add_disc(disc(Vec2::ZERO, Vec2::ZERO, R)).unwrap();

@@ -76,6 +76,7 @@ fn bed(gain_factor: f64, shear: f64) -> (World, f64) {
                 displacement: 0.0,
                 speed: 0.0,
             }),
+            shape: dem2d_engine::WallShape::Segment,
         })
         .unwrap();
     (world, dt)

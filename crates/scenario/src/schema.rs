@@ -97,6 +97,12 @@ pub struct ScenarioFile {
     /// Rectangular boxes of four walls.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub boxes: Vec<BoxFile>,
+    /// Circular-arc walls.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub arcs: Vec<ArcFile>,
+    /// Rotating drums: whole circles touched from inside.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub drums: Vec<DrumFile>,
     /// Single discs.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub discs: Vec<DiscFile>,
@@ -557,6 +563,72 @@ pub struct BoxFile {
     pub max: Pair,
     /// Material name.
     pub material: String,
+}
+
+/// The side of an arc the discs touch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ArcSideFile {
+    /// From inside the circle.
+    Inside,
+    /// From outside the circle.
+    Outside,
+}
+
+/// `[[arcs]]`: a circular arc from angle `start` to `end` (degrees, counter-clockwise).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArcFile {
+    /// Name in the outputs. Default `arc<index>`.
+    pub name: Option<String>,
+    /// Centre (m).
+    pub centre: Pair,
+    /// Radius (m), > 0.
+    pub radius: f64,
+    /// Start angle (degrees, counter-clockwise from +x). Default 0.
+    pub start: Option<f64>,
+    /// End angle (degrees), start < end ≤ start + 360. Default start + 360 (a whole circle).
+    pub end: Option<f64>,
+    /// The side the discs touch. Default `inside`.
+    pub side: Option<ArcSideFile>,
+    /// Material name.
+    pub material: String,
+    /// Constant velocity (m/s); excludes `motion`.
+    pub velocity: Option<Pair>,
+    /// Prescribed motion (as for `[[walls]]`, no servo); excludes `velocity`.
+    pub motion: Option<MotionFile>,
+}
+
+/// A drum's wall: smooth, or lined with driven discs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RoughnessFile {
+    /// The bare circular wall.
+    Smooth,
+    /// Lined with discs that turn rigidly with the drum.
+    Discs,
+}
+
+/// `[[drums]]`: a whole circle touched from inside, rotating at `omega` about its centre.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DrumFile {
+    /// Name in the outputs. Default `drum` (then `drum<index>` after the first).
+    pub name: Option<String>,
+    /// Centre (m).
+    pub centre: Pair,
+    /// Inner radius (m), > 0.
+    pub radius: f64,
+    /// Angular velocity (rad/s), counter-clockwise positive. Default 0.
+    pub omega: Option<f64>,
+    /// Material name of the wall.
+    pub material: String,
+    /// `smooth` (default) or `discs`: lined with driven discs.
+    pub roughness: Option<RoughnessFile>,
+    /// Radius of the lining discs (m); required with `roughness = "discs"`.
+    pub lining_radius: Option<f64>,
+    /// Material of the lining discs. Default the drum's material.
+    pub lining_material: Option<String>,
 }
 
 /// A distribution of radii (m).

@@ -8,14 +8,15 @@ use crate::error::ScenarioError;
 use crate::load::{did_you_mean, Context};
 use crate::periodic;
 use crate::schema::*;
-use dem2d_engine::contact::geometry::distance_squared_to_segment;
+use arcs::distance_squared_to_wall;
 use dem2d_engine::{
     critical_time_step, Aabb, Boundary, BroadPhase, Damping, DiscInit, EngineError, Interaction,
     MassModel, Material, MaterialModel, MaterialTable, ModelChoice, NormalForceMode, Params, Rng,
-    Sink, SizeDistribution, Source, Vec2, Wall, WallMotion,
+    Sink, SizeDistribution, Source, Vec2, Wall, WallMotion, WallShape,
 };
 use std::collections::HashMap;
 
+mod arcs;
 mod imports;
 mod motion;
 
@@ -738,6 +739,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             q,
             material,
             motion,
+            shape: WallShape::Segment,
         });
         wall_keys.push(format!("walls[{i}]"));
     }
@@ -775,6 +777,8 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             wall_keys.push(format!("boxes[{i}]"));
         }
     }
+    arcs::arcs(&v, &raw.arcs, &mut res, &mut walls, &mut wall_keys)?;
+    let drums = arcs::drums(&v, &raw.drums, &mut res, &mut walls, &mut wall_keys)?;
     for (k, w) in walls.iter().enumerate() {
         if let Some(j) = walls[..k].iter().position(|o| o.name == w.name) {
             return Err(v.err(
@@ -864,6 +868,13 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     let boundary = Boundary::new(&periodicity, domain.as_ref());
     // Along a periodic axis a disc needs only its centre in the cell.
     let per = boundary.map_or([false; 2], |b| [b.px, b.py]);
+    if let (Some(_), Some(k)) = (&boundary, walls.iter().position(|w| w.as_arc().is_some())) {
+        return Err(v.err(
+            &wall_keys[k],
+            "an arc or drum in a periodic cell".into(),
+            "straight [[walls]] only when [domain] is periodic",
+        ));
+    }
     if let Some(b) = &boundary {
         periodic::check_walls(&|k, w, a| v.err(k, w, a), b, &walls, &wall_keys)?;
         let skin = match broad_phase {
@@ -875,7 +886,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     // Discs must lie within this box: the domain if given, else the walls' bounding box when
     // it has an area.
     let bound = domain.or_else(|| {
-        let mut it = walls.iter().flat_map(|w| [w.p, w.q]);
+        let mut it = walls.iter().flat_map(arcs::extent);
         let first = it.next()?;
         let (lo, hi) = it.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
         let s = hi - lo;
@@ -938,6 +949,13 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             material,
         });
         origin.push(format!("discs[{i}]"));
+    }
+    // The drums' lining discs, driven by their drum.
+    for d in &drums {
+        let lining = d.lining_discs();
+        hold.resize(discs.len() + lining.len(), Hold::With(d.wall));
+        origin.resize(discs.len() + lining.len(), d.key.clone());
+        discs.extend(lining);
     }
     let mut total: u64 = discs.len() as u64;
     for (i, l) in raw.lattices.iter().enumerate() {
@@ -1067,7 +1085,12 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         )?;
     }
     for k in n_imported..discs.len() {
-        check_disc(&v, &discs, &origin, &grid, k, &walls, bound, bound_name)?;
+        let around = Around {
+            walls: &walls,
+            drums: &drums,
+            hold: hold[k],
+        };
+        check_disc(&v, &discs, &origin, &grid, k, &around, bound, bound_name)?;
         grid.insert(k, discs[k].position);
     }
 
@@ -1206,7 +1229,8 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 });
                 let clear_walls = walls
                     .iter()
-                    .all(|w| distance_squared_to_segment(p, w.p, w.q) >= radius * radius);
+                    .all(|w| distance_squared_to_wall(p, w) >= radius * radius)
+                    && drums.iter().all(|d| d.holds(p, radius, 0.0));
                 if clear_discs && clear_walls {
                     ok = Some(p);
                     break;
@@ -1589,6 +1613,14 @@ fn inside(b: Aabb, p: Vec2, r: f64, per: [bool; 2]) -> bool {
         && p.y + my <= b.max.y + tol
 }
 
+/// What a disc is checked against besides the other discs: the walls, the drums, and how the
+/// disc itself moves (a drum's lining disc sits on its drum's wall).
+struct Around<'a> {
+    walls: &'a [Wall],
+    drums: &'a [arcs::Drum],
+    hold: Hold,
+}
+
 #[allow(clippy::too_many_arguments)]
 fn check_disc(
     v: &V<'_>,
@@ -1596,10 +1628,11 @@ fn check_disc(
     origin: &[String],
     grid: &Grid,
     k: usize,
-    walls: &[Wall],
+    around: &Around<'_>,
     bound: Option<Aabb>,
     bound_name: &str,
 ) -> Result<(), ScenarioError> {
+    let walls = around.walls;
     let d = &discs[k];
     let key = match origin[k].as_str() {
         o if o.starts_with("discs[") => format!("{o}.position"),
@@ -1614,8 +1647,13 @@ fn check_disc(
             format!("disc {} of {}", j - first, origin[j])
         }
     };
-    for w in walls {
-        let dist = distance_squared_to_segment(d.position, w.p, w.q).sqrt();
+    let lining_of =
+        |w: usize| around.hold == Hold::With(w) && around.drums.iter().any(|dr| dr.wall == w);
+    for (iw, w) in walls.iter().enumerate() {
+        if lining_of(iw) {
+            continue;
+        }
+        let dist = distance_squared_to_wall(d.position, w).sqrt();
         if dist < d.radius * (1.0 - OVERLAP_TOLERANCE) {
             return Err(v.err(
                 &key,
@@ -1632,7 +1670,29 @@ fn check_disc(
             ));
         }
     }
-    if let Some(b) = bound {
+    for dr in around.drums {
+        if !lining_of(dr.wall) && !dr.holds(d.position, d.radius, OVERLAP_TOLERANCE) {
+            return Err(v.err(
+                &key,
+                format!(
+                    "{} at ({}, {}) with radius {} m is outside drum `{}` (centre ({}, {}), \
+                     radius {} m)",
+                    which(k),
+                    d.position.x,
+                    d.position.y,
+                    d.radius,
+                    walls[dr.wall].name,
+                    dr.centre.x,
+                    dr.centre.y,
+                    dr.radius
+                ),
+                &format!("discs wholly inside every drum ({})", dr.key),
+            ));
+        }
+    }
+    // A lining disc straddles its drum's wall, which bounds the domain.
+    let lining = around.drums.iter().any(|dr| lining_of(dr.wall));
+    if let (Some(b), false) = (bound, lining) {
         let per = grid.boundary.map_or([false; 2], |b| [b.px, b.py]);
         if !inside(b, d.position, d.radius, per) {
             return Err(v.err(

@@ -60,6 +60,7 @@ pub fn world(discs: usize, threads: usize) -> World {
             (0.03, Vec2::new(-0.4, 0.0)),
             (0.055, Vec2::new(0.0, 0.1)),
         ]),
+        shape: dem2d_engine::WallShape::Segment,
     })
     .unwrap();
     w.add_wall(Wall {
@@ -72,6 +73,7 @@ pub fn world(discs: usize, threads: usize) -> World {
             frequency: 40.0,
             phase: 0.3,
         },
+        shape: dem2d_engine::WallShape::Segment,
     })
     .unwrap();
     for k in 0..discs {

@@ -2,7 +2,7 @@
 //! each contact's history over from the previous lists (sorted rows merged in one pass).
 
 use super::{CellGrid, CellLayout, LinkedCellList};
-use crate::contact::geometry::distance_squared_to_segment;
+use crate::contact::geometry::{distance_squared_to_segment, ArcGeometry};
 use crate::contact::model::{ModelState, HISTORY_SLOTS};
 use crate::contact::store::{side_of, ContactState, PairList, WallContactList};
 use crate::math::Vec2;
@@ -231,6 +231,7 @@ impl NeighborBuilder {
         radius: &[f64],
         wall_p: &[Vec2],
         wall_q: &[Vec2],
+        arcs: Option<&[Option<ArcGeometry>]>,
         skin: f64,
         walls: &mut WallContactList,
     ) {
@@ -251,7 +252,19 @@ impl NeighborBuilder {
             let mut q = old.start;
             let cut = radius[i] + skin;
             for w in 0..wall_p.len() {
-                if distance_squared_to_segment(positions[i], wall_p[w], wall_q[w]) > cut * cut {
+                let arc = arcs.and_then(|a| a[w].as_ref());
+                let far = match arc {
+                    // The annulus R ± cut first: most discs of a drum are far from its rim.
+                    Some(a) => {
+                        !a.near_circle(positions[i], cut)
+                            || (a.closest_point(positions[i]) - positions[i]).length_squared()
+                                > cut * cut
+                    }
+                    None => {
+                        distance_squared_to_segment(positions[i], wall_p[w], wall_q[w]) > cut * cut
+                    }
+                };
+                if far {
                     continue;
                 }
                 let w = w as u16;
@@ -278,6 +291,8 @@ impl NeighborBuilder {
                 let w = w as usize;
                 next.side.push(if hit && walls.side[q] != 0 {
                     walls.side[q]
+                } else if let Some(a) = arc {
+                    a.side(positions[i])
                 } else {
                     side_of(positions[i], wall_p[w], wall_q[w])
                 });

@@ -208,7 +208,10 @@ impl World {
         }
         for (k, d) in discs.iter().enumerate() {
             for w in 0..self.walls.len() {
-                let c = closest_point_on_segment(d.position, self.walls.p[w], self.walls.q[w]);
+                let c = match &self.walls.arc[w] {
+                    Some(arc) => arc.closest_point(d.position),
+                    None => closest_point_on_segment(d.position, self.walls.p[w], self.walls.q[w]),
+                };
                 let overlap = d.radius - (c - d.position).length();
                 if overlap > tolerance * d.radius {
                     return Err(invalid(format!(

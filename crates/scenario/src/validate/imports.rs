@@ -21,7 +21,6 @@ use super::{Grid, V};
 use crate::error::ScenarioError;
 use crate::schema::ImportFile;
 use dem2d_checkpoint::{latest_checkpoint, read_checkpoint};
-use dem2d_engine::contact::geometry::distance_squared_to_segment;
 use dem2d_engine::contact::store::{PairList, WallContactList};
 use dem2d_engine::{Aabb, DiscInit, DiscKind, NormalForceMode, Vec2, Wall, WorldState};
 use std::path::Path;
@@ -457,7 +456,7 @@ pub(crate) fn check_imported(
         let d = &discs[k];
         let at = |d: &DiscInit| format!("({}, {})", d.position.x, d.position.y);
         for w in walls {
-            let dist = distance_squared_to_segment(d.position, w.p, w.q).sqrt();
+            let dist = super::arcs::distance_squared_to_wall(d.position, w).sqrt();
             if dist < d.radius * (1.0 - tolerance) {
                 return Err(v.err(
                     key,

@@ -2,7 +2,7 @@
 //! point and relative velocities (P2–P7), for a disc–disc pair (with an optional image shift
 //! of the second disc, for pairs across a periodic seam) and for a disc–wall contact.
 
-use crate::contact::geometry::{closest_point_on_segment, tangent};
+use crate::contact::geometry::tangent;
 use crate::math::Vec2;
 
 /// The kinematics of one contact, body a first.
@@ -72,12 +72,14 @@ pub fn disc_disc(
     })
 }
 
-/// Disc–wall kinematics of disc a against the segment p→q moving at `v_wall` (m/s), the wall
-/// as a body of infinite radius that does not spin. `None` when the disc's centre is at least
-/// R + `reach` from the segment or on it.
+/// Disc–wall kinematics of disc a against a wall whose closest point to the disc's centre is
+/// `at` (m; of a segment, [`closest_point_on_segment`], or of an arc,
+/// [`crate::contact::geometry::ArcGeometry::closest_point`]), the wall moving there at `v_wall`
+/// (m/s), a body of infinite radius that does not spin. `None` when the disc's centre is at
+/// least R + `reach` from the wall or on it.
 #[inline(always)]
-pub fn disc_wall(a: &DiscMotion, p: Vec2, q: Vec2, v_wall: Vec2, reach: f64) -> Option<Kinematics> {
-    let d = closest_point_on_segment(a.x, p, q) - a.x;
+pub fn disc_wall(a: &DiscMotion, at: Vec2, v_wall: Vec2, reach: f64) -> Option<Kinematics> {
+    let d = at - a.x;
     let dist2 = d.length_squared();
     let range = a.r + reach;
     if dist2 >= range * range || dist2 == 0.0 {
@@ -101,6 +103,7 @@ pub fn disc_wall(a: &DiscMotion, p: Vec2, q: Vec2, v_wall: Vec2, reach: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::geometry::closest_point_on_segment;
 
     #[test]
     fn pair_and_wall_agree_with_p2_to_p7() {
@@ -138,14 +141,8 @@ mod tests {
         assert!(disc_disc(&a, &apart, Vec2::ZERO, Vec2::ZERO, 0.0).is_none());
         assert!(disc_disc(&a, &apart, Vec2::ZERO, Vec2::ZERO, 0.001).is_some());
         // A floor below a: e = (0, −1), t = (−1, 0).
-        let w = disc_wall(
-            &a,
-            Vec2::new(-1.0, -0.009),
-            Vec2::new(1.0, -0.009),
-            Vec2::ZERO,
-            0.0,
-        )
-        .unwrap();
+        let at = closest_point_on_segment(a.x, Vec2::new(-1.0, -0.009), Vec2::new(1.0, -0.009));
+        let w = disc_wall(&a, at, Vec2::ZERO, 0.0).unwrap();
         assert!((w.overlap - 0.001).abs() < 1e-15);
         assert_eq!(w.e, Vec2::new(0.0, -1.0));
         assert!((w.v_s - (-1.0 - 0.02)).abs() < 1e-15);
