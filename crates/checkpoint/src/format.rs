@@ -97,8 +97,8 @@ pub fn encode_state(state: &WorldState) -> Vec<u8> {
     encode_state_version(state, FORMAT_VERSION)
 }
 
-/// Encodes in format `version` (this one, or 1 for a state without rotating or servo walls:
-/// the tests' way to make files of the older layout).
+/// Encodes in format `version` (this one; 2 for a state without arcs, or 1 for a state without
+/// rotating or servo walls either: the tests' way to make files of the older layouts).
 fn encode_state_version(state: &WorldState, version: u32) -> Vec<u8> {
     let mut body = Writer { buf: Vec::new() };
     write_state(&mut body, state, version);
@@ -1305,9 +1305,28 @@ mod tests {
             b.step().unwrap();
         }
         assert_eq!(a.state_hash(), b.state_hash());
-        // Version 2 is what this build writes.
-        let v2 = encode_state(&a.to_state());
+        // Version 3 is what this build writes.
+        let v3 = encode_state(&a.to_state());
+        assert_eq!(u32::from_le_bytes([v3[8], v3[9], v3[10], v3[11]]), 3);
+    }
+
+    #[test]
+    fn version_2_files_are_read_and_resume_the_same() {
+        let world = translating_world();
+        let state = world.to_state();
+        let v2 = encode_state_version(&state, 2);
         assert_eq!(u32::from_le_bytes([v2[8], v2[9], v2[10], v2[11]]), 2);
+        let read = decode_state(&v2, Path::new("v2.bin")).unwrap();
+        assert_eq!(read.walls, state.walls);
+        let (mut a, mut b) = (
+            World::from_state(state).unwrap(),
+            World::from_state(read).unwrap(),
+        );
+        for _ in 0..300 {
+            a.step().unwrap();
+            b.step().unwrap();
+        }
+        assert_eq!(a.state_hash(), b.state_hash());
     }
 
     #[test]
