@@ -13,7 +13,7 @@ use std::path::PathBuf;
     name = "dem2d",
     version,
     about = "dem2d: a 2D soft-disc DEM simulator (Cundall–Strack contacts, after Choi & Sah). \
-             Commands: run, check, render, fields, bench (docs/cli.md).",
+             Commands: run, check, render, fields, bench, export, repose (docs/cli.md).",
     long_about = None,
     after_help = "Exit codes: 0 success; 1 the run stopped on a physics check (blow-up); 2 bad \
                   input (scenario file, --set, flags); 3 output could not be written; 130 \
@@ -40,6 +40,19 @@ pub enum Command {
     Fields(FieldsArgs),
     /// Write a finished run's final discs as a CSV table ([[imports]] csv = "FILE" reads it).
     Export(ExportArgs),
+    /// Measure the dynamic angle of repose of a finished rotating-drum run.
+    Repose(ReposeArgs),
+}
+
+/// `dem2d repose`.
+#[derive(Debug, Args)]
+pub struct ReposeArgs {
+    /// A drum run's output folder (its snapshots and walls).
+    pub dir: PathBuf,
+    /// Average the angle over the snapshots from this time on (s); default the second half
+    /// of the run.
+    #[arg(long, value_name = "T")]
+    pub from: Option<f64>,
 }
 
 /// `dem2d export`.

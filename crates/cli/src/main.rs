@@ -36,6 +36,7 @@ fn main() -> std::process::ExitCode {
         args::Command::Bench(a) => cmd::bench::bench(&a),
         args::Command::Fields(a) => cmd::fields::fields(&a),
         args::Command::Export(a) => cmd::export::export(&a),
+        args::Command::Repose(a) => cmd::repose::repose(&a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -11,8 +11,9 @@
 //! `max_overlap_ratio` (dimensionless), `stress_xx`, `stress_xy`, `stress_yy` (N/m, the
 //! domain's mean stress, tension positive, NaN without a `[domain]`), `granular_temperature`
 //! (m²/s²; both from [`dem2d_engine::cell_stress`]), then `force_x_<wall>`, `force_y_<wall>` (N) for each
-//! wall, the force the discs exert on it, wall names sanitised by [`sanitize_names`]; then, for
-//! each wall that drives discs (`moves_with`), `force_x_<wall>_discs`, `force_y_<wall>_discs`
+//! wall, the force the discs exert on it, wall names sanitised by [`sanitize_names`]; then
+//! `torque_<wall>` (N·m) for each arc wall (`[[arcs]]`, `[[drums]]`), the torque the discs exert
+//! on it about its centre, counter-clockwise positive; then, for each wall that drives discs (`moves_with`), `force_x_<wall>_discs`, `force_y_<wall>_discs`
 //! (N) and `torque_<wall>_discs` (N·m, about the wall's centre of rotation, or its start point
 //! for a translating wall): what the free discs exert on the discs it drives.
 
@@ -80,10 +81,19 @@ pub fn header(names: &[String]) -> Vec<String> {
 /// The header row for walls named `names` and groups of driven discs named after the walls
 /// `groups` that drive them (both sanitised).
 pub fn header_with_groups(names: &[String], groups: &[String]) -> Vec<String> {
+    header_full(names, &[], groups)
+}
+
+/// The header row for walls named `names`, the torques of the arc walls named `torques` and
+/// the driven groups of walls `groups` (all sanitised).
+pub fn header_full(names: &[String], torques: &[String], groups: &[String]) -> Vec<String> {
     let mut h: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
     for n in names {
         h.push(format!("force_x_{n}"));
         h.push(format!("force_y_{n}"));
+    }
+    for n in torques {
+        h.push(format!("torque_{n}"));
     }
     for g in groups {
         h.push(format!("force_x_{g}_discs"));
@@ -99,6 +109,7 @@ pub struct CsvWriter {
     path: PathBuf,
     out: BufWriter<std::fs::File>,
     walls: usize,
+    torques: usize,
     groups: usize,
 }
 
@@ -115,13 +126,30 @@ impl CsvWriter {
         names: &[String],
         groups: &[String],
     ) -> Result<Self, OutputError> {
-        let h = header_with_groups(names, groups);
-        write_atomic(path, format!("{}\n", h.join(",")).as_bytes())?;
-        Self::append(path, names.len(), groups.len())
+        Self::create_full(path, names, &[], groups)
     }
 
-    /// Opens an existing `path` with `walls` wall and `groups` group columns for appending.
-    fn append(path: &Path, walls: usize, groups: usize) -> Result<Self, OutputError> {
+    /// As [`Self::create`], with the torque columns of the arc walls `torques` and the columns
+    /// of the driven groups of walls `groups`.
+    pub fn create_full(
+        path: &Path,
+        names: &[String],
+        torques: &[String],
+        groups: &[String],
+    ) -> Result<Self, OutputError> {
+        let h = header_full(names, torques, groups);
+        write_atomic(path, format!("{}\n", h.join(",")).as_bytes())?;
+        Self::append(path, names.len(), torques.len(), groups.len())
+    }
+
+    /// Opens an existing `path` with `walls` wall, `torques` torque and `groups` group columns
+    /// for appending.
+    fn append(
+        path: &Path,
+        walls: usize,
+        torques: usize,
+        groups: usize,
+    ) -> Result<Self, OutputError> {
         let f = std::fs::OpenOptions::new()
             .append(true)
             .open(path)
@@ -130,6 +158,7 @@ impl CsvWriter {
             path: path.to_path_buf(),
             out: BufWriter::new(f),
             walls,
+            torques,
             groups,
         })
     }
@@ -154,8 +183,20 @@ impl CsvWriter {
         groups: &[String],
         time: f64,
     ) -> Result<(Self, Vec<Vec<f64>>), OutputError> {
+        Self::resume_full(path, names, &[], groups, time)
+    }
+
+    /// As [`Self::resume`], with the torque columns of the arc walls `torques` and the columns
+    /// of the driven groups of walls `groups`.
+    pub fn resume_full(
+        path: &Path,
+        names: &[String],
+        torques: &[String],
+        groups: &[String],
+        time: f64,
+    ) -> Result<(Self, Vec<Vec<f64>>), OutputError> {
         let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
-        let head = header_with_groups(names, groups).join(",");
+        let head = header_full(names, torques, groups).join(",");
         let mut lines = complete_lines(&text);
         match lines.next() {
             Some(h) if h.trim_end() == head => {}
@@ -173,7 +214,7 @@ impl CsvWriter {
             if line.trim().is_empty() {
                 continue;
             }
-            let columns = BASE_COLUMNS.len() + 2 * names.len() + 3 * groups.len();
+            let columns = BASE_COLUMNS.len() + 2 * names.len() + torques.len() + 3 * groups.len();
             let row = parse_row(path, line, k + 2, columns)?;
             if row[0] > time {
                 break;
@@ -183,7 +224,10 @@ impl CsvWriter {
             rows.push(row);
         }
         write_atomic(path, kept.as_bytes())?;
-        Ok((Self::append(path, names.len(), groups.len())?, rows))
+        Ok((
+            Self::append(path, names.len(), torques.len(), groups.len())?,
+            rows,
+        ))
     }
 
     fn write_line(&mut self, line: &str) -> Result<(), OutputError> {
@@ -205,6 +249,28 @@ impl CsvWriter {
         forces: &[Vec2],
         groups: &[(Vec2, f64)],
     ) -> Result<(), OutputError> {
+        self.row_full(s, forces, &[], groups)
+    }
+
+    /// Appends the row of `s` with the wall forces `forces` (N), the arc walls' torques
+    /// `torques` (N·m) and each driven group's force (N) and torque (N·m), and flushes.
+    pub fn row_full(
+        &mut self,
+        s: &StepSummary,
+        forces: &[Vec2],
+        torques: &[f64],
+        groups: &[(Vec2, f64)],
+    ) -> Result<(), OutputError> {
+        if torques.len() != self.torques {
+            return Err(OutputError::format(
+                &self.path,
+                format!(
+                    "{} arc torques for {} torque columns",
+                    torques.len(),
+                    self.torques
+                ),
+            ));
+        }
         if groups.len() != self.groups {
             return Err(OutputError::format(
                 &self.path,
@@ -245,6 +311,9 @@ impl CsvWriter {
         for f in forces {
             cells.push(fmt_f64(f.x));
             cells.push(fmt_f64(f.y));
+        }
+        for t in torques {
+            cells.push(fmt_f64(*t));
         }
         for (f, t) in groups {
             cells.push(fmt_f64(f.x));

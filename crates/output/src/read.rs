@@ -300,7 +300,27 @@ pub fn read_snapshot(path: &Path) -> Result<Snapshot, OutputError> {
 pub fn read_walls_at(path: &Path) -> Result<(f64, Vec<WallSegment>), OutputError> {
     let f = VtkFile::read(path)?;
     let pts = f.vec2s("Points", "")?;
-    let n = pts.len() / 2;
+    // One polyline per wall; files without offsets hold one segment per wall.
+    let offsets: Vec<usize> = match f.i64s("Lines", "offsets") {
+        Ok(o) => o.iter().map(|&x| x.max(0) as usize).collect(),
+        Err(_) => (1..=pts.len() / 2).map(|k| 2 * k).collect(),
+    };
+    let mut lines = Vec::with_capacity(offsets.len());
+    let mut start = 0;
+    for &end in &offsets {
+        if end < start + 2 || end > pts.len() {
+            return Err(OutputError::format(
+                path,
+                format!(
+                    "a wall's polyline from point {start} to {end} of {}",
+                    pts.len()
+                ),
+            ));
+        }
+        lines.push(pts[start..end].to_vec());
+        start = end;
+    }
+    let n = lines.len();
     let forces = f
         .vec2s("CellData", "force")
         .unwrap_or_else(|_| vec![Vec2::ZERO; n]);
@@ -318,12 +338,13 @@ pub fn read_walls_at(path: &Path) -> Result<(f64, Vec<WallSegment>), OutputError
         }
         Err(_) => Vec::new(),
     };
-    let walls = (0..n)
-        .map(|k| WallSegment {
+    let walls = (lines.into_iter().enumerate())
+        .map(|(k, points)| WallSegment {
             name: names.get(k).cloned().unwrap_or_else(|| format!("wall{k}")),
-            p: pts[2 * k],
-            q: pts[2 * k + 1],
+            p: points[0],
+            q: points[points.len() - 1],
             force: forces.get(k).copied().unwrap_or(Vec2::ZERO),
+            points,
         })
         .collect();
     Ok((f.time().unwrap_or(0.0), walls))

@@ -2,11 +2,11 @@
 
 use crate::atomic::{temp_target, write_atomic};
 use crate::contacts::{contact_records, contacts_vtp_bytes};
-use crate::csv::{header_with_groups, sanitize_names, CsvWriter};
+use crate::csv::{header_full, sanitize_names, CsvWriter};
 use crate::error::OutputError;
 use crate::plots::{write_series_plots, CellPlots, Series};
 use crate::pvd::{read_pvd, write_pvd};
-use crate::vtp::{vtp_bytes, WallSegment};
+use crate::vtp::{vtp_bytes, WallSegment, ARC_CHORDS};
 use crate::vtu::{vtu_bytes, SnapshotData};
 use dem2d_engine::{DiscKind, Partner, StepSummary, Vec2, World};
 use std::path::{Path, PathBuf};
@@ -49,12 +49,24 @@ pub mod names {
 /// The walls of `world` in their current positions, with the force of the last step.
 pub fn wall_segments(world: &World) -> Vec<WallSegment> {
     let w = world.walls();
+    let t = world.time();
     (0..w.len())
-        .map(|k| WallSegment {
-            name: w.walls[k].name.clone(),
-            p: w.p[k],
-            q: w.q[k],
-            force: w.force[k],
+        .map(|k| {
+            let wall = &w.walls[k];
+            let points = match wall.as_arc() {
+                None => vec![w.p[k], w.q[k]],
+                Some(a) => {
+                    let chords = (ARC_CHORDS as f64 * a.span / std::f64::consts::TAU).ceil();
+                    wall.polyline(t, (chords as usize).max(4))
+                }
+            };
+            WallSegment {
+                name: wall.name.clone(),
+                p: w.p[k],
+                q: w.q[k],
+                force: w.force[k],
+                points,
+            }
         })
         .collect()
 }
@@ -105,6 +117,16 @@ pub struct RunOutput {
     cells: CellPlots,
     /// The walls that drive discs, in wall order: their groups' columns in the time series.
     drivers: Vec<usize>,
+    /// The arc walls, in wall order: their torque columns in the time series.
+    arcs: Vec<usize>,
+}
+
+/// The indices of the arc walls, ascending.
+fn arc_walls(world: &World) -> Vec<usize> {
+    let w = world.walls();
+    (0..w.len())
+        .filter(|&k| w.walls[k].as_arc().is_some())
+        .collect()
 }
 
 /// The indices of the walls that drive at least one disc, ascending.
@@ -136,8 +158,10 @@ impl RunOutput {
         let wall_names = sanitize_names(&wall_names);
         let drivers = driving_walls(world);
         let groups: Vec<String> = drivers.iter().map(|&k| wall_names[k].clone()).collect();
+        let arcs = arc_walls(world);
+        let torques: Vec<String> = arcs.iter().map(|&k| wall_names[k].clone()).collect();
         let csv =
-            CsvWriter::create_with_groups(&dir.join(names::TIMESERIES), &wall_names, &groups)?;
+            CsvWriter::create_full(&dir.join(names::TIMESERIES), &wall_names, &torques, &groups)?;
         write_pvd(&dir.join(names::PARTICLES_PVD), &[])?;
         write_pvd(&dir.join(names::CONTACTS_PVD), &[])?;
         let walls_move = world.walls().any_moving();
@@ -148,6 +172,7 @@ impl RunOutput {
             dir: dir.to_path_buf(),
             csv,
             drivers,
+            arcs,
             snapshots: Vec::new(),
             contact_snapshots: Vec::new(),
             wall_snapshots: Vec::new(),
@@ -187,16 +212,20 @@ impl RunOutput {
         let wall_names = sanitize_names(&wall_names);
         let drivers = driving_walls(world);
         let groups: Vec<String> = drivers.iter().map(|&k| wall_names[k].clone()).collect();
+        let arcs = arc_walls(world);
+        let torques: Vec<String> = arcs.iter().map(|&k| wall_names[k].clone()).collect();
         let csv_path = dir.join(names::TIMESERIES);
         let mut series = Series::default();
         let csv = if csv_path.exists() {
-            let (csv, rows) = CsvWriter::resume_with_groups(&csv_path, &wall_names, &groups, time)?;
-            if let Some(s) = Series::from_table(&header_with_groups(&wall_names, &groups), &rows) {
+            let (csv, rows) =
+                CsvWriter::resume_full(&csv_path, &wall_names, &torques, &groups, time)?;
+            let head = header_full(&wall_names, &torques, &groups);
+            if let Some(s) = Series::from_table(&head, &rows) {
                 series = s;
             }
             csv
         } else {
-            CsvWriter::create_with_groups(&csv_path, &wall_names, &groups)?
+            CsvWriter::create_full(&csv_path, &wall_names, &torques, &groups)?
         };
         let snapshots = kept_entries(&dir.join(names::PARTICLES_PVD), time, usize::MAX)?;
         let n = snapshots.len();
@@ -223,6 +252,7 @@ impl RunOutput {
             series,
             cells: CellPlots::new(world),
             drivers,
+            arcs,
         })
     }
 
@@ -272,8 +302,9 @@ impl RunOutput {
                 )
             })
             .collect();
+        let torques: Vec<f64> = self.arcs.iter().map(|&k| world.walls().torque[k]).collect();
         self.csv
-            .row_with_groups(summary, &world.walls().force, &groups)?;
+            .row_full(summary, &world.walls().force, &torques, &groups)?;
         self.series.push(summary);
         self.cells.push(world, summary);
         Ok(())

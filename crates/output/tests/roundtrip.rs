@@ -295,3 +295,71 @@ fn resume_cuts_back_and_continues_the_numbering() {
     let e = RunOutput::resume(dir.path(), &w, 0.0).unwrap_err();
     assert!(e.to_string().contains("not a dem2d run directory"), "{e}");
 }
+
+#[test]
+fn arcs_are_written_as_polylines_with_their_torque_in_the_time_series() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let params = Params {
+        dt: 1e-5,
+        ..Params::default()
+    };
+    let mut world = World::new(params, MaterialTable::new(vec![material()]).unwrap()).unwrap();
+    let c = Vec2::new(0.05, 0.05);
+    let drum = Arc {
+        centre: c,
+        radius: 0.05,
+        start: 0.0,
+        span: std::f64::consts::TAU,
+        side: ArcSide::Inside,
+    };
+    let turning = WallMotion::Rotation {
+        centre: c,
+        omega: 2.0,
+        translation: Box::new(WallMotion::Fixed),
+    };
+    world.add_wall(Wall::arc("drum", drum, 0, turning)).unwrap();
+    let bowl = Arc {
+        centre: Vec2::new(0.2, 0.1),
+        radius: 0.04,
+        start: std::f64::consts::PI,
+        span: std::f64::consts::PI,
+        side: ArcSide::Inside,
+    };
+    world
+        .add_wall(Wall::arc("bowl", bowl, 0, WallMotion::Fixed))
+        .unwrap();
+    world
+        .add_wall(Wall::fixed(
+            "floor",
+            Vec2::new(0.15, 0.0),
+            Vec2::new(0.25, 0.0),
+            0,
+        ))
+        .unwrap();
+    world
+        .add_disc(DiscInit::at_rest(Vec2::new(0.05, 0.01), 0.005, 0))
+        .unwrap();
+    let mut out = RunOutput::create(dir, &world, "").unwrap();
+    let s = world.step_with_summary().unwrap();
+    out.record(&world, &s).unwrap();
+    out.finish().unwrap();
+    let walls = read_walls(&dir.join("walls.vtp")).unwrap();
+    assert_eq!(walls.len(), 3);
+    // The drum: a closed polyline of 96 chords on its circle; the half bowl 48; the floor 1.
+    assert_eq!(walls[0].points.len(), 97);
+    assert_eq!(walls[1].points.len(), 49);
+    assert_eq!(walls[2].points.len(), 2);
+    for p in &walls[0].points {
+        assert!(((*p - c).length() - 0.05).abs() < 1e-15);
+    }
+    assert!((walls[1].points[24] - Vec2::new(0.2, 0.06)).length() < 1e-15);
+    assert_eq!(walls[2].p, Vec2::new(0.15, 0.0));
+    let (header, rows) = read_timeseries(&dir.join("timeseries.csv")).unwrap();
+    let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+    assert!(header.contains(&"torque_drum".to_string()));
+    assert!(header.contains(&"torque_bowl".to_string()));
+    assert!(!header.contains(&"torque_floor".to_string()));
+    assert_eq!(rows[0][col("torque_drum")], world.walls().torque[0]);
+    assert_eq!(rows[0][col("force_y_drum")], world.walls().force[0].y);
+}

@@ -33,6 +33,7 @@
 
 pub mod maps;
 pub mod periodic;
+pub mod repose;
 
 use dem2d_fields::{
     run_on_snapshots_with, Across, Axis, CgConfig, CgContact, CgError, CgPartner, Encoding, Fields,

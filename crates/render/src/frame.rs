@@ -6,7 +6,7 @@ use crate::colormap::{scaled, viridis};
 use crate::options::{Region, RegionKind};
 use crate::text::{stamp, width};
 use crate::view::View;
-use dem2d_output::{Snapshot, WallSegment};
+use dem2d_output::{Snapshot, Vec2, WallSegment};
 use tiny_skia::{Color, FillRule, LineCap, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
 /// Background colour of frames.
@@ -328,7 +328,7 @@ pub fn draw_regions(pm: &mut Pixmap, view: &View, regions: &[Region], text_scale
     }
 }
 
-/// Draws `walls` as round-capped lines of width 2 × `text_scale` px in the ink colour.
+/// Draws `walls` (straight, or arcs as polylines) as round-capped lines of width 2 × `text_scale` px in the ink colour.
 pub fn draw_walls(pm: &mut Pixmap, view: &View, walls: &[WallSegment], text_scale: u32) {
     let stroke = Stroke {
         width: 2.0 * text_scale as f32,
@@ -336,11 +336,19 @@ pub fn draw_walls(pm: &mut Pixmap, view: &View, walls: &[WallSegment], text_scal
         ..Stroke::default()
     };
     for wall in walls {
+        // The wall's polyline: its two end points, or the chords of an arc.
         let mut pb = PathBuilder::new();
-        let (ax, ay) = view.to_px(wall.p);
-        let (bx, by) = view.to_px(wall.q);
+        let pts: Vec<Vec2> = if wall.points.len() >= 2 {
+            wall.points.clone()
+        } else {
+            vec![wall.p, wall.q]
+        };
+        let (ax, ay) = view.to_px(pts[0]);
         pb.move_to(ax, ay);
-        pb.line_to(bx, by);
+        for &p in &pts[1..] {
+            let (bx, by) = view.to_px(p);
+            pb.line_to(bx, by);
+        }
         if let Some(path) = pb.finish() {
             pm.stroke_path(&path, &paint(INK), &stroke, Transform::identity(), None);
         }

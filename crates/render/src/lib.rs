@@ -101,7 +101,7 @@ impl RunWalls {
 /// Grows the box (`lo`, `hi`) to hold `walls`.
 pub fn grow_walls(lo: &mut Vec2, hi: &mut Vec2, walls: &[WallSegment]) {
     for w in walls {
-        for p in [w.p, w.q] {
+        for &p in w.points.iter().chain([&w.p, &w.q]) {
             *lo = lo.min(p);
             *hi = hi.max(p);
         }

@@ -5,6 +5,7 @@ pub mod check;
 pub mod export;
 pub mod fields;
 pub mod render;
+pub mod repose;
 pub mod run;
 
 pub use dem2d_driver::load;

@@ -203,6 +203,22 @@ pub(crate) const GREEN_: RGBColor = RGBColor(44, 160, 44);
 pub(crate) const RED_: RGBColor = RGBColor(214, 39, 40);
 const PURPLE_: RGBColor = RGBColor(148, 103, 189);
 
+/// Writes a plot of `lines` (label, values) against time `x` (s) to `path` (PNG), with the
+/// caption `caption` and the y-axis description `y_desc`.
+pub fn plot_time_lines(
+    path: &Path,
+    caption: &str,
+    y_desc: &str,
+    x: &[f64],
+    lines: &[(&str, &[f64])],
+) -> Result<(), OutputError> {
+    let colours = [BLUE_, ORANGE_, GREEN_, RED_, PURPLE_];
+    let lines: Vec<(&str, &[f64], RGBColor)> = (lines.iter().enumerate())
+        .map(|(k, &(l, y))| (l, y, colours[k % colours.len()]))
+        .collect();
+    draw(path, |root| chart(root, caption, y_desc, x, &lines))
+}
+
 /// Writes `energy.png`-style plot of `s` to `path`.
 pub fn plot_energy(path: &Path, s: &Series) -> Result<(), OutputError> {
     draw(path, |root| {
