@@ -174,8 +174,10 @@ pub struct Sink {
     pub removed: u64,
 }
 
-/// Whether a disc of radius `r` at `p` would overlap any disc or wall; `near(p, x)` is the
-/// separation x − p (the nearest image on a periodic cell).
+/// Whether a disc of radius `r` at `p` would overlap any disc or wall (segments `wall_p[k]` →
+/// `wall_q[k]`, or the arc `arcs[k]` where there is one); `near(p, x)` is the separation
+/// x − p (the nearest image on a periodic cell).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn is_free(
     p: Vec2,
     r: f64,

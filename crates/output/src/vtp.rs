@@ -67,12 +67,7 @@ pub(crate) fn push_polylines(h: &mut String, a: &mut Appended, lines: &[&[Vec2]]
             end
         })
         .collect();
-    h.push_str(&a.array(
-        VtkType::Int64,
-        "offsets",
-        1,
-        &i64_bytes(offsets.into_iter()),
-    ));
+    h.push_str(&a.array(VtkType::Int64, "offsets", 1, &i64_bytes(offsets)));
     h.push_str("\n</Lines>\n");
 }
 

@@ -224,7 +224,9 @@ impl NeighborBuilder {
         Some(self.grid.items.clone())
     }
 
-    /// Rebuilds `walls` with every disc–wall pair closer than R + `skin`.
+    /// Rebuilds `walls` with every disc–wall pair closer than R + `skin`: wall k is the segment
+    /// `wall_p[k]` → `wall_q[k]`, or the arc `arcs[k]` where `arcs` is given and holds one.
+    #[allow(clippy::too_many_arguments)]
     pub fn build_walls(
         &mut self,
         positions: &[Vec2],
