@@ -1350,6 +1350,26 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 ));
             }
         }
+        // Discs inserted anywhere in the region must be inside every drum: its corners are.
+        let corners = [
+            region.min,
+            Vec2::new(region.max.x, region.min.y),
+            region.max,
+            Vec2::new(region.min.x, region.max.y),
+        ];
+        if let Some(d) = drums
+            .iter()
+            .find(|d| !corners.iter().all(|&c| d.holds(c, 0.0, 0.0)))
+        {
+            return Err(v.err(
+                &key("region"),
+                format!(
+                    "the region reaches outside drum `{}` (centre ({}, {}), radius {} m)",
+                    walls[d.wall].name, d.centre.x, d.centre.y, d.radius
+                ),
+                "a region whose four corners lie inside every drum",
+            ));
+        }
         let name = s.name.clone().unwrap_or_else(|| format!("source{i}"));
         let sseed = s.seed.unwrap_or(i as u64);
         let r = &mut res.sources[i];
