@@ -13,7 +13,7 @@ use std::path::PathBuf;
     name = "dem2d",
     version,
     about = "dem2d: a 2D soft-disc DEM simulator (Cundall–Strack contacts, after Choi & Sah). \
-             Commands: run, check, render, fields, bench, export, discharge, shear (docs/cli.md).",
+             Commands: run, check, render, fields, bench, export, discharge, shear, repose (docs/cli.md).",
     long_about = None,
     after_help = "Exit codes: 0 success; 1 the run stopped on a physics check (blow-up); 2 bad \
                   input (scenario file, --set, flags); 3 output could not be written; 130 \
@@ -44,6 +44,8 @@ pub enum Command {
     Discharge(DischargeArgs),
     /// Effective friction μ and inertial number I of plane-shear runs; a μ(I) plot.
     Shear(ShearArgs),
+    /// Measure the dynamic angle of repose of a finished rotating-drum run.
+    Repose(ReposeArgs),
 }
 
 /// `dem2d discharge`.
@@ -89,6 +91,17 @@ pub struct ShearArgs {
     /// Where to draw μ against I (PNG, log axis of I), with the line μ_1 + b I fitted.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+}
+
+/// `dem2d repose`.
+#[derive(Debug, Args)]
+pub struct ReposeArgs {
+    /// A drum run's output folder (its snapshots and walls).
+    pub dir: PathBuf,
+    /// Average the angle over the snapshots from this time on (s); default the second half
+    /// of the run.
+    #[arg(long, value_name = "T")]
+    pub from: Option<f64>,
 }
 
 /// `dem2d export`.

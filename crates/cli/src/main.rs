@@ -38,6 +38,7 @@ fn main() -> std::process::ExitCode {
         args::Command::Export(a) => cmd::export::export(&a),
         args::Command::Discharge(a) => cmd::discharge::discharge(&a),
         args::Command::Shear(a) => cmd::shear::shear(&a),
+        args::Command::Repose(a) => cmd::repose::repose(&a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -11,8 +11,9 @@
 //! `max_overlap_ratio` (dimensionless), `stress_xx`, `stress_xy`, `stress_yy` (N/m, the
 //! domain's mean stress, tension positive, NaN without a `[domain]`), `granular_temperature`
 //! (m²/s²; both from [`dem2d_engine::cell_stress`]), then `force_x_<wall>`, `force_y_<wall>` (N) for each
-//! wall, the force the discs exert on it, wall names sanitised by [`sanitize_names`]; then, for
-//! each wall that drives discs (`moves_with`), `force_x_<wall>_discs`, `force_y_<wall>_discs`
+//! wall, the force the discs exert on it, wall names sanitised by [`sanitize_names`]; then
+//! `torque_<wall>` (N·m) for each arc wall (`[[arcs]]`, `[[drums]]`), the torque the discs exert
+//! on it about its centre, counter-clockwise positive; then, for each wall that drives discs (`moves_with`), `force_x_<wall>_discs`, `force_y_<wall>_discs`
 //! (N) and `torque_<wall>_discs` (N·m, about the wall's centre of rotation, or its start point
 //! for a translating wall): what the free discs exert on the discs it drives; then, when the
 //! run has sinks, `sink_removed` (discs removed by all sinks since t = 0, cumulative),
@@ -85,17 +86,7 @@ pub fn header(names: &[String]) -> Vec<String> {
 /// The header row for walls named `names` and groups of driven discs named after the walls
 /// `groups` that drive them (both sanitised).
 pub fn header_with_groups(names: &[String], groups: &[String]) -> Vec<String> {
-    let mut h: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
-    for n in names {
-        h.push(format!("force_x_{n}"));
-        h.push(format!("force_y_{n}"));
-    }
-    for g in groups {
-        h.push(format!("force_x_{g}_discs"));
-        h.push(format!("force_y_{g}_discs"));
-        h.push(format!("torque_{g}_discs"));
-    }
-    h
+    header_full(names, &[], groups, false)
 }
 
 /// The columns of the sinks' discharge, after the driven groups' (when the run has sinks).
@@ -106,10 +97,27 @@ pub const SINK_COLUMNS: [&str; 4] = [
     "sink_mass_rate",
 ];
 
-/// The header row for walls `names`, driven groups `groups` (both sanitised) and, if
-/// `sinks`, the [`SINK_COLUMNS`].
-pub fn header_full(names: &[String], groups: &[String], sinks: bool) -> Vec<String> {
-    let mut h = header_with_groups(names, groups);
+/// The header row for walls `names`, the torques of the arc walls `torques`, driven groups
+/// `groups` (all sanitised) and, if `sinks`, the [`SINK_COLUMNS`].
+pub fn header_full(
+    names: &[String],
+    torques: &[String],
+    groups: &[String],
+    sinks: bool,
+) -> Vec<String> {
+    let mut h: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
+    for n in names {
+        h.push(format!("force_x_{n}"));
+        h.push(format!("force_y_{n}"));
+    }
+    for n in torques {
+        h.push(format!("torque_{n}"));
+    }
+    for g in groups {
+        h.push(format!("force_x_{g}_discs"));
+        h.push(format!("force_y_{g}_discs"));
+        h.push(format!("torque_{g}_discs"));
+    }
     if sinks {
         h.extend(SINK_COLUMNS.iter().map(|s| s.to_string()));
     }
@@ -131,6 +139,7 @@ pub struct CsvWriter {
     path: PathBuf,
     out: BufWriter<std::fs::File>,
     walls: usize,
+    torques: usize,
     groups: usize,
     /// Whether the rows carry the [`SINK_COLUMNS`].
     sinks: bool,
@@ -151,24 +160,32 @@ impl CsvWriter {
         names: &[String],
         groups: &[String],
     ) -> Result<Self, OutputError> {
-        Self::create_full(path, names, groups, false)
+        Self::create_full(path, names, &[], groups, false)
     }
 
-    /// As [`Self::create_with_groups`], with the [`SINK_COLUMNS`] if `sinks`.
+    /// As [`Self::create_with_groups`], with the torque columns of the arc walls `torques`
+    /// and the [`SINK_COLUMNS`] if `sinks`.
     pub fn create_full(
         path: &Path,
         names: &[String],
+        torques: &[String],
         groups: &[String],
         sinks: bool,
     ) -> Result<Self, OutputError> {
-        let h = header_full(names, groups, sinks);
+        let h = header_full(names, torques, groups, sinks);
         write_atomic(path, format!("{}\n", h.join(",")).as_bytes())?;
-        Self::append(path, names.len(), groups.len(), sinks)
+        Self::append(path, names.len(), torques.len(), groups.len(), sinks)
     }
 
-    /// Opens an existing `path` with `walls` wall and `groups` group columns (and the sink
-    /// columns if `sinks`) for appending.
-    fn append(path: &Path, walls: usize, groups: usize, sinks: bool) -> Result<Self, OutputError> {
+    /// Opens an existing `path` with `walls` wall, `torques` torque and `groups` group columns
+    /// (and the sink columns if `sinks`) for appending.
+    fn append(
+        path: &Path,
+        walls: usize,
+        torques: usize,
+        groups: usize,
+        sinks: bool,
+    ) -> Result<Self, OutputError> {
         let f = std::fs::OpenOptions::new()
             .append(true)
             .open(path)
@@ -177,6 +194,7 @@ impl CsvWriter {
             path: path.to_path_buf(),
             out: BufWriter::new(f),
             walls,
+            torques,
             groups,
             sinks,
             sink_prev: None,
@@ -203,20 +221,22 @@ impl CsvWriter {
         groups: &[String],
         time: f64,
     ) -> Result<(Self, Vec<Vec<f64>>), OutputError> {
-        Self::resume_full(path, names, groups, false, time)
+        Self::resume_full(path, names, &[], groups, false, time)
     }
 
-    /// As [`Self::resume_with_groups`], with the [`SINK_COLUMNS`] if `sinks`: the discharge
-    /// rate of the next row is taken against the last row kept.
+    /// As [`Self::resume_with_groups`], with the torque columns of the arc walls `torques` and
+    /// the [`SINK_COLUMNS`] if `sinks`: the discharge rate of the next row is taken against
+    /// the last row kept.
     pub fn resume_full(
         path: &Path,
         names: &[String],
+        torques: &[String],
         groups: &[String],
         sinks: bool,
         time: f64,
     ) -> Result<(Self, Vec<Vec<f64>>), OutputError> {
         let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
-        let header = header_full(names, groups, sinks);
+        let header = header_full(names, torques, groups, sinks);
         let columns = header.len();
         let head = header.join(",");
         let mut lines = complete_lines(&text);
@@ -245,7 +265,7 @@ impl CsvWriter {
             rows.push(row);
         }
         write_atomic(path, kept.as_bytes())?;
-        let mut w = Self::append(path, names.len(), groups.len(), sinks)?;
+        let mut w = Self::append(path, names.len(), torques.len(), groups.len(), sinks)?;
         if sinks {
             let at = columns - SINK_COLUMNS.len();
             w.sink_prev = rows.last().map(|r| (r[0], r[at], r[at + 1]));
@@ -272,18 +292,29 @@ impl CsvWriter {
         forces: &[Vec2],
         groups: &[(Vec2, f64)],
     ) -> Result<(), OutputError> {
-        self.row_full(s, forces, groups, None)
+        self.row_full(s, forces, &[], groups, None)
     }
 
-    /// As [`Self::row_with_groups`], with what the sinks removed so far (required by a
-    /// writer with sink columns, refused by one without).
+    /// As [`Self::row_with_groups`], with the arc walls' torques `torques` (N·m) and what the
+    /// sinks removed so far (required by a writer with sink columns, refused by one without).
     pub fn row_full(
         &mut self,
         s: &StepSummary,
         forces: &[Vec2],
+        torques: &[f64],
         groups: &[(Vec2, f64)],
         sinks: Option<SinkTotals>,
     ) -> Result<(), OutputError> {
+        if torques.len() != self.torques {
+            return Err(OutputError::format(
+                &self.path,
+                format!(
+                    "{} arc torques for {} torque columns",
+                    torques.len(),
+                    self.torques
+                ),
+            ));
+        }
         if sinks.is_some() != self.sinks {
             return Err(OutputError::format(
                 &self.path,
@@ -334,6 +365,9 @@ impl CsvWriter {
         for f in forces {
             cells.push(fmt_f64(f.x));
             cells.push(fmt_f64(f.y));
+        }
+        for t in torques {
+            cells.push(fmt_f64(*t));
         }
         for (f, t) in groups {
             cells.push(fmt_f64(f.x));

@@ -8,15 +8,16 @@ use crate::error::ScenarioError;
 use crate::load::{did_you_mean, Context};
 use crate::periodic;
 use crate::schema::*;
-use dem2d_engine::contact::geometry::distance_squared_to_segment;
+use arcs::distance_squared_to_wall;
 use dem2d_engine::{
     critical_time_step, Aabb, Boundary, BroadPhase, Damping, DiscInit, EngineError, Interaction,
     MassModel, Material, MaterialModel, MaterialTable, ModelChoice, NormalForceMode, Params, Rng,
-    Sink, SizeDistribution, Source, Vec2, Wall, WallMotion,
+    Sink, SizeDistribution, Source, Vec2, Wall, WallMotion, WallShape,
 };
 use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
+mod arcs;
 mod imports;
 mod motion;
 
@@ -739,6 +740,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             q,
             material,
             motion,
+            shape: WallShape::Segment,
         });
         wall_keys.push(format!("walls[{i}]"));
     }
@@ -776,6 +778,8 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             wall_keys.push(format!("boxes[{i}]"));
         }
     }
+    arcs::arcs(&v, &raw.arcs, &mut res, &mut walls, &mut wall_keys)?;
+    let drums = arcs::drums(&v, &raw.drums, &mut res, &mut walls, &mut wall_keys)?;
     for (k, w) in walls.iter().enumerate() {
         if let Some(j) = walls[..k].iter().position(|o| o.name == w.name) {
             return Err(v.err(
@@ -865,6 +869,13 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     let boundary = Boundary::new(&periodicity, domain.as_ref());
     // Along a periodic axis a disc needs only its centre in the cell.
     let per = boundary.map_or([false; 2], |b| [b.px, b.py]);
+    if let (Some(_), Some(k)) = (&boundary, walls.iter().position(|w| w.as_arc().is_some())) {
+        return Err(v.err(
+            &wall_keys[k],
+            "an arc or drum in a periodic cell".into(),
+            "straight [[walls]] only when [domain] is periodic",
+        ));
+    }
     if let Some(b) = &boundary {
         periodic::check_walls(&|k, w, a| v.err(k, w, a), b, &walls, &wall_keys)?;
         let skin = match broad_phase {
@@ -876,7 +887,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     // Discs must lie within this box: the domain if given, else the walls' bounding box when
     // it has an area.
     let bound = domain.or_else(|| {
-        let mut it = walls.iter().flat_map(|w| [w.p, w.q]);
+        let mut it = walls.iter().flat_map(arcs::extent);
         let first = it.next()?;
         let (lo, hi) = it.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
         let s = hi - lo;
@@ -939,6 +950,13 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
             material,
         });
         origin.push(Arc::from(format!("discs[{i}]")));
+    }
+    // The drums' lining discs, driven by their drum.
+    for d in &drums {
+        let lining = d.lining_discs();
+        hold.resize(discs.len() + lining.len(), Hold::With(d.wall));
+        origin.resize(discs.len() + lining.len(), Arc::from(d.key.as_str()));
+        discs.extend(lining);
     }
     let mut total: u64 = discs.len() as u64;
     for (i, l) in raw.lattices.iter().enumerate() {
@@ -1070,7 +1088,12 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     }
     let to_check = (discs.len() - n_imported) as u64;
     for k in n_imported..discs.len() {
-        check_disc(&v, &discs, &origin, &grid, k, &walls, bound, bound_name)?;
+        let around = Around {
+            walls: &walls,
+            drums: &drums,
+            hold: hold[k],
+        };
+        check_disc(&v, &discs, &origin, &grid, k, &around, bound, bound_name)?;
         grid.insert(k, discs[k].position);
         let done = (k + 1 - n_imported) as u64;
         ctx.progress
@@ -1213,7 +1236,8 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                 });
                 let clear_walls = walls
                     .iter()
-                    .all(|w| distance_squared_to_segment(p, w.p, w.q) >= radius * radius);
+                    .all(|w| distance_squared_to_wall(p, w) >= radius * radius)
+                    && drums.iter().all(|d| d.holds(p, radius, 0.0));
                 if clear_discs && clear_walls {
                     ok = Some(p);
                     break;
@@ -1348,6 +1372,26 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
                     "a region inside the walls (or the [domain])",
                 ));
             }
+        }
+        // Discs inserted anywhere in the region must be inside every drum: its corners are.
+        let corners = [
+            region.min,
+            Vec2::new(region.max.x, region.min.y),
+            region.max,
+            Vec2::new(region.min.x, region.max.y),
+        ];
+        if let Some(d) = drums
+            .iter()
+            .find(|d| !corners.iter().all(|&c| d.holds(c, 0.0, 0.0)))
+        {
+            return Err(v.err(
+                &key("region"),
+                format!(
+                    "the region reaches outside drum `{}` (centre ({}, {}), radius {} m)",
+                    walls[d.wall].name, d.centre.x, d.centre.y, d.radius
+                ),
+                "a region whose four corners lie inside every drum",
+            ));
         }
         let name = s.name.clone().unwrap_or_else(|| format!("source{i}"));
         let sseed = s.seed.unwrap_or(i as u64);
@@ -1613,6 +1657,14 @@ fn inside(b: Aabb, p: Vec2, r: f64, per: [bool; 2]) -> bool {
         && p.y + my <= b.max.y + tol
 }
 
+/// What a disc is checked against besides the other discs: the walls, the drums, and how the
+/// disc itself moves (a drum's lining disc sits on its drum's wall).
+struct Around<'a> {
+    walls: &'a [Wall],
+    drums: &'a [arcs::Drum],
+    hold: Hold,
+}
+
 #[allow(clippy::too_many_arguments)]
 fn check_disc(
     v: &V<'_>,
@@ -1620,10 +1672,11 @@ fn check_disc(
     origin: &[Arc<str>],
     grid: &Grid,
     k: usize,
-    walls: &[Wall],
+    around: &Around<'_>,
     bound: Option<Aabb>,
     bound_name: &str,
 ) -> Result<(), ScenarioError> {
+    let walls = around.walls;
     let d = &discs[k];
     let key = match &*origin[k] {
         o if o.starts_with("discs[") => format!("{o}.position"),
@@ -1638,8 +1691,13 @@ fn check_disc(
             format!("disc {} of {}", j - first, origin[j])
         }
     };
-    for w in walls {
-        let dist = distance_squared_to_segment(d.position, w.p, w.q).sqrt();
+    let lining_of =
+        |w: usize| around.hold == Hold::With(w) && around.drums.iter().any(|dr| dr.wall == w);
+    for (iw, w) in walls.iter().enumerate() {
+        if lining_of(iw) {
+            continue;
+        }
+        let dist = distance_squared_to_wall(d.position, w).sqrt();
         if dist < d.radius * (1.0 - OVERLAP_TOLERANCE) {
             return Err(v.err(
                 &key,
@@ -1656,7 +1714,29 @@ fn check_disc(
             ));
         }
     }
-    if let Some(b) = bound {
+    for dr in around.drums {
+        if !lining_of(dr.wall) && !dr.holds(d.position, d.radius, OVERLAP_TOLERANCE) {
+            return Err(v.err(
+                &key,
+                format!(
+                    "{} at ({}, {}) with radius {} m is outside drum `{}` (centre ({}, {}), \
+                     radius {} m)",
+                    which(k),
+                    d.position.x,
+                    d.position.y,
+                    d.radius,
+                    walls[dr.wall].name,
+                    dr.centre.x,
+                    dr.centre.y,
+                    dr.radius
+                ),
+                &format!("discs wholly inside every drum ({})", dr.key),
+            ));
+        }
+    }
+    // A lining disc straddles its drum's wall, which bounds the domain.
+    let lining = around.drums.iter().any(|dr| lining_of(dr.wall));
+    if let (Some(b), false) = (bound, lining) {
         let per = grid.boundary.map_or([false; 2], |b| [b.px, b.py]);
         if !inside(b, d.position, d.radius, per) {
             return Err(v.err(

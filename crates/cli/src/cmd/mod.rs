@@ -6,6 +6,7 @@ pub mod discharge;
 pub mod export;
 pub mod fields;
 pub mod render;
+pub mod repose;
 pub mod run;
 pub mod shear;
 
