@@ -263,6 +263,8 @@ fn build_shear(nx: usize, nrows: usize, threads: usize, seed: u64) -> Result<Wor
 pub struct BenchReport {
     /// Case name.
     pub case: &'static str,
+    /// Contact model ([`Model::name`]).
+    pub model: &'static str,
     /// Discs.
     pub particles: usize,
     /// Threads.
@@ -352,6 +354,38 @@ impl Default for Sweep {
     }
 }
 
+/// The contact model a benchmark case runs with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Model {
+    /// The paper's linear law ([`materials`]), on the fast sweep.
+    #[default]
+    Linear,
+    /// Hertz–Mindlin with restitution ([`hertz_materials`] without rolling).
+    HertzMindlin,
+    /// Hertz–Mindlin with EPSD rolling resistance ([`hertz_materials`] with rolling).
+    HertzMindlinEpsd,
+}
+
+impl Model {
+    /// The case's materials with this model.
+    pub fn materials(self) -> MaterialTable {
+        match self {
+            Model::Linear => materials(),
+            Model::HertzMindlin => hertz_materials(false),
+            Model::HertzMindlinEpsd => hertz_materials(true),
+        }
+    }
+
+    /// The model's name in `dem2d bench --model`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Linear => "linear",
+            Model::HertzMindlin => "hertz_mindlin",
+            Model::HertzMindlinEpsd => "hertz_mindlin_epsd",
+        }
+    }
+}
+
 /// [`run`] with the sweep's compilations chosen by `sweep` instead of the defaults.
 pub fn run_with(
     case: Case,
@@ -360,7 +394,30 @@ pub fn run_with(
     steps: Option<u64>,
     sweep: &Sweep,
 ) -> Result<BenchReport, String> {
-    let mut world = build(case, particles, threads, 1).map_err(|e| e.to_string())?;
+    run_model(case, particles, threads, steps, sweep, Model::Linear)
+}
+
+/// [`run_with`] with the contact model `model`.
+pub fn run_model(
+    case: Case,
+    particles: usize,
+    threads: usize,
+    steps: Option<u64>,
+    sweep: &Sweep,
+    model: Model,
+) -> Result<BenchReport, String> {
+    let mut world = if case == Case::Shear {
+        if model != Model::Linear {
+            return Err(format!(
+                "--model {}: the shear case runs the linear law only (periodic cell)",
+                model.name()
+            ));
+        }
+        build(case, particles, threads, 1)
+    } else {
+        build_with(case, particles, threads, 1, model.materials())
+    }
+    .map_err(|e| e.to_string())?;
     world.set_kernels(sweep.kernels);
     world.set_monodisperse_path(sweep.monodisperse);
     world.set_lanes(sweep.lanes);
@@ -384,6 +441,7 @@ pub fn run_with(
     let cell = world.cell_stress();
     Ok(BenchReport {
         case: case.name(),
+        model: model.name(),
         particles: n,
         threads,
         steps,
@@ -416,7 +474,7 @@ impl std::fmt::Display for BenchReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
-            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}  kernels: {}  sweep: {}  lane_sweeps: {}",
+            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}  kernels: {}  sweep: {}  lane_sweeps: {}  model: {}",
             self.case,
             self.particles,
             self.steps,
@@ -425,7 +483,8 @@ impl std::fmt::Display for BenchReport {
             self.builds,
             self.kernels,
             if self.monodisperse { "monodisperse" } else { "general" },
-            self.lane_sweeps
+            self.lane_sweeps,
+            self.model
         )?;
         writeln!(f, "kinetic_energy: {:.6e}", self.kinetic_energy)?;
         writeln!(f, "contacts: {}", self.contacts)?;

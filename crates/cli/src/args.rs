@@ -180,6 +180,24 @@ pub struct BenchArgs {
     /// always. Same results.
     #[arg(long, value_enum, default_value_t = LanesArg::Auto)]
     pub lanes: LanesArg,
+    /// Contact model of the case: linear (the paper's law, fast sweep), hertz_mindlin
+    /// (Hertz normal, Mindlin tangential, restitution 0.6; general sweep) or
+    /// hertz_mindlin_epsd (the same with EPSD rolling resistance, μ_r = 0.1) (docs/perf.md).
+    #[arg(long, value_enum, default_value_t = ModelArg::Linear)]
+    pub model: ModelArg,
+}
+
+/// `--model` of `dem2d bench`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// The paper's linear spring–dashpot.
+    Linear,
+    /// Hertz–Mindlin with restitution.
+    #[value(name = "hertz_mindlin")]
+    HertzMindlin,
+    /// Hertz–Mindlin with EPSD rolling resistance.
+    #[value(name = "hertz_mindlin_epsd")]
+    HertzMindlinEpsd,
 }
 
 /// `--lanes` of `dem2d bench`.

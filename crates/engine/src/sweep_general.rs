@@ -6,26 +6,54 @@
 //! row of pairs (i, j > i), each pair's force summed for i and its reaction added to `acc[j]`,
 //! then i's wall candidates, then the leapfrog of disc i with
 //! `((acc + row sum) + wall sum) + m g` and torque `((acc.t + row) + walls) R + pure torques`.
-//! Pure (rolling) torques are summed apart, in `acc_torque`. It runs on one thread (the cut
-//! into blocks of the fast sweep is not done here).
+//! Pure (rolling) torques are summed apart, in `acc_torque`.
+//!
+//! Threads as in the fast sweep: the discs are cut into blocks of whole chunks, the pairs whose
+//! second disc lies in a later block ("cross pairs") are computed first on one thread, in row
+//! order ([`cross_pairs_general`]), and the blocks then sweep in parallel, reading a cross
+//! pair's stored result. Every sum is made in the same order for any cut, so the results are
+//! bit-identical for any number of threads.
 //!
 //! Each contact's law goes through one function per geometry: [`pair_law_model`] (disc–disc,
 //! the role of `sweep::pair_law` for any model) and [`wall_law_model`], both computing the
 //! kinematics once ([`crate::contact::model::kinematics`]) and calling
-//! [`crate::contact::model::model_law`] with the pair's resolved model.
+//! [`crate::contact::model::law::model_law_for`] with the pair's resolved model. When every
+//! disc has one material (one disc–disc pair class, [`PairClass`]) and its sub-models are one
+//! of the common choices, the sweep is compiled for that choice (no branch on the model kind and
+//! no table look-up per contact; with discs all alike, not even the effective mass and radius
+//! per contact); otherwise the choice is read per contact from the pair's table entry.
 
 use crate::contact::geometry::closest_point_on_segment;
 use crate::contact::model::kinematics::{disc_disc, disc_wall, DiscMotion};
-use crate::contact::model::law::ContactBodies;
-use crate::contact::model::{model_law, ModelState};
+use crate::contact::model::law::{choice_code, model_law_for, ContactBodies, DYNAMIC};
+use crate::contact::model::{
+    AdhesionModel, ModelChoice, ModelState, NormalModel, PairModel, RollingModel, TangentialModel,
+};
 use crate::contact::store::{side_of, ContactState};
 use crate::integrate::{advance, DiscMass};
+use crate::material::PairCoeffs;
 use crate::math::Vec2;
 use crate::stats::ChunkStats;
-use crate::sweep::{Acc, Body, SweepInput, SweepStats};
+use crate::sweep::{Acc, BlockPlan, Body, SweepInput, SweepStats, DISC_CHUNK};
+use std::ops::Range;
 
-/// The whole system's mutable arrays for the general sweep.
-pub(crate) struct GeneralMut<'a> {
+/// The disc–disc pair class when every disc has one material, resolved once per sweep: the
+/// pair's coefficients and model, and the effective bodies when the discs are all alike.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PairClass {
+    /// Linear coefficients, friction and cohesion of the pair.
+    pub pc: PairCoeffs,
+    /// Sub-models and their coefficients.
+    pub pm: PairModel,
+    /// m*, R*, I* of every pair (discs all alike: one radius, mass and inertia), else `None`.
+    pub bodies: Option<ContactBodies>,
+    /// How far beyond touching the pair interacts (m), at `bodies`' R* (with `bodies` only).
+    pub reach: f64,
+}
+
+/// One block's mutable arrays, indexed from the block's first disc, pair and wall candidate.
+pub(crate) struct GeneralBlock<'a> {
+    pub plan: BlockPlan,
     pub x: &'a mut [Vec2],
     pub v: &'a mut [Vec2],
     pub theta: &'a mut [f64],
@@ -37,6 +65,24 @@ pub(crate) struct GeneralMut<'a> {
     pub pair_model: &'a mut [ModelState],
     pub walls: &'a mut [ContactState],
     pub wall_model: &'a mut [ModelState],
+    /// The block's cross pairs' results, in row order: overlap (m) and elastic energy (J)
+    /// when they interact.
+    pub cross: &'a [Option<(f64, f64)>],
+    /// One entry per chunk of the block.
+    pub stats: &'a mut [SweepStats],
+}
+
+/// The whole system's arrays that the cross-pair pass reads and writes.
+pub(crate) struct GeneralCross<'a> {
+    pub x: &'a [Vec2],
+    pub v: &'a [Vec2],
+    pub omega: &'a [f64],
+    pub acc: &'a mut [Acc],
+    pub acc_torque: &'a mut [f64],
+    pub pairs: &'a mut [ContactState],
+    pub pair_model: &'a mut [ModelState],
+    /// The results, in block and then row order.
+    pub out: &'a mut Vec<Option<(f64, f64)>>,
 }
 
 /// The law of any model for one disc–disc candidate, a first (its inverse moment of inertia
@@ -62,14 +108,18 @@ pub(crate) fn pair_law_model(
     s: &mut ContactState,
     h: &mut ModelState,
 ) -> Option<f64> {
-    pair_law_energy(inp, a, inv_i_a, x_b, v_b, w_b, r_b, b, s, h).map(|x| x.0)
+    pair_law_energy::<DYNAMIC>(inp, None, a, inv_i_a, x_b, v_b, w_b, r_b, b, s, h).map(|x| x.0)
 }
 
-/// [`pair_law_model`], returning also the energy stored in the contact's springs (J).
-#[inline]
+/// [`pair_law_model`], returning also the energy stored in the contact's springs (J), with
+/// the choice of sub-models `CODE` ([`choice_code`], or [`DYNAMIC`]); with a `class` its
+/// coefficients and bodies are used instead of the table's (`CODE` must then be its choice's
+/// code or [`DYNAMIC`]).
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_law_energy(
+fn pair_law_energy<const CODE: u8>(
     inp: &SweepInput,
+    class: Option<&PairClass>,
     a: &Body,
     inv_i_a: f64,
     x_b: Vec2,
@@ -80,9 +130,32 @@ fn pair_law_energy(
     s: &mut ContactState,
     h: &mut ModelState,
 ) -> Option<(f64, f64)> {
-    let mat_b = inp.material[b] as usize;
-    let pm = inp.table.pair_model(a.mat as usize, mat_b);
-    let r_eff = a.r * r_b / (a.r + r_b);
+    let (pc, pm) = match class {
+        Some(c) => (&c.pc, &c.pm),
+        None => {
+            let mat_b = inp.material[b] as usize;
+            (
+                inp.table.pair(a.mat as usize, mat_b),
+                inp.table.pair_model(a.mat as usize, mat_b),
+            )
+        }
+    };
+    let alike = class.and_then(|c| c.bodies.map(|b| (b, c.reach)));
+    let (r_eff, reach) = match alike {
+        Some((b, reach)) => (b.r_eff, reach),
+        None => {
+            let r_eff = a.r * r_b / (a.r + r_b);
+            let reach = if CODE == DYNAMIC {
+                pm.reach(r_eff)
+            } else {
+                match const { crate::contact::model::law::choice_of_code(CODE).adhesion } {
+                    AdhesionModel::None | AdhesionModel::Dmt => 0.0,
+                    _ => pm.reach(r_eff),
+                }
+            };
+            (r_eff, reach)
+        }
+    };
     let da = DiscMotion {
         x: a.x,
         v: a.v,
@@ -95,16 +168,20 @@ fn pair_law_energy(
         w_r: w_b * r_b,
         r: r_b,
     };
-    let hit = disc_disc(&da, &db, Vec2::ZERO, Vec2::ZERO, pm.reach(r_eff)).and_then(|k| {
-        let pc = inp.table.pair(a.mat as usize, mat_b);
-        let m_b = inp.mass[b];
-        let (i_a, i_b) = (1.0 / inv_i_a, 1.0 / inp.inv_inertia[b]);
-        let bodies = ContactBodies {
-            m_eff: a.m * m_b / (a.m + m_b),
-            r_eff,
-            i_eff: i_a * i_b / (i_a + i_b),
+    let hit = disc_disc(&da, &db, Vec2::ZERO, Vec2::ZERO, reach).and_then(|k| {
+        let bodies = match alike {
+            Some((b, _)) => b,
+            None => {
+                let m_b = inp.mass[b];
+                let (i_a, i_b) = (1.0 / inv_i_a, 1.0 / inp.inv_inertia[b]);
+                ContactBodies {
+                    m_eff: a.m * m_b / (a.m + m_b),
+                    r_eff,
+                    i_eff: i_a * i_b / (i_a + i_b),
+                }
+            }
         };
-        let f = model_law(
+        let f = model_law_for::<CODE>(
             pc,
             pm,
             &k,
@@ -123,6 +200,17 @@ fn pair_law_energy(
         *h = ModelState::default();
     }
     hit
+}
+
+/// The effective bodies of a pair of discs alike: radius `r` (m), mass `m` (kg), inverse
+/// moment of inertia `inv_i` (1/(kg m²)), with the same operations as per contact (same bits).
+pub(crate) fn alike_bodies(r: f64, m: f64, inv_i: f64) -> ContactBodies {
+    let i = 1.0 / inv_i;
+    ContactBodies {
+        m_eff: m * m / (m + m),
+        r_eff: r * r / (r + r),
+        i_eff: i * i / (i + i),
+    }
 }
 
 /// The law of any model for wall candidate `q` of disc `i` (a): the wall is a body of infinite
@@ -186,7 +274,7 @@ pub(crate) fn wall_law_model(
             r_eff: a.r,
             i_eff: 1.0 / inv_i_a,
         };
-        let f = model_law(
+        let f = model_law_for::<DYNAMIC>(
             pc,
             pm,
             &k,
@@ -207,95 +295,232 @@ pub(crate) fn wall_law_model(
     hit
 }
 
-/// Sweeps every disc in order with the general law (`WANT`: also the summary's sums).
-pub(crate) fn sweep_general(inp: &SweepInput, m: GeneralMut, want: bool) -> SweepStats {
-    if want {
-        sweep::<true>(inp, m)
-    } else {
-        sweep::<false>(inp, m)
+/// The cross pairs of every block but the last (`plan`), in block and row order: their law,
+/// their reactions added to `acc[j]` and `acc_torque[j]`, and their results stored for the
+/// blocks' sweeps (see the module's notes on threads).
+pub(crate) fn cross_pairs_general(
+    inp: &SweepInput,
+    class: Option<&PairClass>,
+    plan: &[BlockPlan],
+    m: GeneralCross,
+    starts: &mut Vec<usize>,
+) {
+    m.out.clear();
+    starts.clear();
+    for b in plan {
+        starts.push(m.out.len());
+        let end = b.discs.end;
+        for i in b.cross_from..end {
+            let row = inp.first[i] as usize..inp.first[i + 1] as usize;
+            let js = &inp.j[row.clone()];
+            let from = row.start + js.partition_point(|&j| (j as usize) < end);
+            if from == row.end {
+                continue;
+            }
+            let r = inp.radius[i];
+            let a = Body {
+                x: m.x[i],
+                v: m.v[i],
+                w_r: m.omega[i] * r,
+                r,
+                m: inp.mass[i],
+                inv_m: inp.inv_mass[i],
+                mat: inp.material[i],
+            };
+            let inv_i = inp.inv_inertia[i];
+            for p in from..row.end {
+                let j = inp.j[p] as usize;
+                let (s, h) = (&mut m.pairs[p], &mut m.pair_model[p]);
+                let (x_b, v_b, w_b, r_b) = (m.x[j], m.v[j], m.omega[j], inp.radius[j]);
+                let hit =
+                    pair_law_energy::<DYNAMIC>(inp, class, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h);
+                if hit.is_some() {
+                    let acc = &mut m.acc[j];
+                    acc.f -= s.force;
+                    acc.t += s.f_t;
+                    m.acc_torque[j] -= h.torque;
+                }
+                m.out.push(hit);
+            }
+        }
     }
 }
 
-fn sweep<const WANT: bool>(inp: &SweepInput, m: GeneralMut) -> SweepStats {
-    let n = m.x.len();
-    let mut st = SweepStats::default();
-    for i in 0..n {
-        let r = inp.radius[i];
-        let inv_i = inp.inv_inertia[i];
-        let a = Body {
-            x: m.x[i],
-            v: m.v[i],
-            w_r: m.omega[i] * r,
-            r,
-            m: inp.mass[i],
-            inv_m: inp.inv_mass[i],
-            mat: inp.material[i],
-        };
-        let (mut f_row, mut t_row, mut m_row) = (Vec2::ZERO, 0.0, 0.0);
-        for p in inp.first[i] as usize..inp.first[i + 1] as usize {
-            let j = inp.j[p] as usize;
-            let (s, h) = (&mut m.pairs[p], &mut m.pair_model[p]);
-            let (x_b, v_b, w_b, r_b) = (m.x[j], m.v[j], m.omega[j], inp.radius[j]);
-            if let Some((overlap, elastic)) =
-                pair_law_energy(inp, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h)
-            {
-                f_row += s.force;
-                t_row += s.f_t;
-                m_row += h.torque;
-                let acc = &mut m.acc[j];
-                acc.f -= s.force;
-                acc.t += s.f_t;
-                m.acc_torque[j] -= h.torque;
-                if overlap > 0.0 {
-                    let ratio = overlap / r.min(r_b);
-                    if ratio > st.pairs.max_overlap_ratio {
-                        st.pairs.max_overlap_ratio = ratio;
-                        st.pairs.worst = i;
+/// The compile-time choices of the sweep: the common models of one pair class. Any other
+/// choice (adhesion, several materials) runs with the choice read per contact.
+const HM: u8 = choice_code(ModelChoice {
+    normal: NormalModel::Hertz,
+    tangential: TangentialModel::Mindlin,
+    rolling: RollingModel::None,
+    adhesion: AdhesionModel::None,
+});
+const HM_CT: u8 = choice_code(ModelChoice {
+    rolling: RollingModel::ConstantTorque,
+    ..choice_of(HM)
+});
+const HM_EPSD: u8 = choice_code(ModelChoice {
+    rolling: RollingModel::Epsd,
+    ..choice_of(HM)
+});
+const HL: u8 = choice_code(ModelChoice {
+    tangential: TangentialModel::LinearHistory,
+    ..choice_of(HM)
+});
+const HL_CT: u8 = choice_code(ModelChoice {
+    rolling: RollingModel::ConstantTorque,
+    ..choice_of(HL)
+});
+const HL_EPSD: u8 = choice_code(ModelChoice {
+    rolling: RollingModel::Epsd,
+    ..choice_of(HL)
+});
+
+const fn choice_of(code: u8) -> ModelChoice {
+    crate::contact::model::law::choice_of_code(code)
+}
+
+/// Sweeps one block with the general law (`want`: also the summary's sums); `class`: the one
+/// disc–disc pair class, if every disc has one material.
+pub(crate) fn sweep_general_block(
+    inp: &SweepInput,
+    class: Option<&PairClass>,
+    b: GeneralBlock,
+    want: bool,
+) {
+    // The summary's steps (rare) read the choice per contact: the same bits.
+    let code = match (class, want) {
+        (Some(c), false) => choice_code(c.pm.choice),
+        _ => DYNAMIC,
+    };
+    match (want, code) {
+        (true, _) => sweep::<true, DYNAMIC>(inp, class, b),
+        (false, HM) => sweep::<false, HM>(inp, class, b),
+        (false, HM_CT) => sweep::<false, HM_CT>(inp, class, b),
+        (false, HM_EPSD) => sweep::<false, HM_EPSD>(inp, class, b),
+        (false, HL) => sweep::<false, HL>(inp, class, b),
+        (false, HL_CT) => sweep::<false, HL_CT>(inp, class, b),
+        (false, HL_EPSD) => sweep::<false, HL_EPSD>(inp, class, b),
+        (false, _) => sweep::<false, DYNAMIC>(inp, class, b),
+    }
+}
+
+fn sweep<const WANT: bool, const CODE: u8>(
+    inp: &SweepInput,
+    class: Option<&PairClass>,
+    b: GeneralBlock,
+) {
+    let Range { start: i0, end: i1 } = b.plan.discs.clone();
+    let nd = i1 - i0;
+    let (x, v) = (&mut b.x[..nd], &mut b.v[..nd]);
+    let (theta, omega) = (&mut b.theta[..nd], &mut b.omega[..nd]);
+    let (acc, acc_torque) = (&mut b.acc[..nd], &mut b.acc_torque[..nd]);
+    let first = &inp.first[i0..=i1];
+    let wall_first = &inp.wall_first[i0..=i1];
+    let (p_base, w_base) = (first[0] as usize, wall_first[0] as usize);
+    let cross_from = b.plan.cross_from - i0;
+    let mut next_cross = 0usize;
+    for (c, out) in b.stats.iter_mut().enumerate() {
+        let (c0, c1) = (c * DISC_CHUNK, ((c + 1) * DISC_CHUNK).min(nd));
+        let mut st = SweepStats::default();
+        for li in c0..c1 {
+            let i = i0 + li;
+            let r = inp.radius[i];
+            let inv_i = inp.inv_inertia[i];
+            let a = Body {
+                x: x[li],
+                v: v[li],
+                w_r: omega[li] * r,
+                r,
+                m: inp.mass[i],
+                inv_m: inp.inv_mass[i],
+                mat: inp.material[i],
+            };
+            let (mut f_row, mut t_row, mut m_row) = (Vec2::ZERO, 0.0, 0.0);
+            let (p0, p1) = (first[li] as usize, first[li + 1] as usize);
+            let js = &inp.j[p0..p1];
+            let states = &mut b.pairs[p0 - p_base..p1 - p_base];
+            let models = &mut b.pair_model[p0 - p_base..p1 - p_base];
+            // The row's pairs within the block, then (j sorted) those computed before.
+            let n_in = if li >= cross_from {
+                js.partition_point(|&j| (j as usize) < i1)
+            } else {
+                js.len()
+            };
+            for (k, &j) in js.iter().enumerate() {
+                let j = j as usize;
+                let (s, h) = (&mut states[k], &mut models[k]);
+                let r_b = inp.radius[j];
+                let hit = if k < n_in {
+                    let lj = j - i0;
+                    let (x_b, v_b, w_b) = (x[lj], v[lj], omega[lj]);
+                    let hit =
+                        pair_law_energy::<CODE>(inp, class, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h);
+                    if hit.is_some() {
+                        let acc = &mut acc[lj];
+                        acc.f -= s.force;
+                        acc.t += s.f_t;
+                        acc_torque[lj] -= h.torque;
+                    }
+                    hit
+                } else {
+                    next_cross += 1;
+                    b.cross[next_cross - 1]
+                };
+                if let Some((overlap, elastic)) = hit {
+                    f_row += s.force;
+                    t_row += s.f_t;
+                    m_row += h.torque;
+                    if overlap > 0.0 {
+                        let ratio = overlap / r.min(r_b);
+                        if ratio > st.pairs.max_overlap_ratio {
+                            st.pairs.max_overlap_ratio = ratio;
+                            st.pairs.worst = i;
+                        }
+                    }
+                    if WANT {
+                        st.pairs.contacts += 1;
+                        st.pairs.elastic += elastic;
                     }
                 }
-                if WANT {
-                    st.pairs.contacts += 1;
-                    st.pairs.elastic += elastic;
+            }
+            let (mut f_wall, mut t_wall, mut m_wall) = (Vec2::ZERO, 0.0, 0.0);
+            for lq in wall_first[li] as usize - w_base..wall_first[li + 1] as usize - w_base {
+                let (s, h) = (&mut b.walls[lq], &mut b.wall_model[lq]);
+                if let Some((f, t, torque, elastic)) =
+                    wall_law_model(inp, &mut st.walls, &a, inv_i, i, lq + w_base, s, h)
+                {
+                    f_wall += f;
+                    t_wall += t;
+                    m_wall += torque;
+                    if WANT {
+                        st.walls.contacts += 1;
+                        st.walls.elastic += elastic;
+                    }
                 }
             }
+            let sum = std::mem::take(&mut acc[li]);
+            let pure = std::mem::take(&mut acc_torque[li]);
+            let force = ((sum.f + f_row) + f_wall) + inp.gravity * a.m;
+            let torque = ((sum.t + t_row) + t_wall) * r; // (P15)
+                                                         // Added only when present, so that the linear law gives the fast sweep's bits.
+            let torque = if pure != 0.0 || m_row != 0.0 || m_wall != 0.0 {
+                torque + ((pure + m_row) + m_wall)
+            } else {
+                torque
+            };
+            advance::<WANT>(
+                inp,
+                i,
+                &DiscMass::of(inp, i),
+                force,
+                torque,
+                &mut x[li],
+                &mut v[li],
+                &mut theta[li],
+                &mut omega[li],
+                &mut st.discs,
+            );
         }
-        let (mut f_wall, mut t_wall, mut m_wall) = (Vec2::ZERO, 0.0, 0.0);
-        for q in inp.wall_first[i] as usize..inp.wall_first[i + 1] as usize {
-            let (s, h) = (&mut m.walls[q], &mut m.wall_model[q]);
-            if let Some((f, t, torque, elastic)) =
-                wall_law_model(inp, &mut st.walls, &a, inv_i, i, q, s, h)
-            {
-                f_wall += f;
-                t_wall += t;
-                m_wall += torque;
-                if WANT {
-                    st.walls.contacts += 1;
-                    st.walls.elastic += elastic;
-                }
-            }
-        }
-        let sum = std::mem::take(&mut m.acc[i]);
-        let pure = std::mem::take(&mut m.acc_torque[i]);
-        let force = ((sum.f + f_row) + f_wall) + inp.gravity * a.m;
-        let torque = ((sum.t + t_row) + t_wall) * r; // (P15)
-                                                     // Added only when present, so that the linear law gives the fast sweep's bits.
-        let torque = if pure != 0.0 || m_row != 0.0 || m_wall != 0.0 {
-            torque + ((pure + m_row) + m_wall)
-        } else {
-            torque
-        };
-        advance::<WANT>(
-            inp,
-            i,
-            &DiscMass::of(inp, i),
-            force,
-            torque,
-            &mut m.x[i],
-            &mut m.v[i],
-            &mut m.theta[i],
-            &mut m.omega[i],
-            &mut st.discs,
-        );
+        *out = st;
     }
-    st
 }

@@ -34,7 +34,9 @@ use crate::sweep::{
     chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut, Kernels,
     Mono, SweepInput, SweepStats, DISC_CHUNK,
 };
-use crate::sweep_general::{sweep_general, GeneralMut};
+use crate::sweep_general::{
+    alike_bodies, cross_pairs_general, sweep_general_block, GeneralBlock, GeneralCross, PairClass,
+};
 use crate::sweep_images::{image_pairs, ImageInput};
 use crate::threads::Threads;
 use crate::timestep::critical_time_step;
@@ -130,6 +132,8 @@ pub struct World {
     /// Overlaps of the cross pairs, and where each block's begin in that list.
     cross_overlap: Vec<f64>,
     cross_starts: Vec<usize>,
+    /// Results of the general sweep's cross pairs (overlap and elastic energy, if touching).
+    cross_general: Vec<Option<(f64, f64)>>,
     /// Sums per chunk of the sweep.
     stats: Vec<SweepStats>,
     /// Which compilation of the sweep runs (same results; see [`World::set_kernels`]).
@@ -258,6 +262,7 @@ impl World {
             plan_key: None,
             overlap_floor: 0.0,
             cross_overlap: Vec::new(),
+            cross_general: Vec::new(),
             cross_starts: Vec::new(),
             stats: Vec::new(),
             kernels: Kernels::best(),
@@ -968,24 +973,9 @@ impl World {
             && p.inv_inertia.iter().all(|&i| i == p.inv_inertia[0])
     }
 
-    /// Contact law, force sums and leapfrog in one sweep over the discs (see [`crate::sweep`]).
-    /// Returns the sums over the pairs, the wall candidates and the discs.
-    fn sweep(&mut self, law: LawOptions, want: bool) -> (ChunkStats, ChunkStats, ChunkStats) {
-        let n = self.particles.len();
-        if n == 0 {
-            self.max_disp2 = 0.0;
-            return Default::default();
-        }
-        if self.acc.len() != n {
-            self.acc.clear();
-            self.acc.resize(n, Acc::default());
-        }
-        if self.external.is_active() {
-            self.external.preload(&self.particles, &mut self.acc);
-        }
-        if self.general {
-            return self.sweep_general(law, want);
-        }
+    /// The cut of the `n` discs into blocks for this build and thread count (made again only
+    /// when these change); returns the number of chunks.
+    fn update_plan(&mut self, n: usize) -> usize {
         let n_chunks = n.div_ceil(DISC_CHUNK);
         let blocks = match &self.pool {
             Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => BLOCKS_PER_THREAD * pool.count(),
@@ -1008,6 +998,28 @@ impl World {
                 .iter()
                 .fold(f64::INFINITY, |a, &r| a.min(r));
             self.overlap_floor = self.params.max_overlap_ratio * r_min;
+        }
+        n_chunks
+    }
+
+    /// Contact law, force sums and leapfrog in one sweep over the discs (see [`crate::sweep`]).
+    /// Returns the sums over the pairs, the wall candidates and the discs.
+    fn sweep(&mut self, law: LawOptions, want: bool) -> (ChunkStats, ChunkStats, ChunkStats) {
+        let n = self.particles.len();
+        if n == 0 {
+            self.max_disp2 = 0.0;
+            return Default::default();
+        }
+        if self.acc.len() != n {
+            self.acc.clear();
+            self.acc.resize(n, Acc::default());
+        }
+        if self.external.is_active() {
+            self.external.preload(&self.particles, &mut self.acc);
+        }
+        let n_chunks = self.update_plan(n);
+        if self.general {
+            return self.sweep_general(law, want, n_chunks);
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let offset = self.image_offset();
@@ -1187,11 +1199,13 @@ impl World {
         (total.pairs, total.walls, total.discs)
     }
 
-    /// The general sweep ([`crate::sweep_general`]), on one thread, for any contact models.
+    /// The general sweep ([`crate::sweep_general`]) for any contact models, in blocks on the
+    /// pool's threads as the fast sweep (the same bits for any thread count).
     fn sweep_general(
         &mut self,
         law: LawOptions,
         want: bool,
+        n_chunks: usize,
     ) -> (ChunkStats, ChunkStats, ChunkStats) {
         let n = self.particles.len();
         if self.acc_torque.len() != n {
@@ -1200,6 +1214,26 @@ impl World {
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let p = &mut self.particles;
+        // One disc–disc pair class when every disc has one material; its bodies when, besides,
+        // the discs are all alike.
+        let mat = p.material[0];
+        let class = p.material.iter().all(|&m| m == mat).then(|| {
+            let (pc, pm) = (
+                *self.materials.pair(mat as usize, mat as usize),
+                *self.materials.pair_model(mat as usize, mat as usize),
+            );
+            let alike = p.radius.iter().all(|&r| r == p.radius[0])
+                && p.mass.iter().all(|&m| m == p.mass[0])
+                && p.inv_inertia.iter().all(|&i| i == p.inv_inertia[0]);
+            let bodies = alike.then(|| alike_bodies(p.radius[0], p.mass[0], p.inv_inertia[0]));
+            PairClass {
+                pc,
+                pm,
+                bodies,
+                reach: bodies.map_or(0.0, |b| pm.reach(b.r_eff)),
+            }
+        });
+        let class = class.as_ref();
         let wc = &mut self.wall_contacts;
         let inp = SweepInput {
             radius: &p.radius,
@@ -1232,22 +1266,76 @@ impl World {
             kick,
             dt: self.params.dt,
         };
-        let total = sweep_general(
+        cross_pairs_general(
             &inp,
-            GeneralMut {
-                x: &mut p.position,
-                v: &mut p.velocity,
-                theta: &mut p.theta,
-                omega: &mut p.omega,
+            class,
+            &self.plan[..self.plan.len() - 1],
+            GeneralCross {
+                x: &p.position,
+                v: &p.velocity,
+                omega: &p.omega,
                 acc: &mut self.acc,
                 acc_torque: &mut self.acc_torque,
                 pairs: &mut self.pairs.state,
                 pair_model: &mut self.pairs.model,
-                walls: &mut wc.state,
-                wall_model: &mut wc.model,
+                out: &mut self.cross_general,
             },
-            want,
+            &mut self.cross_starts,
         );
+        self.stats.clear();
+        self.stats.resize(n_chunks, SweepStats::default());
+        let (mut x, mut v) = (&mut p.position[..], &mut p.velocity[..]);
+        let (mut theta, mut omega) = (&mut p.theta[..], &mut p.omega[..]);
+        let (mut acc, mut acc_torque) = (&mut self.acc[..], &mut self.acc_torque[..]);
+        let (mut pairs, mut pair_model) = (&mut self.pairs.state[..], &mut self.pairs.model[..]);
+        let (mut walls, mut wall_model) = (&mut wc.state[..], &mut wc.model[..]);
+        let mut stats = &mut self.stats[..];
+        let mut work = Vec::with_capacity(self.plan.len());
+        let n_cross = self.cross_general.len();
+        for (k, plan) in self.plan.iter().enumerate() {
+            let d = plan.discs.clone();
+            let n_pairs = (inp.first[d.end] - inp.first[d.start]) as usize;
+            let n_walls = (inp.wall_first[d.end] - inp.wall_first[d.start]) as usize;
+            let cross = self.cross_starts.get(k).map_or(n_cross, |&s| s);
+            let cross_end = self.cross_starts.get(k + 1).map_or(n_cross, |&s| s);
+            work.push(GeneralBlock {
+                plan: plan.clone(),
+                x: take_front(&mut x, d.len()),
+                v: take_front(&mut v, d.len()),
+                theta: take_front(&mut theta, d.len()),
+                omega: take_front(&mut omega, d.len()),
+                acc: take_front(&mut acc, d.len()),
+                acc_torque: take_front(&mut acc_torque, d.len()),
+                pairs: take_front(&mut pairs, n_pairs),
+                pair_model: take_front(&mut pair_model, n_pairs),
+                walls: take_front(&mut walls, n_walls),
+                wall_model: take_front(&mut wall_model, n_walls),
+                cross: &self.cross_general[cross..cross_end],
+                stats: take_front(&mut stats, d.len().div_ceil(DISC_CHUNK)),
+            });
+        }
+        match &self.pool {
+            Some(pool) if work.len() > 1 => {
+                // Each block is taken once, so its slot is full and its lock free.
+                let slots: Vec<Mutex<Option<GeneralBlock>>> =
+                    work.into_iter().map(|b| Mutex::new(Some(b))).collect();
+                pool.run(slots.len(), |k| {
+                    let block = slots[k].lock().ok().and_then(|mut b| b.take());
+                    if let Some(b) = block {
+                        sweep_general_block(&inp, class, b, want);
+                    }
+                });
+            }
+            _ => work
+                .into_iter()
+                .for_each(|b| sweep_general_block(&inp, class, b, want)),
+        }
+        let mut total = SweepStats::default();
+        for s in &self.stats {
+            total.pairs = total.pairs.merge(&s.pairs);
+            total.walls = total.walls.merge(&s.walls);
+            total.discs = total.discs.merge(&s.discs);
+        }
         self.max_disp2 = total.discs.max_disp2;
         (total.pairs, total.walls, total.discs)
     }

@@ -1,6 +1,6 @@
 //! `dem2d bench`: times one of the standard cases of `dem2d-bench`.
 
-use crate::args::{BenchArgs, KernelsArg, LanesArg};
+use crate::args::{BenchArgs, KernelsArg, LanesArg, ModelArg};
 use crate::{ExitCode, Failure};
 use dem2d_engine::{Kernels, Lanes};
 
@@ -51,7 +51,12 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
             LanesArg::Always => Lanes::Always,
         },
     };
-    let r = dem2d_bench::run_with(case, a.particles, a.threads, a.steps, &sweep)
+    let model = match a.model {
+        ModelArg::Linear => dem2d_bench::Model::Linear,
+        ModelArg::HertzMindlin => dem2d_bench::Model::HertzMindlin,
+        ModelArg::HertzMindlinEpsd => dem2d_bench::Model::HertzMindlinEpsd,
+    };
+    let r = dem2d_bench::run_model(case, a.particles, a.threads, a.steps, &sweep, model)
         .map_err(|e| Failure::new(ExitCode::PhysicsStop, anyhow::anyhow!(e)))?;
     // The report ends with the line `particle-steps/s: <number>` that scripts read.
     println!("{r}");

@@ -11,8 +11,8 @@
 use super::kinematics::Kinematics;
 use super::table::PairModel;
 use super::{
-    AdhesionModel, ModelState, NormalModel, RollingModel, TangentialModel, SLOT_BOND, SLOT_RADIUS,
-    SLOT_ROLLING,
+    AdhesionModel, ModelChoice, ModelState, NormalModel, RollingModel, TangentialModel, SLOT_BOND,
+    SLOT_RADIUS, SLOT_ROLLING,
 };
 use crate::contact::cundall_strack::law;
 use crate::material::PairCoeffs;
@@ -111,9 +111,88 @@ pub fn model_law(
     f_s: &mut f64,
     h: &mut ModelState,
 ) -> Option<ModelForce> {
+    model_law_for::<DYNAMIC>(pc, pm, k, b, no_tension, dt, f_s, h)
+}
+
+/// The code of a choice read from the pair's [`PairModel`] at run time (any choice).
+pub const DYNAMIC: u8 = 0;
+
+/// The compile-time code of a choice of sub-models (never [`DYNAMIC`]): one bit for the
+/// normal model, one for the tangential, two each for rolling and adhesion, plus one.
+pub const fn choice_code(c: ModelChoice) -> u8 {
+    let n = match c.normal {
+        NormalModel::Linear => 0,
+        NormalModel::Hertz => 1,
+    };
+    let t = match c.tangential {
+        TangentialModel::LinearHistory => 0,
+        TangentialModel::Mindlin => 1,
+    };
+    let r = match c.rolling {
+        RollingModel::None => 0,
+        RollingModel::ConstantTorque => 1,
+        RollingModel::Epsd => 2,
+    };
+    let a = match c.adhesion {
+        AdhesionModel::None => 0,
+        AdhesionModel::Dmt => 1,
+        AdhesionModel::Jkr => 2,
+        AdhesionModel::Capillary => 3,
+    };
+    1 + (n | t << 1 | r << 2 | a << 4)
+}
+
+/// The choice of a code of [`choice_code`] (not [`DYNAMIC`]).
+pub const fn choice_of_code(code: u8) -> ModelChoice {
+    let c = code.wrapping_sub(1);
+    ModelChoice {
+        normal: if c & 1 == 0 {
+            NormalModel::Linear
+        } else {
+            NormalModel::Hertz
+        },
+        tangential: if c & 2 == 0 {
+            TangentialModel::LinearHistory
+        } else {
+            TangentialModel::Mindlin
+        },
+        rolling: match (c >> 2) & 3 {
+            0 => RollingModel::None,
+            1 => RollingModel::ConstantTorque,
+            _ => RollingModel::Epsd,
+        },
+        adhesion: match (c >> 4) & 3 {
+            0 => AdhesionModel::None,
+            1 => AdhesionModel::Dmt,
+            2 => AdhesionModel::Jkr,
+            _ => AdhesionModel::Capillary,
+        },
+    }
+}
+
+/// [`model_law`] with the choice of sub-models fixed at compile time by `CODE`
+/// ([`choice_code`]; it must be `choice_code(pm.choice)`), so that no branch on the model kind
+/// is left in the compiled law; [`DYNAMIC`] reads `pm.choice` instead. Both give the same bits.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn model_law_for<const CODE: u8>(
+    pc: &PairCoeffs,
+    pm: &PairModel,
+    k: &Kinematics,
+    b: &ContactBodies,
+    no_tension: bool,
+    dt: f64,
+    f_s: &mut f64,
+    h: &mut ModelState,
+) -> Option<ModelForce> {
+    let choice = if CODE == DYNAMIC {
+        pm.choice
+    } else {
+        const { choice_of_code(CODE) }
+    };
     let delta = k.overlap;
     let r = b.r_eff;
-    if pm.choice.is_linear() {
+    if choice.is_linear() {
         // The paper's law, with the same operations as the fast sweep (same bits).
         if delta < 0.0 {
             return None;
@@ -137,7 +216,7 @@ pub fn model_law(
     // Adhesive bonds: formed at contact, held across a gap down to the pull-off overlap (JKR)
     // or up to the rupture distance (capillary).
     let bonded = h.slots[SLOT_BOND] != 0.0;
-    let holds = match pm.choice.adhesion {
+    let holds = match choice.adhesion {
         AdhesionModel::Jkr | AdhesionModel::Capillary => bonded && delta > -pm.reach(r),
         _ => false,
     };
@@ -145,15 +224,15 @@ pub fn model_law(
         return None;
     }
     if matches!(
-        pm.choice.adhesion,
+        choice.adhesion,
         AdhesionModel::Jkr | AdhesionModel::Capillary
     ) {
         h.slots[SLOT_BOND] = 1.0;
     }
     // Normal spring: force F_e, stiffness S_n, contact radius a; the attraction F_adh and the
     // force pressing the surfaces together for the sliding limit.
-    let solid = delta >= 0.0 || pm.choice.adhesion == AdhesionModel::Jkr;
-    let (f_e, s_n, a, f_adh) = match (pm.choice.normal, pm.choice.adhesion) {
+    let solid = delta >= 0.0 || choice.adhesion == AdhesionModel::Jkr;
+    let (f_e, s_n, a, f_adh) = match (choice.normal, choice.adhesion) {
         (_, AdhesionModel::Jkr) => {
             let a = jkr_contact_radius(pm, r, delta);
             let (f_h, f_att) = jkr_parts(pm, r, a);
@@ -171,7 +250,7 @@ pub fn model_law(
         }
         _ => (0.0, 0.0, 0.0, 0.0),
     };
-    let f_adh = match pm.choice.adhesion {
+    let f_adh = match choice.adhesion {
         AdhesionModel::None => 0.0,
         AdhesionModel::Dmt => 4.0 * PI * pm.gamma * r,
         AdhesionModel::Jkr => f_adh,
@@ -187,7 +266,7 @@ pub fn model_law(
         repulsion = 0.0;
     }
     let normal = repulsion - f_adh;
-    let press = match pm.choice.adhesion {
+    let press = match choice.adhesion {
         // As LAMMPS: |F_e + 2 F_pulloff| with F_e the net elastic force.
         AdhesionModel::Jkr => (f_e - f_adh + 6.0 * PI * pm.gamma * r).abs(),
         _ => f_e + f_adh,
@@ -205,7 +284,7 @@ pub fn model_law(
         return Some(out);
     }
     // Tangential spring.
-    let k_t = match pm.choice.tangential {
+    let k_t = match choice.tangential {
         TangentialModel::LinearHistory => pc.k_s,
         TangentialModel::Mindlin => {
             let a_old = h.slots[SLOT_RADIUS];
@@ -226,7 +305,7 @@ pub fn model_law(
         *f_s = trial;
         out.tangential = trial + c_t * k.v_s;
     }
-    let normal_energy = match pm.choice.normal {
+    let normal_energy = match choice.normal {
         NormalModel::Linear => 0.5 * f_e * delta,
         NormalModel::Hertz => 0.4 * f_e * delta,
     };
@@ -238,7 +317,7 @@ pub fn model_law(
         };
     // Rolling resistance: a pure torque against the relative rotation.
     let m_max = pm.mu_r * r * press.max(0.0);
-    out.torque = match pm.choice.rolling {
+    out.torque = match choice.rolling {
         RollingModel::None => 0.0,
         RollingModel::ConstantTorque => {
             // At most what stops the relative rotation within the step: no reversal, so a

@@ -1,0 +1,114 @@
+//! The general sweep in blocks (issue 14): a Hertz–Mindlin bed with EPSD rolling resistance
+//! gives the same bits on one and two threads, and the sweep compiled for the one pair class
+//! of a single material gives the bits of the choice read per contact (the same discs split
+//! between two materials with equal properties, which mix to the same coefficients).
+
+mod common;
+
+use common::{state_bits, RHO};
+use dem2d_engine::*;
+
+/// 4500 discs (five chunks of the sweep, so two threads cut them into two blocks) of radius
+/// 2 mm on a jittered lattice above the floor of a 0.5 m wide box; with `split`, every other
+/// disc is of material 1, a copy of material 0 under another name.
+fn bed(threads: usize, split: bool, rolling: RollingModel) -> World {
+    let m = Material {
+        name: "glass".into(),
+        density: RHO,
+        k_n: 1.0,
+        k_s: 1.0,
+        friction: 0.4,
+        cohesion: 0.0,
+        damping: Damping::Ratio(0.0),
+    };
+    let copy = Material {
+        name: "glass2".into(),
+        ..m.clone()
+    };
+    let wall = Material {
+        name: "wall".into(),
+        friction: 0.2,
+        ..m.clone()
+    };
+    let model = MaterialModel {
+        youngs_modulus: Some(5e7),
+        poisson_ratio: Some(0.25),
+        restitution: Some(0.6),
+        rolling_friction: Some(0.1),
+        ..MaterialModel::default()
+    };
+    let choice = ModelChoice {
+        normal: NormalModel::Hertz,
+        tangential: TangentialModel::Mindlin,
+        rolling,
+        ..ModelChoice::default()
+    };
+    let table =
+        MaterialTable::with_models(vec![m, copy, wall], vec![model; 3], choice, &[], true).unwrap();
+    let params = Params {
+        dt: 5e-6,
+        threads,
+        ..Params::default()
+    };
+    let mut w = World::new(params, table).unwrap();
+    let (width, r) = (0.5, 0.002);
+    for (p, q) in [
+        ((0.0, 0.0), (width, 0.0)),
+        ((0.0, 0.0), (0.0, 1.0)),
+        ((width, 0.0), (width, 1.0)),
+    ] {
+        w.add_wall(Wall::fixed(
+            "w",
+            Vec2::new(p.0, p.1),
+            Vec2::new(q.0, q.1),
+            2,
+        ))
+        .unwrap();
+    }
+    let mut rng = Rng::seed_from_u64(3);
+    for k in 0..4500 {
+        let (i, j) = (k % 110, k / 110);
+        let x = Vec2::new(
+            0.006 + 0.0041 * i as f64 + rng.range(-4e-5, 4e-5),
+            0.003 + 0.00405 * j as f64 + rng.range(-4e-5, 4e-5),
+        );
+        let mat = if split { k % 2 } else { 0 };
+        w.add_disc(DiscInit {
+            velocity: Vec2::new(rng.range(-0.1, 0.1), 0.0),
+            ..DiscInit::at_rest(x, r, mat)
+        })
+        .unwrap();
+    }
+    w
+}
+
+#[test]
+fn hertz_bed_is_the_same_on_one_and_two_threads_and_with_the_choice_per_contact() {
+    for rolling in [RollingModel::Epsd, RollingModel::None] {
+        let mut runs: Vec<World> = [(1, false), (2, false), (1, true), (2, true)]
+            .into_iter()
+            .map(|(t, split)| bed(t, split, rolling))
+            .collect();
+        for step in 0..3000 {
+            for w in &mut runs {
+                if step % 500 == 0 {
+                    w.step_with_summary().unwrap();
+                } else {
+                    w.step().unwrap();
+                }
+            }
+        }
+        let first = &runs[0];
+        // The bed has formed: many contacts, some with a rolling spring loaded.
+        let touching = first.pairs().state.iter().filter(|s| s.force != Vec2::ZERO);
+        let touching = touching.count();
+        assert!(touching > 300, "{rolling:?}: {touching} contacts");
+        if rolling == RollingModel::Epsd {
+            assert!(first.pairs().model.iter().any(|h| h.slots[1] != 0.0));
+        }
+        for (k, w) in runs.iter().enumerate().skip(1) {
+            assert_eq!(state_bits(first), state_bits(w), "{rolling:?}, run {k}");
+            assert_eq!(first.pairs().model, w.pairs().model, "{rolling:?}, run {k}");
+        }
+    }
+}
