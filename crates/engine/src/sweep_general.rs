@@ -34,7 +34,7 @@ use crate::integrate::{advance, DiscMass};
 use crate::material::PairCoeffs;
 use crate::math::Vec2;
 use crate::stats::ChunkStats;
-use crate::sweep::{Acc, BlockPlan, Body, SweepInput, SweepStats, DISC_CHUNK};
+use crate::sweep::{Acc, BlockPlan, Body, Kernels, SweepInput, SweepStats, DISC_CHUNK};
 use std::ops::Range;
 
 /// The disc–disc pair class when every disc has one material, resolved once per sweep: the
@@ -168,38 +168,34 @@ fn pair_law_energy<const CODE: u8>(
         w_r: w_b * r_b,
         r: r_b,
     };
-    let hit = disc_disc(&da, &db, Vec2::ZERO, Vec2::ZERO, reach).and_then(|k| {
-        let bodies = match alike {
-            Some((b, _)) => b,
-            None => {
-                let m_b = inp.mass[b];
-                let (i_a, i_b) = (1.0 / inv_i_a, 1.0 / inp.inv_inertia[b]);
-                ContactBodies {
-                    m_eff: a.m * m_b / (a.m + m_b),
-                    r_eff,
-                    i_eff: i_a * i_b / (i_a + i_b),
-                }
-            }
-        };
-        let f = model_law_for::<CODE>(
-            pc,
-            pm,
-            &k,
-            &bodies,
-            inp.law.no_tension,
-            inp.dt,
-            &mut s.f_s,
-            h,
-        )?;
-        s.force = -f.normal * k.e - f.tangential * k.t; // (P15)
-        s.f_t = f.tangential;
-        Some((k.overlap, f.elastic))
-    });
-    if hit.is_none() {
+    // Straight-line code, no closure: the law inlines into the sweep's compilation.
+    let Some(k) = disc_disc(&da, &db, Vec2::ZERO, Vec2::ZERO, reach) else {
         *s = ContactState::default();
         *h = ModelState::default();
-    }
-    hit
+        return None;
+    };
+    let bodies = match alike {
+        Some((b, _)) => b,
+        None => {
+            let m_b = inp.mass[b];
+            let (i_a, i_b) = (1.0 / inv_i_a, 1.0 / inp.inv_inertia[b]);
+            ContactBodies {
+                m_eff: a.m * m_b / (a.m + m_b),
+                r_eff,
+                i_eff: i_a * i_b / (i_a + i_b),
+            }
+        }
+    };
+    let no_tension = inp.law.no_tension;
+    let Some(f) = model_law_for::<CODE>(pc, pm, &k, &bodies, no_tension, inp.dt, &mut s.f_s, h)
+    else {
+        *s = ContactState::default();
+        *h = ModelState::default();
+        return None;
+    };
+    s.force = -f.normal * k.e - f.tangential * k.t; // (P15)
+    s.f_t = f.tangential;
+    Some((k.overlap, f.elastic))
 }
 
 /// The effective bodies of a pair of discs alike: radius `r` (m), mass `m` (kg), inverse
@@ -216,7 +212,7 @@ pub(crate) fn alike_bodies(r: f64, m: f64, inv_i: f64) -> ContactBodies {
 /// The law of any model for wall candidate `q` of disc `i` (a): the wall is a body of infinite
 /// radius and mass that does not spin. Returns the force on the disc, F_s + D_s and the pure
 /// torque when they interact; records a disc through the wall in `st`.
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn wall_law_model(
     inp: &SweepInput,
@@ -380,13 +376,45 @@ const fn choice_of(code: u8) -> ModelChoice {
 }
 
 /// Sweeps one block with the general law (`want`: also the summary's sums); `class`: the one
-/// disc–disc pair class, if every disc has one material.
+/// disc–disc pair class, if every disc has one material. `kernels`: the compilation, as for
+/// the fast sweep (only ever one that is [`Kernels::available`]; all give the same bits).
 pub(crate) fn sweep_general_block(
     inp: &SweepInput,
     class: Option<&PairClass>,
     b: GeneralBlock,
     want: bool,
+    kernels: Kernels,
 ) {
+    match kernels {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `general_avx2` needs only that the CPU supports AVX2; a world sets
+        // `Kernels::Avx2` only after `Kernels::Avx2.available()` (`is_x86_feature_detected!`)
+        // returned true on this machine (`World::new`, `World::set_kernels`).
+        Kernels::Avx2 => unsafe { general_avx2(inp, class, b, want) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above, with `Kernels::Avx512.available()` (AVX-512 F and VL detected).
+        Kernels::Avx512 => unsafe { general_avx512(inp, class, b, want) },
+        _ => general_choice(inp, class, b, want),
+    }
+}
+
+/// [`general_choice`] compiled with AVX-512 F and VL enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl")]
+fn general_avx512(inp: &SweepInput, class: Option<&PairClass>, b: GeneralBlock, want: bool) {
+    general_choice(inp, class, b, want);
+}
+
+/// [`general_choice`] compiled with AVX2 enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn general_avx2(inp: &SweepInput, class: Option<&PairClass>, b: GeneralBlock, want: bool) {
+    general_choice(inp, class, b, want);
+}
+
+/// The sweep compiled for the class's choice of sub-models where it is one of the common ones.
+#[inline(always)]
+fn general_choice(inp: &SweepInput, class: Option<&PairClass>, b: GeneralBlock, want: bool) {
     // The summary's steps (rare) read the choice per contact: the same bits.
     let code = match (class, want) {
         (Some(c), false) => choice_code(c.pm.choice),
@@ -404,6 +432,7 @@ pub(crate) fn sweep_general_block(
     }
 }
 
+#[inline(always)]
 fn sweep<const WANT: bool, const CODE: u8>(
     inp: &SweepInput,
     class: Option<&PairClass>,

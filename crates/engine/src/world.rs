@@ -89,6 +89,9 @@ pub struct ContactView {
     pub overlap: f64,
     /// Force on a during the last step (N); b receives −force.
     pub force: Vec2,
+    /// Pure (rolling-resistance) torque on a during the last step (N·m), apart from the torque
+    /// of the tangential force; a disc partner receives −torque. Zero for the linear law.
+    pub torque: f64,
     /// Where b is seen from a (m): b's centre plus this is the image that touches a. Zero but
     /// across a periodic seam ([`crate::boundary`]).
     pub shift: Vec2,
@@ -154,6 +157,9 @@ pub struct World {
     general: bool,
     /// Σ pure (rolling) torques on each disc as second body (N·m), general sweep only.
     acc_torque: Vec<f64>,
+    /// The one disc–disc pair class of the general sweep when every disc has one material
+    /// (see `general_class`); made again when the disc set changes.
+    pair_class: Option<PairClass>,
     /// How far beyond touching an adhesive pair still interacts (m), added to the cut-off of
     /// the neighbour lists; 0 without adhesion.
     reach: f64,
@@ -274,6 +280,7 @@ impl World {
             tuner: Tuner::default(),
             general,
             acc_torque: Vec::new(),
+            pair_class: None,
             reach: 0.0,
             boundary,
             images: ImagePairs::default(),
@@ -912,6 +919,7 @@ impl World {
             // The disc set may have changed (set-up, sources, sinks, restore).
             self.uniform = self.uniform_coeffs();
             self.alike = self.all_alike();
+            self.pair_class = self.general_class();
         }
         self.needs_rebuild = false;
         self.builds += 1;
@@ -960,6 +968,31 @@ impl World {
             pc.beta_for(0.5 * m)
         };
         Some(pc.with_beta(beta))
+    }
+
+    /// The one disc–disc pair class when every disc has one material, with its effective
+    /// bodies when, besides, the discs are all alike (one radius, mass and inertia). O(N);
+    /// called when the disc set changes.
+    fn general_class(&self) -> Option<PairClass> {
+        let p = &self.particles;
+        let &mat = p.material.first()?;
+        if p.material.iter().any(|&m| m != mat) {
+            return None;
+        }
+        let (pc, pm) = (
+            *self.materials.pair(mat as usize, mat as usize),
+            *self.materials.pair_model(mat as usize, mat as usize),
+        );
+        let alike = p.radius.iter().all(|&r| r == p.radius[0])
+            && p.mass.iter().all(|&m| m == p.mass[0])
+            && p.inv_inertia.iter().all(|&i| i == p.inv_inertia[0]);
+        let bodies = alike.then(|| alike_bodies(p.radius[0], p.mass[0], p.inv_inertia[0]));
+        Some(PairClass {
+            pc,
+            pm,
+            bodies,
+            reach: bodies.map_or(0.0, |b| pm.reach(b.r_eff)),
+        })
     }
 
     /// Whether the coefficients are shared and every disc has the radius, mass and inertia of
@@ -1214,26 +1247,7 @@ impl World {
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let p = &mut self.particles;
-        // One disc–disc pair class when every disc has one material; its bodies when, besides,
-        // the discs are all alike.
-        let mat = p.material[0];
-        let class = p.material.iter().all(|&m| m == mat).then(|| {
-            let (pc, pm) = (
-                *self.materials.pair(mat as usize, mat as usize),
-                *self.materials.pair_model(mat as usize, mat as usize),
-            );
-            let alike = p.radius.iter().all(|&r| r == p.radius[0])
-                && p.mass.iter().all(|&m| m == p.mass[0])
-                && p.inv_inertia.iter().all(|&i| i == p.inv_inertia[0]);
-            let bodies = alike.then(|| alike_bodies(p.radius[0], p.mass[0], p.inv_inertia[0]));
-            PairClass {
-                pc,
-                pm,
-                bodies,
-                reach: bodies.map_or(0.0, |b| pm.reach(b.r_eff)),
-            }
-        });
-        let class = class.as_ref();
+        let class = self.pair_class.as_ref();
         let wc = &mut self.wall_contacts;
         let inp = SweepInput {
             radius: &p.radius,
@@ -1292,6 +1306,7 @@ impl World {
         let mut stats = &mut self.stats[..];
         let mut work = Vec::with_capacity(self.plan.len());
         let n_cross = self.cross_general.len();
+        let kernels = self.kernels;
         for (k, plan) in self.plan.iter().enumerate() {
             let d = plan.discs.clone();
             let n_pairs = (inp.first[d.end] - inp.first[d.start]) as usize;
@@ -1322,13 +1337,13 @@ impl World {
                 pool.run(slots.len(), |k| {
                     let block = slots[k].lock().ok().and_then(|mut b| b.take());
                     if let Some(b) = block {
-                        sweep_general_block(&inp, class, b, want);
+                        sweep_general_block(&inp, class, b, want, kernels);
                     }
                 });
             }
             _ => work
                 .into_iter()
-                .for_each(|b| sweep_general_block(&inp, class, b, want)),
+                .for_each(|b| sweep_general_block(&inp, class, b, want, kernels)),
         }
         let mut total = SweepStats::default();
         for s in &self.stats {
@@ -1931,6 +1946,7 @@ impl World {
                         point: p.position[i] + e * p.radius[i],
                         overlap,
                         force: self.pairs.state[k].force,
+                        torque: self.pairs.model.get(k).map_or(0.0, |h| h.torque),
                         shift: Vec2::ZERO,
                     });
                 }
@@ -1957,6 +1973,7 @@ impl World {
                         point: p.position[i] + e * p.radius[i],
                         overlap,
                         force: im.state[k].force,
+                        torque: 0.0,
                         shift,
                     });
                 }
@@ -1987,6 +2004,7 @@ impl World {
                     point: p.position[i] + e * p.radius[i],
                     overlap,
                     force: wc.state[k].force,
+                    torque: wc.model.get(k).map_or(0.0, |h| h.torque),
                     shift: Vec2::ZERO,
                 });
             }

@@ -103,8 +103,18 @@ fn hertz_bed_is_the_same_on_one_and_two_threads_and_with_the_choice_per_contact(
         let touching = first.pairs().state.iter().filter(|s| s.force != Vec2::ZERO);
         let touching = touching.count();
         assert!(touching > 300, "{rolling:?}: {touching} contacts");
+        // The contacts' view reports the rolling torques of the last step.
+        let (mut listed, mut with_torque) = (0usize, 0usize);
+        first.for_each_contact(|c| {
+            listed += 1;
+            with_torque += (c.torque != 0.0) as usize;
+        });
+        assert!(listed > 300, "{listed}");
         if rolling == RollingModel::Epsd {
             assert!(first.pairs().model.iter().any(|h| h.slots[1] != 0.0));
+            assert!(with_torque > listed / 10, "{with_torque} of {listed}");
+        } else {
+            assert_eq!(with_torque, 0);
         }
         for (k, w) in runs.iter().enumerate().skip(1) {
             assert_eq!(state_bits(first), state_bits(w), "{rolling:?}, run {k}");

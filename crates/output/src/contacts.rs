@@ -13,7 +13,10 @@
 //! - `force` (Float64 × 3, z = 0): the force on a during the last step (N); b receives −force;
 //! - `normal_force` (Float64): the normal component −force·e (N), e the unit normal from a
 //!   towards b: positive when the contact pushes a and b apart, negative under cohesion;
-//! - `overlap` (Float64): δ (m).
+//! - `overlap` (Float64): δ (m);
+//! - `rolling_torque` (Float64): the pure (rolling-resistance) torque on a during the last
+//!   step (N·m), apart from the tangential force's; b receives −torque; 0 for the linear law
+//!   (and in files written before it existed, when read back).
 //!
 //! Field data `TIME` (s) and `CYCLE` (step index), as in the particle snapshot.
 
@@ -43,6 +46,9 @@ pub struct ContactRecord {
     pub normal_force: f64,
     /// Overlap δ (m).
     pub overlap: f64,
+    /// Pure (rolling-resistance) torque on disc a during the last step (N·m); the partner
+    /// receives −torque.
+    pub rolling_torque: f64,
 }
 
 impl ContactRecord {
@@ -72,6 +78,7 @@ pub fn contact_records(world: &World) -> Vec<ContactRecord> {
             force: c.force,
             normal_force: -c.force.dot(c.normal),
             overlap: c.overlap,
+            rolling_torque: c.torque,
         });
     });
     out
@@ -93,7 +100,7 @@ pub fn contacts_vtp_bytes(contacts: &[ContactRecord], time: f64, step: u64) -> V
     push_segments(&mut h, &mut a, &points);
     h.push_str("<CellData Scalars=\"normal_force\" Vectors=\"force\">\n");
     let forces: Vec<Vec2> = contacts.iter().map(|c| c.force).collect();
-    let arrays: [(VtkType, &str, usize, Vec<u8>); 6] = [
+    let arrays: [(VtkType, &str, usize, Vec<u8>); 7] = [
         (
             VtkType::Int64,
             "i",
@@ -124,6 +131,12 @@ pub fn contacts_vtp_bytes(contacts: &[ContactRecord], time: f64, step: u64) -> V
             "overlap",
             1,
             f64_bytes(contacts.iter().map(|c| c.overlap)),
+        ),
+        (
+            VtkType::Float64,
+            "rolling_torque",
+            1,
+            f64_bytes(contacts.iter().map(|c| c.rolling_torque)),
         ),
     ];
     for (ty, name, comps, bytes) in arrays {

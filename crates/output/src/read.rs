@@ -347,12 +347,17 @@ pub fn read_contacts_at(path: &Path) -> Result<(f64, Vec<ContactRecord>), Output
     let force = f.vec2s("CellData", "force")?;
     let normal_force = f.f64s("CellData", "normal_force", 1)?;
     let overlap = f.f64s("CellData", "overlap", 1)?;
+    // Absent from files written before it existed: no rolling resistance.
+    let rolling_torque = f
+        .f64s("CellData", "rolling_torque", 1)
+        .unwrap_or_else(|_| vec![0.0; n]);
     let lens = [
         j.len(),
         wall.len(),
         force.len(),
         normal_force.len(),
         overlap.len(),
+        rolling_torque.len(),
     ];
     if pts.len() != 2 * n || lens.iter().any(|&l| l != n) {
         return Err(bad(format!(
@@ -383,6 +388,7 @@ pub fn read_contacts_at(path: &Path) -> Result<(f64, Vec<ContactRecord>), Output
             force: force[k],
             normal_force: normal_force[k],
             overlap: overlap[k],
+            rolling_torque: rolling_torque[k],
         });
     }
     Ok((f.time()?, out))
