@@ -171,9 +171,12 @@ pub struct MaterialFile {
     pub name: String,
     /// Density ρ (kg/m³).
     pub density: f64,
-    /// Normal stiffness k_n (N/m).
-    pub k_n: f64,
-    /// Tangential stiffness k_s (N/m). Default: k_n.
+    /// Normal stiffness k_n (N/m). Required unless every pair's normal model is `"hertz"`
+    /// (then the stiffnesses come from the moduli).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k_n: Option<f64>,
+    /// Tangential stiffness k_s (N/m). Default: k_n. Required with `tangential =
+    /// "linear_history"` when `k_n` is not given.
     pub k_s: Option<f64>,
     /// Friction coefficient tan φ_μ. Default 0.5.
     pub friction: Option<f64>,

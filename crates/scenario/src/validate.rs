@@ -526,8 +526,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         }
         v.names.push(m.name.clone());
         let density = v.positive(&key("density"), m.density, "kg/m³")?;
-        let k_n = v.positive(&key("k_n"), m.k_n, "N/m")?;
-        let k_s = v.positive(&key("k_s"), m.k_s.unwrap_or(k_n), "N/m")?;
+        let (k_n, k_s) = stiffnesses(&v, raw, i, m)?;
         let friction = v.non_negative(&key("friction"), m.friction.unwrap_or(0.5), "")?;
         let cohesion = v.non_negative(&key("cohesion"), m.cohesion.unwrap_or(0.0), "N")?;
         if m.restitution.is_some() && (m.damping_ratio.is_some() || m.beta.is_some()) {
@@ -1811,4 +1810,76 @@ fn fields_settings(
         profile,
         region,
     }))
+}
+
+/// k_n and k_s (N/m) of material `i`. Without `k_n`, every pair must be Hertzian (`[contact]
+/// normal = "hertz"` and no `[[interactions]]` entry choosing `"linear"`): the linear
+/// coefficients are then read only where no modulus applies — k_s by a `linear_history`
+/// tangential spring, so it must be given there, and the servo walls' gain bound — and k_n
+/// stands in as E × 1 m, stiffer than a Hertz contact of any disc smaller than 1 m
+/// (S_n = 2E*a ≤ E R), so a bound computed from it errs on the stable side.
+fn stiffnesses(
+    v: &V,
+    raw: &ScenarioFile,
+    i: usize,
+    m: &crate::schema::MaterialFile,
+) -> Result<(f64, f64), ScenarioError> {
+    let key = |k: &str| format!("materials[{i}].{k}");
+    if let Some(k_n) = m.k_n {
+        let k_n = v.positive(&key("k_n"), k_n, "N/m")?;
+        let k_s = v.positive(&key("k_s"), m.k_s.unwrap_or(k_n), "N/m")?;
+        return Ok((k_n, k_s));
+    }
+    let c = raw.contact.clone().unwrap_or_default();
+    let choice = crate::models::choice(&c);
+    // The choice of each [[interactions]] entry, its unset keys from [contact].
+    let pair_choice = |o: &crate::schema::InteractionFile| {
+        crate::models::choice(&ContactFile {
+            normal: o.normal.or(c.normal),
+            tangential: o.tangential.or(c.tangential),
+            ..ContactFile::default()
+        })
+    };
+    let hertz = dem2d_engine::NormalModel::Hertz;
+    if choice.normal != hertz
+        || raw
+            .interactions
+            .iter()
+            .any(|o| pair_choice(o).normal != hertz)
+    {
+        return Err(v.err(
+            &key("k_n"),
+            "k_n is missing: the linear normal model needs it".into(),
+            "a normal stiffness k_n > 0 (N/m), or normal = \"hertz\" in [contact] (and in every \
+             [[interactions]] entry) so that the stiffnesses come from youngs_modulus and \
+             poisson_ratio",
+        ));
+    }
+    let Some(e) = m.youngs_modulus else {
+        return Err(v.err(
+            &key("youngs_modulus"),
+            "normal = \"hertz\" needs the Young's modulus, which is missing".into(),
+            "youngs_modulus E > 0 (Pa) and poisson_ratio ν in (−1, 0.5)",
+        ));
+    };
+    // E (Pa) × 1 m.
+    let k_n = v.positive(&key("youngs_modulus"), e, "Pa")?;
+    let linear = dem2d_engine::TangentialModel::LinearHistory;
+    let tangential_linear = choice.tangential == linear
+        || raw
+            .interactions
+            .iter()
+            .any(|o| pair_choice(o).tangential == linear);
+    let k_s =
+        match m.k_s {
+            Some(k) => v.positive(&key("k_s"), k, "N/m")?,
+            None if tangential_linear => return Err(v.err(
+                &key("k_s"),
+                "k_s is missing: tangential = \"linear_history\" needs it when k_n is not given"
+                    .into(),
+                "a tangential stiffness k_s > 0 (N/m), or tangential = \"mindlin\"",
+            )),
+            None => k_n,
+        };
+    Ok((k_n, k_s))
 }

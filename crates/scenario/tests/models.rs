@@ -106,3 +106,45 @@ fn the_default_scenario_is_the_linear_law_on_the_fast_sweep() {
     assert_eq!(w.materials().pair(0, 1).friction, 0.2);
     assert_eq!(w.materials().pair(0, 0).friction, 0.5);
 }
+
+#[test]
+fn hertz_pairs_need_no_k_n_but_the_linear_law_and_linear_history_refuse_its_absence() {
+    // Hertz–Mindlin everywhere: k_n and k_s may be left out; the Hertz pairs' stiffness comes
+    // from the moduli (E* of glass with itself: E / (2 (1 − ν²))).
+    let no_k = BASE.replace("k_n = 1e5\n", "").replace("k_n = 1e4\n", "");
+    let s = dem2d_scenario::parse_str(&no_k, "hertz.toml", &[]).unwrap();
+    let w = dem2d_scenario::build_world(&s).unwrap();
+    assert!(w.general_path());
+    let e_star = 1e8 / (2.0 * (1.0 - 0.25 * 0.25));
+    let pm = w.materials().pair_model(0, 0);
+    assert!((pm.e_star - e_star).abs() < 1e-6 * e_star, "{}", pm.e_star);
+    // The linear law needs k_n: refused at the material's key.
+    let linear = no_k.replace("normal = \"hertz\"\n", "");
+    let e = dem2d_scenario::parse_str(&linear, "linear.toml", &[]).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("materials[0].k_n") && msg.contains("missing"),
+        "{msg}"
+    );
+    // So does a pair that chooses it in [[interactions]].
+    let pair = no_k.replace(
+        "rolling = \"constant_torque\"\n",
+        "rolling = \"constant_torque\"\nnormal = \"linear\"\n",
+    );
+    let msg = dem2d_scenario::parse_str(&pair, "pair.toml", &[])
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("k_n"), "{msg}");
+    // A linear-history tangential spring needs k_s when k_n is not given.
+    let lh = no_k.replace("tangential = \"mindlin\"\n", "");
+    let msg = dem2d_scenario::parse_str(&lh, "lh.toml", &[])
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("materials[0].k_s"), "{msg}");
+    let with_ks = lh
+        .replace("friction = 0.5\n", "friction = 0.5\nk_s = 2e5\n")
+        .replace("friction = 0.9\n", "friction = 0.9\nk_s = 2e4\n");
+    let s = dem2d_scenario::parse_str(&with_ks, "ks.toml", &[]).unwrap();
+    let w = dem2d_scenario::build_world(&s).unwrap();
+    assert_eq!(w.materials().pair(0, 0).k_s, 2e5);
+}
