@@ -4,7 +4,9 @@
 #   N       1e4 | 1e5 | 1e6 (or 10000, 100000, 1000000)  -> nx x nrows from the standard table (crates/bench)
 #   THREADS number of MPI ranks (1 -> plain lmp, >1 -> mpirun -np THREADS lmp)
 #   STEPS   number of timesteps, or 'default' for the standard count of the case
-#   pair    hooke (pair gran/hooke/history, default) | granular (pair granular)
+#   pair    hooke (pair gran/hooke/history, default) | granular (pair granular) | hertz (pair granular
+#           hertz/material + mindlin_rescale + tsuji, hertz_physics.in: needs LMP_VARS="-var elmp E"
+#           and optionally "-var rolling sds -var kroll K -var groll G -var mur M"; see bench/hertz_compare.sh)
 # Extra LAMMPS -var settings can be passed through LMP_VARS, e.g. LMP_VARS="-var skin 0.0005".
 # Prints (parsed from the LAMMPS log; the rate uses the loop time of the timed 'run' only,
 # without setup):
@@ -29,7 +31,7 @@ case "$case_" in
   settling) [ "$tag" = 1e6 ] && echo "note: settling 1e6 is not in the standard table; running 1000x1000" >&2 ;;
   *) echo "unknown CASE '$case_' (dense|settling|flowing|shear)" >&2; exit 2 ;;
 esac
-case "$pair" in hooke|granular) ;; *) echo "unknown pair '$pair' (hooke|granular)" >&2; exit 2 ;; esac
+case "$pair" in hooke|granular|hertz) ;; *) echo "unknown pair '$pair' (hooke|granular|hertz)" >&2; exit 2 ;; esac
 if [ "$steps" = default ]; then
   case "$case_:$tag" in
     dense:1e4|flowing:1e4|shear:1e4) steps=10000 ;;

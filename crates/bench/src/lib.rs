@@ -275,6 +275,9 @@ pub struct BenchReport {
     pub seconds: f64,
     /// Particle-steps per second, all threads.
     pub particle_steps_per_second: f64,
+    /// CPU time of the timed steps, all threads (s), if the OS reports it: on a machine
+    /// shared with other jobs, the figure to set against LAMMPS's loop time × its "% CPU use".
+    pub cpu_seconds: Option<f64>,
     /// Translational kinetic energy at the end (J).
     pub kinetic_energy: f64,
     /// Disc–disc contacts at the end.
@@ -426,12 +429,14 @@ pub fn run_model(
     // One untimed step builds the neighbour lists and computes the first forces, as LAMMPS's
     // `setup` does before its timed loop.
     world.step().map_err(|e| e.to_string())?;
+    let cpu_start = cpu_seconds();
     let start = Instant::now();
     for _ in 1..steps {
         world.step().map_err(|e| e.to_string())?;
     }
     let last = world.step_with_summary().map_err(|e| e.to_string())?;
     let seconds = start.elapsed().as_secs_f64();
+    let cpu = cpu_start.zip(cpu_seconds()).map(|(a, b)| b - a);
     let runout = world
         .particles()
         .position
@@ -447,6 +452,7 @@ pub fn run_model(
         steps,
         seconds,
         particle_steps_per_second: n as f64 * steps as f64 / seconds,
+        cpu_seconds: cpu,
         kinetic_energy: last.kinetic_energy,
         contacts: last.contacts,
         wall_contacts: last.wall_contacts,
@@ -460,6 +466,18 @@ pub fn run_model(
         stress: cell.stress,
         granular_temperature: cell.granular_temperature,
     })
+}
+
+/// CPU time used so far by all threads of this process (s), from the scheduler's statistics
+/// (/proc/self/task/*/schedstat, nanoseconds on a CPU) on Linux; `None` elsewhere.
+pub fn cpu_seconds() -> Option<f64> {
+    let mut ns = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let path = task.ok()?.path().join("schedstat");
+        let text = std::fs::read_to_string(path).ok()?;
+        ns += text.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
 }
 
 /// Peak resident set size of this process (bytes), from /proc/self/status on Linux.
@@ -506,6 +524,13 @@ impl std::fmt::Display for BenchReport {
                 f,
                 "peak_rss_bytes: {b}  bytes_per_disc: {:.1}",
                 b as f64 / self.particles as f64
+            )?;
+        }
+        if let Some(c) = self.cpu_seconds {
+            writeln!(
+                f,
+                "cpu_time_s: {c:.4}  particle-steps/cpu-s: {:.6e}",
+                self.particles as f64 * self.steps as f64 / c
             )?;
         }
         writeln!(
