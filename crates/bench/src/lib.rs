@@ -263,6 +263,8 @@ fn build_shear(nx: usize, nrows: usize, threads: usize, seed: u64) -> Result<Wor
 pub struct BenchReport {
     /// Case name.
     pub case: &'static str,
+    /// Contact model ([`Model::name`]).
+    pub model: &'static str,
     /// Discs.
     pub particles: usize,
     /// Threads.
@@ -273,6 +275,9 @@ pub struct BenchReport {
     pub seconds: f64,
     /// Particle-steps per second, all threads.
     pub particle_steps_per_second: f64,
+    /// CPU time of the timed steps, all threads (s), if the OS reports it: on a machine
+    /// shared with other jobs, the figure to set against LAMMPS's loop time × its "% CPU use".
+    pub cpu_seconds: Option<f64>,
     /// Translational kinetic energy at the end (J).
     pub kinetic_energy: f64,
     /// Disc–disc contacts at the end.
@@ -352,6 +357,38 @@ impl Default for Sweep {
     }
 }
 
+/// The contact model a benchmark case runs with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Model {
+    /// The paper's linear law ([`materials`]), on the fast sweep.
+    #[default]
+    Linear,
+    /// Hertz–Mindlin with restitution ([`hertz_materials`] without rolling).
+    HertzMindlin,
+    /// Hertz–Mindlin with EPSD rolling resistance ([`hertz_materials`] with rolling).
+    HertzMindlinEpsd,
+}
+
+impl Model {
+    /// The case's materials with this model.
+    pub fn materials(self) -> MaterialTable {
+        match self {
+            Model::Linear => materials(),
+            Model::HertzMindlin => hertz_materials(false),
+            Model::HertzMindlinEpsd => hertz_materials(true),
+        }
+    }
+
+    /// The model's name in `dem2d bench --model`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Linear => "linear",
+            Model::HertzMindlin => "hertz_mindlin",
+            Model::HertzMindlinEpsd => "hertz_mindlin_epsd",
+        }
+    }
+}
+
 /// [`run`] with the sweep's compilations chosen by `sweep` instead of the defaults.
 pub fn run_with(
     case: Case,
@@ -360,7 +397,30 @@ pub fn run_with(
     steps: Option<u64>,
     sweep: &Sweep,
 ) -> Result<BenchReport, String> {
-    let mut world = build(case, particles, threads, 1).map_err(|e| e.to_string())?;
+    run_model(case, particles, threads, steps, sweep, Model::Linear)
+}
+
+/// [`run_with`] with the contact model `model`.
+pub fn run_model(
+    case: Case,
+    particles: usize,
+    threads: usize,
+    steps: Option<u64>,
+    sweep: &Sweep,
+    model: Model,
+) -> Result<BenchReport, String> {
+    let mut world = if case == Case::Shear {
+        if model != Model::Linear {
+            return Err(format!(
+                "--model {}: the shear case runs the linear law only (periodic cell)",
+                model.name()
+            ));
+        }
+        build(case, particles, threads, 1)
+    } else {
+        build_with(case, particles, threads, 1, model.materials())
+    }
+    .map_err(|e| e.to_string())?;
     world.set_kernels(sweep.kernels);
     world.set_monodisperse_path(sweep.monodisperse);
     world.set_lanes(sweep.lanes);
@@ -369,12 +429,14 @@ pub fn run_with(
     // One untimed step builds the neighbour lists and computes the first forces, as LAMMPS's
     // `setup` does before its timed loop.
     world.step().map_err(|e| e.to_string())?;
+    let cpu_start = cpu_seconds();
     let start = Instant::now();
     for _ in 1..steps {
         world.step().map_err(|e| e.to_string())?;
     }
     let last = world.step_with_summary().map_err(|e| e.to_string())?;
     let seconds = start.elapsed().as_secs_f64();
+    let cpu = cpu_start.zip(cpu_seconds()).map(|(a, b)| b - a);
     let runout = world
         .particles()
         .position
@@ -384,11 +446,13 @@ pub fn run_with(
     let cell = world.cell_stress();
     Ok(BenchReport {
         case: case.name(),
+        model: model.name(),
         particles: n,
         threads,
         steps,
         seconds,
         particle_steps_per_second: n as f64 * steps as f64 / seconds,
+        cpu_seconds: cpu,
         kinetic_energy: last.kinetic_energy,
         contacts: last.contacts,
         wall_contacts: last.wall_contacts,
@@ -404,6 +468,18 @@ pub fn run_with(
     })
 }
 
+/// CPU time used so far by all threads of this process (s), from the scheduler's statistics
+/// (/proc/self/task/*/schedstat, nanoseconds on a CPU) on Linux; `None` elsewhere.
+pub fn cpu_seconds() -> Option<f64> {
+    let mut ns = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let path = task.ok()?.path().join("schedstat");
+        let text = std::fs::read_to_string(path).ok()?;
+        ns += text.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
+}
+
 /// Peak resident set size of this process (bytes), from /proc/self/status on Linux.
 pub fn peak_rss() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -416,7 +492,7 @@ impl std::fmt::Display for BenchReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
-            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}  kernels: {}  sweep: {}  lane_sweeps: {}",
+            "case: {}  discs: {}  steps: {}  threads: {}  wall_time_s: {:.4}  builds: {}  kernels: {}  sweep: {}  lane_sweeps: {}  model: {}",
             self.case,
             self.particles,
             self.steps,
@@ -425,7 +501,8 @@ impl std::fmt::Display for BenchReport {
             self.builds,
             self.kernels,
             if self.monodisperse { "monodisperse" } else { "general" },
-            self.lane_sweeps
+            self.lane_sweeps,
+            self.model
         )?;
         writeln!(f, "kinetic_energy: {:.6e}", self.kinetic_energy)?;
         writeln!(f, "contacts: {}", self.contacts)?;
@@ -447,6 +524,13 @@ impl std::fmt::Display for BenchReport {
                 f,
                 "peak_rss_bytes: {b}  bytes_per_disc: {:.1}",
                 b as f64 / self.particles as f64
+            )?;
+        }
+        if let Some(c) = self.cpu_seconds {
+            writeln!(
+                f,
+                "cpu_time_s: {c:.4}  particle-steps/cpu-s: {:.6e}",
+                self.particles as f64 * self.steps as f64 / c
             )?;
         }
         writeln!(

@@ -34,7 +34,9 @@ use crate::sweep::{
     chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut,
     HeldLast, Kernels, Mono, SweepInput, SweepStats, DISC_CHUNK,
 };
-use crate::sweep_general::{sweep_general, GeneralMut};
+use crate::sweep_general::{
+    alike_bodies, cross_pairs_general, sweep_general_block, GeneralBlock, GeneralCross, PairClass,
+};
 use crate::sweep_images::{image_pairs, ImageInput};
 use crate::threads::Threads;
 use crate::timestep::critical_time_step;
@@ -87,6 +89,9 @@ pub struct ContactView {
     pub overlap: f64,
     /// Force on a during the last step (N); b receives −force.
     pub force: Vec2,
+    /// Pure (rolling-resistance) torque on a during the last step (N·m), apart from the torque
+    /// of the tangential force; a disc partner receives −torque. Zero for the linear law.
+    pub torque: f64,
     /// Where b is seen from a (m): b's centre plus this is the image that touches a. Zero but
     /// across a periodic seam ([`crate::boundary`]).
     pub shift: Vec2,
@@ -130,6 +135,8 @@ pub struct World {
     /// Overlaps of the cross pairs, and where each block's begin in that list.
     cross_overlap: Vec<f64>,
     cross_starts: Vec<usize>,
+    /// Results of the general sweep's cross pairs (overlap and elastic energy, if touching).
+    cross_general: Vec<Option<(f64, f64)>>,
     /// Sums per chunk of the sweep.
     stats: Vec<SweepStats>,
     /// Which compilation of the sweep runs (same results; see [`World::set_kernels`]).
@@ -155,6 +162,9 @@ pub struct World {
     general: bool,
     /// Σ pure (rolling) torques on each disc as second body (N·m), general sweep only.
     acc_torque: Vec<f64>,
+    /// The one disc–disc pair class of the general sweep when every disc has one material
+    /// (see `general_class`); made again when the disc set changes.
+    pair_class: Option<PairClass>,
     /// How far beyond touching an adhesive pair still interacts (m), added to the cut-off of
     /// the neighbour lists; 0 without adhesion.
     reach: f64,
@@ -263,6 +273,7 @@ impl World {
             plan_key: None,
             overlap_floor: 0.0,
             cross_overlap: Vec::new(),
+            cross_general: Vec::new(),
             cross_starts: Vec::new(),
             stats: Vec::new(),
             kernels: Kernels::best(),
@@ -275,6 +286,7 @@ impl World {
             tuner: Tuner::default(),
             general,
             acc_torque: Vec::new(),
+            pair_class: None,
             reach: 0.0,
             boundary,
             images: ImagePairs::default(),
@@ -979,6 +991,7 @@ impl World {
             self.uniform = self.uniform_coeffs();
             self.alike = self.all_alike();
             self.held_alike = self.held_alike();
+            self.pair_class = self.general_class();
         }
         self.needs_rebuild = false;
         self.builds += 1;
@@ -1040,6 +1053,31 @@ impl World {
             pc.beta_for(0.5 * m)
         };
         Some(pc.with_beta(beta))
+    }
+
+    /// The one disc–disc pair class when every disc has one material, with its effective
+    /// bodies when, besides, the discs are all alike (one radius, mass and inertia). O(N);
+    /// called when the disc set changes.
+    fn general_class(&self) -> Option<PairClass> {
+        let p = &self.particles;
+        let &mat = p.material.first()?;
+        if p.material.iter().any(|&m| m != mat) {
+            return None;
+        }
+        let (pc, pm) = (
+            *self.materials.pair(mat as usize, mat as usize),
+            *self.materials.pair_model(mat as usize, mat as usize),
+        );
+        let alike = p.radius.iter().all(|&r| r == p.radius[0])
+            && p.mass.iter().all(|&m| m == p.mass[0])
+            && p.inv_inertia.iter().all(|&i| i == p.inv_inertia[0]);
+        let bodies = alike.then(|| alike_bodies(p.radius[0], p.mass[0], p.inv_inertia[0]));
+        Some(PairClass {
+            pc,
+            pm,
+            bodies,
+            reach: bodies.map_or(0.0, |b| pm.reach(b.r_eff)),
+        })
     }
 
     /// Whether the coefficients are shared and every disc has the radius, mass and inertia of
@@ -1105,24 +1143,9 @@ impl World {
         self.apply_order(&order);
     }
 
-    /// Contact law, force sums and leapfrog in one sweep over the discs (see [`crate::sweep`]).
-    /// Returns the sums over the pairs, the wall candidates and the discs.
-    fn sweep(&mut self, law: LawOptions, want: bool) -> (ChunkStats, ChunkStats, ChunkStats) {
-        let n = self.particles.len();
-        if n == 0 {
-            self.max_disp2 = 0.0;
-            return Default::default();
-        }
-        if self.acc.len() != n {
-            self.acc.clear();
-            self.acc.resize(n, Acc::default());
-        }
-        if self.external.is_active() {
-            self.external.preload(&self.particles, &mut self.acc);
-        }
-        if self.general {
-            return self.sweep_general(law, want);
-        }
+    /// The cut of the `n` discs into blocks for this build and thread count (made again only
+    /// when these change); returns the number of chunks.
+    fn update_plan(&mut self, n: usize) -> usize {
         let n_chunks = n.div_ceil(DISC_CHUNK);
         let blocks = match &self.pool {
             Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => BLOCKS_PER_THREAD * pool.count(),
@@ -1145,6 +1168,28 @@ impl World {
                 .iter()
                 .fold(f64::INFINITY, |a, &r| a.min(r));
             self.overlap_floor = self.params.max_overlap_ratio * r_min;
+        }
+        n_chunks
+    }
+
+    /// Contact law, force sums and leapfrog in one sweep over the discs (see [`crate::sweep`]).
+    /// Returns the sums over the pairs, the wall candidates and the discs.
+    fn sweep(&mut self, law: LawOptions, want: bool) -> (ChunkStats, ChunkStats, ChunkStats) {
+        let n = self.particles.len();
+        if n == 0 {
+            self.max_disp2 = 0.0;
+            return Default::default();
+        }
+        if self.acc.len() != n {
+            self.acc.clear();
+            self.acc.resize(n, Acc::default());
+        }
+        if self.external.is_active() {
+            self.external.preload(&self.particles, &mut self.acc);
+        }
+        let n_chunks = self.update_plan(n);
+        if self.general {
+            return self.sweep_general(law, want, n_chunks);
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let offset = self.image_offset();
@@ -1333,11 +1378,13 @@ impl World {
         (total.pairs, total.walls, total.discs)
     }
 
-    /// The general sweep ([`crate::sweep_general`]), on one thread, for any contact models.
+    /// The general sweep ([`crate::sweep_general`]) for any contact models, in blocks on the
+    /// pool's threads as the fast sweep (the same bits for any thread count).
     fn sweep_general(
         &mut self,
         law: LawOptions,
         want: bool,
+        n_chunks: usize,
     ) -> (ChunkStats, ChunkStats, ChunkStats) {
         let n = self.particles.len();
         if self.acc_torque.len() != n {
@@ -1346,6 +1393,7 @@ impl World {
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let p = &mut self.particles;
+        let class = self.pair_class.as_ref();
         let wc = &mut self.wall_contacts;
         let inp = SweepInput {
             radius: &p.radius,
@@ -1381,22 +1429,77 @@ impl World {
             kick,
             dt: self.params.dt,
         };
-        let total = sweep_general(
+        cross_pairs_general(
             &inp,
-            GeneralMut {
-                x: &mut p.position,
-                v: &mut p.velocity,
-                theta: &mut p.theta,
-                omega: &mut p.omega,
+            class,
+            &self.plan[..self.plan.len() - 1],
+            GeneralCross {
+                x: &p.position,
+                v: &p.velocity,
+                omega: &p.omega,
                 acc: &mut self.acc,
                 acc_torque: &mut self.acc_torque,
                 pairs: &mut self.pairs.state,
                 pair_model: &mut self.pairs.model,
-                walls: &mut wc.state,
-                wall_model: &mut wc.model,
+                out: &mut self.cross_general,
             },
-            want,
+            &mut self.cross_starts,
         );
+        self.stats.clear();
+        self.stats.resize(n_chunks, SweepStats::default());
+        let (mut x, mut v) = (&mut p.position[..], &mut p.velocity[..]);
+        let (mut theta, mut omega) = (&mut p.theta[..], &mut p.omega[..]);
+        let (mut acc, mut acc_torque) = (&mut self.acc[..], &mut self.acc_torque[..]);
+        let (mut pairs, mut pair_model) = (&mut self.pairs.state[..], &mut self.pairs.model[..]);
+        let (mut walls, mut wall_model) = (&mut wc.state[..], &mut wc.model[..]);
+        let mut stats = &mut self.stats[..];
+        let mut work = Vec::with_capacity(self.plan.len());
+        let n_cross = self.cross_general.len();
+        let kernels = self.kernels;
+        for (k, plan) in self.plan.iter().enumerate() {
+            let d = plan.discs.clone();
+            let n_pairs = (inp.first[d.end] - inp.first[d.start]) as usize;
+            let n_walls = (inp.wall_first[d.end] - inp.wall_first[d.start]) as usize;
+            let cross = self.cross_starts.get(k).map_or(n_cross, |&s| s);
+            let cross_end = self.cross_starts.get(k + 1).map_or(n_cross, |&s| s);
+            work.push(GeneralBlock {
+                plan: plan.clone(),
+                x: take_front(&mut x, d.len()),
+                v: take_front(&mut v, d.len()),
+                theta: take_front(&mut theta, d.len()),
+                omega: take_front(&mut omega, d.len()),
+                acc: take_front(&mut acc, d.len()),
+                acc_torque: take_front(&mut acc_torque, d.len()),
+                pairs: take_front(&mut pairs, n_pairs),
+                pair_model: take_front(&mut pair_model, n_pairs),
+                walls: take_front(&mut walls, n_walls),
+                wall_model: take_front(&mut wall_model, n_walls),
+                cross: &self.cross_general[cross..cross_end],
+                stats: take_front(&mut stats, d.len().div_ceil(DISC_CHUNK)),
+            });
+        }
+        match &self.pool {
+            Some(pool) if work.len() > 1 => {
+                // Each block is taken once, so its slot is full and its lock free.
+                let slots: Vec<Mutex<Option<GeneralBlock>>> =
+                    work.into_iter().map(|b| Mutex::new(Some(b))).collect();
+                pool.run(slots.len(), |k| {
+                    let block = slots[k].lock().ok().and_then(|mut b| b.take());
+                    if let Some(b) = block {
+                        sweep_general_block(&inp, class, b, want, kernels);
+                    }
+                });
+            }
+            _ => work
+                .into_iter()
+                .for_each(|b| sweep_general_block(&inp, class, b, want, kernels)),
+        }
+        let mut total = SweepStats::default();
+        for s in &self.stats {
+            total.pairs = total.pairs.merge(&s.pairs);
+            total.walls = total.walls.merge(&s.walls);
+            total.discs = total.discs.merge(&s.discs);
+        }
         self.max_disp2 = total.discs.max_disp2;
         (total.pairs, total.walls, total.discs)
     }
@@ -2031,6 +2134,7 @@ impl World {
                         point: p.position[i] + e * p.radius[i],
                         overlap,
                         force: self.pairs.state[k].force,
+                        torque: self.pairs.model.get(k).map_or(0.0, |h| h.torque),
                         shift: Vec2::ZERO,
                     });
                 }
@@ -2057,6 +2161,7 @@ impl World {
                         point: p.position[i] + e * p.radius[i],
                         overlap,
                         force: im.state[k].force,
+                        torque: 0.0,
                         shift,
                     });
                 }
@@ -2090,6 +2195,7 @@ impl World {
                     point: p.position[i] + e * p.radius[i],
                     overlap,
                     force: wc.state[k].force,
+                    torque: wc.model.get(k).map_or(0.0, |h| h.torque),
                     shift: Vec2::ZERO,
                 });
             }
