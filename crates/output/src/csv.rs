@@ -490,7 +490,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("t.csv");
         let names = sanitize_names(&["w"]);
-        let mut w = CsvWriter::create_full(&p, &names, &[], true).unwrap();
+        let mut w = CsvWriter::create_full(&p, &names, &[], &[], true).unwrap();
         let row = |w: &mut CsvWriter, k: u64, removed: u64| {
             let s = StepSummary {
                 step: k,
@@ -501,7 +501,7 @@ mod tests {
                 removed,
                 mass: removed as f64 * 0.25,
             };
-            w.row_full(&s, &[Vec2::ZERO], &[], Some(t)).unwrap();
+            w.row_full(&s, &[Vec2::ZERO], &[], &[], Some(t)).unwrap();
         };
         for (k, n) in [(0, 0), (1, 10), (2, 13)] {
             row(&mut w, k, n);
@@ -517,7 +517,7 @@ mod tests {
         assert_eq!(r[2], [13.0, 3.25, 6.0, 1.5]);
         // Resumed after the row at 0.5 s, the next rate is taken against that row.
         let full = std::fs::read_to_string(&p).unwrap();
-        let (mut w, kept) = CsvWriter::resume_full(&p, &names, &[], true, 0.5).unwrap();
+        let (mut w, kept) = CsvWriter::resume_full(&p, &names, &[], &[], true, 0.5).unwrap();
         assert_eq!(kept.len(), 2);
         row(&mut w, 2, 13);
         drop(w);
