@@ -723,7 +723,7 @@ fn sweep_block_generic<const LANES: bool>(inp: &SweepInput, b: BlockMut, want: b
         (false, false, 0) => sweep::<false, false, false, false, false, false>(inp, b),
         (false, false, 1) => sweep::<false, false, true, false, false, false>(inp, b),
         (false, false, 2) => sweep::<false, false, true, true, LANES, false>(inp, b),
-        (false, false, _) => sweep::<false, false, true, true, false, true>(inp, b),
+        (false, false, _) => sweep::<false, false, true, true, LANES, true>(inp, b),
         (false, true, 0) => sweep::<false, true, false, false, false, false>(inp, b),
         (false, true, 1) => sweep::<false, true, true, false, false, false>(inp, b),
         (false, true, 2) => sweep::<false, true, true, true, false, false>(inp, b),
@@ -760,7 +760,8 @@ const ROW_PAIRS: usize = 16;
 /// only with `UNI`), so no per-disc radius, mass or material is read. `LANES`: groups of
 /// [`GROUP`] rows have their pairs' law computed eight at a time ([`crate::lanes`]); only in
 /// the AVX-512 compilation, with `UNI`, `MONO`, not `INC` and not `WANT`. `HELD` (only with
-/// `MONO`, not with `LANES`): the discs from `inp.held` on are held ([`HeldLast`]).
+/// `MONO`): the discs from `inp.held` on are held ([`HeldLast`]); with `LANES`, only groups of
+/// free rows with free partners go to the lanes.
 #[inline(always)]
 fn sweep<
     const WANT: bool,
@@ -820,7 +821,7 @@ fn sweep<
         no_tension: inp.law.no_tension,
         overlap_floor: inp.overlap_floor,
     };
-    let lanes = LANES && UNI && MONO && !HELD && !INC && !WANT;
+    let lanes = LANES && UNI && MONO && !INC && !WANT;
     let mut rows = [0u32; GROUP_PAIRS + ROW_PAIRS];
     let mut overlaps = [0.0f64; GROUP_PAIRS];
     let (mut out_x, mut out_y, mut out_t) =
@@ -832,12 +833,23 @@ fn sweep<
         while li < c1 {
             // A group of rows without cross pairs whose pairs fit the buffers: the law for all
             // its pairs in lanes, then the sums and the leapfrog disc by disc.
-            if lanes && li + GROUP <= c1 && li + GROUP <= cross_from {
+            if lanes
+                && li + GROUP <= c1
+                && li + GROUP <= cross_from
+                && (!HELD || i0 + li + GROUP <= held_from)
+            {
                 let (p0, p1) = (first[li] as usize, first[li + GROUP] as usize);
                 let longest = first[li..=li + GROUP]
                     .windows(2)
                     .fold(0, |l, w| l.max(w[1] - w[0]));
-                if p1 - p0 <= GROUP_PAIRS && longest as usize <= ROW_PAIRS {
+                // With held discs, only a group of free rows whose partners are all free (each
+                // row's partners are sorted, so its last one tells) takes the shared law.
+                let all_free = !HELD
+                    || first[li + 1..=li + GROUP]
+                        .iter()
+                        .zip(&first[li..li + GROUP])
+                        .all(|(&e, &b)| e == b || (inp.j[e as usize - 1] as usize) < held_from);
+                if p1 - p0 <= GROUP_PAIRS && longest as usize <= ROW_PAIRS && all_free {
                     let np = p1 - p0;
                     // Pair k's first disc: each row writes its index over ROW_PAIRS slots from
                     // its first pair on; the next row overwrites the slots past its own pairs.

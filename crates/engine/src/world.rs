@@ -1267,11 +1267,7 @@ impl World {
         };
         let incremental = self.pairs.incremental;
         let kernels = self.kernels;
-        let lanes_apply = kernels == Kernels::Avx512
-            && inp.mono.is_some()
-            && inp.held.is_none()
-            && !incremental
-            && !want;
+        let lanes_apply = kernels == Kernels::Avx512 && inp.mono.is_some() && !incremental && !want;
         let inp = SweepInput {
             lanes: lanes_apply && self.tuner.next(self.lanes),
             ..inp

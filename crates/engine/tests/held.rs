@@ -231,6 +231,16 @@ fn the_force_on_a_driven_group_is_the_weight_it_carries() {
 /// for the engine to number the held ones last), stepped `steps` times on the monodisperse
 /// compilation (`mono`) or the general sweep; the final state.
 fn heap_on_a_fixed_floor(damping: Damping, mono: bool, steps: usize) -> (World, bool, usize) {
+    heap_with(damping, mono, steps, |_| {})
+}
+
+/// [`heap_on_a_fixed_floor`], with `set` applied to the world before the discs are added.
+fn heap_with(
+    damping: Damping,
+    mono: bool,
+    steps: usize,
+    set: impl FnOnce(&mut World),
+) -> (World, bool, usize) {
     let dt = 2e-5;
     let m = Material {
         damping,
@@ -239,6 +249,7 @@ fn heap_on_a_fixed_floor(damping: Damping, mono: bool, steps: usize) -> (World, 
     let table = MaterialTable::new(vec![m]).unwrap();
     let mut world = World::new(gravity_params(dt, Vec2::new(0.0, -9.81)), table).unwrap();
     world.set_monodisperse_path(mono);
+    set(&mut world);
     for k in 0..1350 {
         let (row, col) = (k / 135, k % 135);
         let x = Vec2::new(
@@ -294,4 +305,24 @@ fn held_discs_keep_the_monodisperse_compilation_with_the_general_sweeps_physics(
             assert_eq!(pa.velocity[i], Vec2::ZERO);
         }
     }
+}
+
+#[test]
+#[cfg_attr(not(dem2d_cpu_avx512), ignore = "needs a CPU with AVX-512 F and VL")]
+fn held_discs_with_the_law_in_avx512_lanes_give_the_pairwise_bits() {
+    // Groups of free rows whose partners are all free take the lanes; the others, and the
+    // pairs with held discs, the scalar law: the same bits as the portable sweep.
+    assert!(Kernels::Avx512.available());
+    let damping = Damping::Ratio(0.3);
+    let (pairwise, _, _) = heap_with(damping, true, 3000, |w| {
+        w.set_kernels(Kernels::Portable);
+        w.set_lanes(Lanes::Never);
+    });
+    let (lanes, used, _) = heap_with(damping, true, 3000, |w| {
+        w.set_kernels(Kernels::Avx512);
+        w.set_lanes(Lanes::Always);
+    });
+    assert!(used);
+    assert!(lanes.lane_sweeps() > 0, "the lanes never ran");
+    assert_eq!(lanes.state_hash(), pairwise.state_hash());
 }
