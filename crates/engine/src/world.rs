@@ -2052,7 +2052,9 @@ impl World {
         &self.materials
     }
 
-    /// The discs.
+    /// The discs, in the engine's order: by cell (reordered now and then for locality) and,
+    /// in a world of more than 1024 discs with held ones, held discs after every free one.
+    /// Identify a disc by its `id`, not by its index.
     pub fn particles(&self) -> &Particles {
         &self.particles
     }
