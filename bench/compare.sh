@@ -37,7 +37,7 @@ fi
 
 {
   echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
-  echo "dem2d: $(cd "$root" && git rev-parse --short HEAD 2>/dev/null || echo unknown)  lammps: $(lmp -h 2>/dev/null | grep -m1 'LAMMPS (' | xargs)"
+  echo "dem2d: $(cd "$root" && git rev-parse --short HEAD 2>/dev/null || echo unknown)  lammps: $(lmp -h 2>/dev/null | grep -m1 'Simulator' | sed 's/.*Simulator - //' | xargs)"
 } | tee -a "$out"
 # How fast each core runs with both busy, before and after (a machine limit on 2 threads).
 echo "cores before: $("$cores" 2)" | tee -a "$out"

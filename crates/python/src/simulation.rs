@@ -268,8 +268,12 @@ impl Simulation {
     /// The time-series row of the current state, as `timeseries.csv` would record it now:
     /// time (s), step, particles, contacts, wall_contacts, kinetic_energy,
     /// rotational_energy, elastic_energy, potential_energy, total_energy (J),
-    /// max_overlap_ratio, and wall_forces {name: (fx, fy)} (N, of the last step). Computed on
-    /// a copy of the world stepped once; the simulation is not changed.
+    /// max_overlap_ratio, stress_xx, stress_xy, stress_yy (N/m, the domain's mean stress,
+    /// NaN without a `[domain]`), granular_temperature (m²/s²), sink_removed and
+    /// sink_mass_removed (discs and kg removed by the sinks since t = 0), wall_forces
+    /// {name: (fx, fy)} (N, of the last step) and wall_torques {name: torque} (N·m, about each
+    /// wall's centre; arcs). Computed on a copy of the world stepped once; the simulation is
+    /// not changed.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let w = self.world()?;
         let mut state = w.to_state();
@@ -299,12 +303,26 @@ impl Simulation {
         d.set_item("potential_energy", s.potential_energy)?;
         d.set_item("total_energy", s.total_energy())?;
         d.set_item("max_overlap_ratio", s.max_overlap_ratio)?;
+        let stress = s.stress.unwrap_or([f64::NAN; 3]);
+        d.set_item("stress_xx", stress[0])?;
+        d.set_item("stress_xy", stress[1])?;
+        d.set_item("stress_yy", stress[2])?;
+        d.set_item("granular_temperature", s.granular_temperature)?;
+        let sinks = w.sinks();
+        d.set_item("sink_removed", sinks.iter().map(|k| k.removed).sum::<u64>())?;
+        d.set_item(
+            "sink_mass_removed",
+            sinks.iter().map(|k| k.mass_removed).sum::<f64>(),
+        )?;
         let forces = PyDict::new(py);
+        let torques = PyDict::new(py);
         let walls = w.walls();
         for (k, wall) in walls.walls.iter().enumerate() {
             forces.set_item(&wall.name, (walls.force[k].x, walls.force[k].y))?;
+            torques.set_item(&wall.name, walls.torque[k])?;
         }
         d.set_item("wall_forces", forces)?;
+        d.set_item("wall_torques", torques)?;
         Ok(d)
     }
 

@@ -89,6 +89,9 @@ def test_summary_is_the_row_the_csv_would_hold(tmp_path):
     ts = dem2d.read_run(tmp_path / "run", snapshots=False)["timeseries"]
     last = {k: np.asarray(ts[k])[-1] for k in ts.keys()}
     assert last["step"] == 900 and row["step"] == 900
-    for k in ("time", "kinetic_energy", "elastic_energy", "potential_energy"):
+    for k in ("time", "kinetic_energy", "elastic_energy", "potential_energy",
+              "granular_temperature"):
         assert last[k] == pytest.approx(row[k], rel=1e-9, abs=1e-15), k
+    # No [domain]: no mean stress, in the file and in the row.
+    assert np.isnan(last["stress_xy"]) and np.isnan(row["stress_xy"])
     assert int(last["contacts"]) == row["contacts"]

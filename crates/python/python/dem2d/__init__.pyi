@@ -94,7 +94,10 @@ class Simulation:
     def state_hash(self) -> str:
         """16 hex digits: the `state-hash:` line of `dem2d run`."""
     def summary(self) -> Dict[str, Any]:
-        """The time-series row of the current state (energies in J, wall_forces in N)."""
+        """The time-series row of the current state: time (s), step, particles, contacts,
+        wall_contacts, the energies (J), max_overlap_ratio, stress_xx/xy/yy (N/m, NaN without a
+        [domain]), granular_temperature (m²/s²), sink_removed, sink_mass_removed (kg),
+        wall_forces {name: (fx, fy)} (N) and wall_torques {name: torque} (N·m)."""
     @property
     def positions(self) -> F64:
         """(N, 2) float64, m; a copy."""
