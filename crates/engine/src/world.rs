@@ -1008,11 +1008,7 @@ impl World {
         };
         if self.held > 0 {
             // Held discs stay numbered last (see `number_held_last`).
-            let kind = &self.particles.kind;
-            let (free, held): (Vec<u32>, Vec<u32>) =
-                order.iter().partition(|&&i| !kind[i as usize].is_held());
-            order = free;
-            order.extend(held);
+            order = self.held_last(order);
         }
         self.apply_order(&order);
     }
@@ -1103,7 +1099,7 @@ impl World {
         }
         let p = &self.particles;
         let from = p.len() - self.held;
-        if from == 0 || !(0..p.len()).all(|i| p.kind[i].is_held() == (i >= from)) {
+        if from == 0 || !self.held_numbered_last() {
             return None;
         }
         let (mat, r, m) = (p.material[0], p.radius[0], p.mass[0]);
@@ -1130,17 +1126,28 @@ impl World {
     /// Numbers the held discs after every free disc (order kept within each), keeping every
     /// contact's history, so that the monodisperse compilation can serve them ([`HeldLast`]).
     fn number_held_last(&mut self) {
-        let kind = &self.particles.kind;
-        let n = kind.len();
-        let from = n - self.held;
-        if (0..n).all(|i| kind[i].is_held() == (i >= from)) {
-            return;
+        if !self.held_numbered_last() {
+            let order = self.held_last((0..self.particles.len() as u32).collect());
+            self.apply_order(&order);
         }
-        let order: Vec<u32> = (0..n as u32)
-            .filter(|&i| !kind[i as usize].is_held())
-            .chain((0..n as u32).filter(|&i| kind[i as usize].is_held()))
-            .collect();
-        self.apply_order(&order);
+    }
+
+    /// `order` (disc indices) with the held discs moved after the free ones, each kept in
+    /// its order.
+    fn held_last(&self, order: Vec<u32>) -> Vec<u32> {
+        let kind = &self.particles.kind;
+        let (mut free, held): (Vec<u32>, Vec<u32>) = order
+            .into_iter()
+            .partition(|&i| !kind[i as usize].is_held());
+        free.extend(held);
+        free
+    }
+
+    /// Whether the held discs are exactly the last `self.held`.
+    fn held_numbered_last(&self) -> bool {
+        let kind = &self.particles.kind;
+        let from = kind.len() - self.held;
+        (0..kind.len()).all(|i| kind[i].is_held() == (i >= from))
     }
 
     /// The cut of the `n` discs into blocks for this build and thread count (made again only
@@ -2116,25 +2123,32 @@ impl World {
     /// last step (computed at the positions one step earlier).
     pub fn for_each_contact(&self, mut f: impl FnMut(ContactView)) {
         let p = &self.particles;
+        // Discs i and j, j seen at x_j + shift, if they touch.
+        let pair = |i: usize, j: usize, shift: Vec2, force: Vec2, torque: f64| {
+            let d = p.position[j] + shift - p.position[i];
+            let dist = d.length();
+            let overlap = p.radius[i] + p.radius[j] - dist;
+            (overlap > 0.0 && dist > 0.0).then(|| {
+                let e = d / dist;
+                ContactView {
+                    a: i,
+                    b: Partner::Disc(j),
+                    normal: e,
+                    point: p.position[i] + e * p.radius[i],
+                    overlap,
+                    force,
+                    torque,
+                    shift,
+                }
+            })
+        };
         // Discs inserted since the last step have no rows yet: they touch nothing.
         for i in 0..self.pairs.discs().min(p.len()) {
             for k in self.pairs.row(i) {
                 let j = self.pairs.j[k] as usize;
-                let d = p.position[j] - p.position[i];
-                let dist = d.length();
-                let overlap = p.radius[i] + p.radius[j] - dist;
-                if overlap > 0.0 && dist > 0.0 {
-                    let e = d / dist;
-                    f(ContactView {
-                        a: i,
-                        b: Partner::Disc(j),
-                        normal: e,
-                        point: p.position[i] + e * p.radius[i],
-                        overlap,
-                        force: self.pairs.state[k].force,
-                        torque: self.pairs.model.get(k).map_or(0.0, |h| h.torque),
-                        shift: Vec2::ZERO,
-                    });
+                let torque = self.pairs.model.get(k).map_or(0.0, |h| h.torque);
+                if let Some(v) = pair(i, j, Vec2::ZERO, self.pairs.state[k].force, torque) {
+                    f(v);
                 }
             }
         }
@@ -2147,21 +2161,8 @@ impl World {
                     continue;
                 }
                 let shift = b.shift(im.image[k], s);
-                let d = p.position[j] + shift - p.position[i];
-                let dist = d.length();
-                let overlap = p.radius[i] + p.radius[j] - dist;
-                if overlap > 0.0 && dist > 0.0 {
-                    let e = d / dist;
-                    f(ContactView {
-                        a: i,
-                        b: Partner::Disc(j),
-                        normal: e,
-                        point: p.position[i] + e * p.radius[i],
-                        overlap,
-                        force: im.state[k].force,
-                        torque: 0.0,
-                        shift,
-                    });
+                if let Some(v) = pair(i, j, shift, im.state[k].force, 0.0) {
+                    f(v);
                 }
             }
         }
