@@ -51,13 +51,18 @@ pub(crate) struct LaneLaw {
 /// stores forward to and scatters do not). Returns whether any pair touches, and whether an
 /// overlap exceeds `law.overlap_floor`.
 ///
+/// `HELD`: a pair whose second disc's index is `held.1` or more (a held disc, numbered last)
+/// takes the coefficients of `held.0` (those of a free and a held disc) instead of `law`'s;
+/// radius and contact distance are `law`'s for every pair. Without `HELD`, `held` is not read.
+///
 /// Panics if a disc index is outside the block (the neighbour list guarantees it is not), if
 /// the slices disagree in length, or if the block has 2²⁹ discs or more.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl")]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pairs(
+pub(crate) fn pairs<const HELD: bool>(
     law: &LaneLaw,
+    held: (&LaneLaw, u32),
     x: &[Vec2],
     v: &[Vec2],
     omega: &[f64],
@@ -87,6 +92,10 @@ pub(crate) fn pairs(
     let (r, touch, touch2) = (set(law.r), set(law.touch), set(law.touch2));
     let (k_n, c_n, ks_dt, c_s) = (set(law.k_n), set(law.c_n), set(law.ks_dt), set(law.c_s));
     let (friction, cohesion, one) = (set(law.friction), set(law.cohesion), set(1.0));
+    let (h_law, held_from) = (held.0, _mm256_set1_epi32(held.1 as i32));
+    let (h_k_n, h_c_n, h_ks_dt) = (set(h_law.k_n), set(h_law.c_n), set(h_law.ks_dt));
+    let (h_c_s, h_friction, h_cohesion) =
+        (set(h_law.c_s), set(h_law.friction), set(h_law.cohesion));
     let nd = _mm256_set1_epi32(n as i32);
     let base = _mm256_set1_epi32(i0 as i32);
     let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -173,6 +182,21 @@ pub(crate) fn pairs(
         let dot_t = _mm512_add_pd(_mm512_mul_pd(dvx, ey), _mm512_mul_pd(dvy, nex));
         let spin = _mm512_add_pd(_mm512_mul_pd(oma, r), _mm512_mul_pd(omb, r));
         let v_s = _mm512_sub_pd(dot_t, spin);
+        // The coefficients of each lane's pair: with a held second disc, those of `held`.
+        let (k_n, c_n, ks_dt, c_s, friction, cohesion) = if HELD {
+            let h = _mm256_mask_cmpge_epu32_mask(m, jb, held_from);
+            let pick = |free: __m512d, held: __m512d| _mm512_mask_blend_pd(h, free, held);
+            (
+                pick(k_n, h_k_n),
+                pick(c_n, h_c_n),
+                pick(ks_dt, h_ks_dt),
+                pick(c_s, h_c_s),
+                pick(friction, h_friction),
+                pick(cohesion, h_cohesion),
+            )
+        } else {
+            (k_n, c_n, ks_dt, c_s, friction, cohesion)
+        };
         // F_n = k_n δ + c_n v_n, clamped at 0 without tension (P10, P23).
         let spring_n = _mm512_mul_pd(k_n, ov);
         let mut normal = _mm512_add_pd(spring_n, _mm512_mul_pd(c_n, v_n));

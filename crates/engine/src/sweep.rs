@@ -808,19 +808,20 @@ fn sweep<
             DiscMass::of(inp, i0 + l)
         }
     };
-    let lane_law = LaneLaw {
+    let lane_law_of = |c: &ContactCoeffs| LaneLaw {
         r: mono.r,
         touch: mono.r + mono.r,
         touch2: (mono.r + mono.r) * (mono.r + mono.r),
-        k_n: uni.k_n,
-        c_n: uni.c_n,
-        ks_dt: uni.k_s * inp.dt,
-        c_s: uni.c_s,
-        friction: uni.friction,
-        cohesion: uni.cohesion,
+        k_n: c.k_n,
+        c_n: c.c_n,
+        ks_dt: c.k_s * inp.dt,
+        c_s: c.c_s,
+        friction: c.friction,
+        cohesion: c.cohesion,
         no_tension: inp.law.no_tension,
         overlap_floor: inp.overlap_floor,
     };
+    let (lane_law, held_lane_law) = (lane_law_of(&uni), lane_law_of(&held_uni));
     let lanes = LANES && UNI && MONO && !INC && !WANT;
     let mut rows = [0u32; GROUP_PAIRS + ROW_PAIRS];
     let mut overlaps = [0.0f64; GROUP_PAIRS];
@@ -842,14 +843,9 @@ fn sweep<
                 let longest = first[li..=li + GROUP]
                     .windows(2)
                     .fold(0, |l, w| l.max(w[1] - w[0]));
-                // With held discs, only a group of free rows whose partners are all free (each
-                // row's partners are sorted, so its last one tells) takes the shared law.
-                let all_free = !HELD
-                    || first[li + 1..=li + GROUP]
-                        .iter()
-                        .zip(&first[li..li + GROUP])
-                        .all(|(&e, &b)| e == b || (inp.j[e as usize - 1] as usize) < held_from);
-                if p1 - p0 <= GROUP_PAIRS && longest as usize <= ROW_PAIRS && all_free {
+                // With held discs, a pair with a held partner takes the held coefficients in
+                // its lane (the rows are free: the group ends before the first held disc).
+                if p1 - p0 <= GROUP_PAIRS && longest as usize <= ROW_PAIRS {
                     let np = p1 - p0;
                     // Pair k's first disc: each row writes its index over ROW_PAIRS slots from
                     // its first pair on; the next row overwrites the slots past its own pairs.
@@ -864,8 +860,12 @@ fn sweep<
                     // `sweep_block_avx512` calls, and that only once AVX-512 F and VL were
                     // detected on this CPU (see `sweep_block`).
                     let (touching, past_floor) = unsafe {
-                        crate::lanes::pairs(
+                        crate::lanes::pairs::<HELD>(
                             &lane_law,
+                            (
+                                &held_lane_law,
+                                if HELD { held_from as u32 } else { u32::MAX },
+                            ),
                             x,
                             v,
                             omega,

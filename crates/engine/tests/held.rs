@@ -310,8 +310,9 @@ fn held_discs_keep_the_monodisperse_compilation_with_the_general_sweeps_physics(
 #[test]
 #[cfg_attr(not(dem2d_cpu_avx512), ignore = "needs a CPU with AVX-512 F and VL")]
 fn held_discs_with_the_law_in_avx512_lanes_give_the_pairwise_bits() {
-    // Groups of free rows whose partners are all free take the lanes; the others, and the
-    // pairs with held discs, the scalar law: the same bits as the portable sweep.
+    // Groups of free rows take the lanes, a pair with a held partner with the free–held
+    // coefficients in its lane (with ζ they differ from the free–free ones by √2 in β, so a
+    // lane with the wrong ones would change the bits): the same bits as the portable sweep.
     assert!(Kernels::Avx512.available());
     let damping = Damping::Ratio(0.3);
     let (pairwise, _, _) = heap_with(damping, true, 3000, |w| {
