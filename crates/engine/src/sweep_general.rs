@@ -172,8 +172,7 @@ fn pair_law_energy<const CODE: u8>(
     };
     // Straight-line code, no closure: the law inlines into the sweep's compilation.
     let Some(k) = disc_disc(&da, &db, Vec2::ZERO, Vec2::ZERO, reach) else {
-        *s = ContactState::default();
-        *h = ModelState::default();
+        clear(s, h);
         return None;
     };
     let bodies = match alike {
@@ -191,8 +190,7 @@ fn pair_law_energy<const CODE: u8>(
     let no_tension = inp.law.no_tension;
     let Some(f) = model_law_for::<CODE>(pc, pm, &k, &bodies, no_tension, inp.dt, &mut s.f_s, h)
     else {
-        *s = ContactState::default();
-        *h = ModelState::default();
+        clear(s, h);
         return None;
     };
     s.force = -f.normal * k.e - f.tangential * k.t; // (P15)
@@ -278,10 +276,24 @@ pub(crate) fn wall_law_model(
         Some((s.force, s.f_t, f.torque, f.elastic))
     });
     if hit.is_none() {
+        clear(s, h);
+    }
+    hit
+}
+
+/// Drops a candidate's state and history (the bodies apart), storing only when some bit is
+/// set: most candidates stay apart step after step, and their 72 bytes are then read, not
+/// written back (the store would double the traffic). The same bits either way, since a state
+/// whose bits are all zero is the default one (+0.0 everywhere).
+#[inline(always)]
+fn clear(s: &mut ContactState, h: &mut ModelState) {
+    let bits = |x: f64| x.to_bits();
+    let set = (bits(s.f_s) | bits(s.force.x) | bits(s.force.y) | bits(s.f_t))
+        | h.slots.iter().fold(bits(h.torque), |a, &x| a | bits(x));
+    if set != 0 {
         *s = ContactState::default();
         *h = ModelState::default();
     }
-    hit
 }
 
 /// The cross pairs of every block but the last (`plan`), in block and row order: their law,
