@@ -163,10 +163,21 @@ impl Mono {
             weight: g * m,
         }
     }
+
+    /// The mass terms of the leapfrog, as [`DiscMass::of`] gives them for each disc.
+    #[inline(always)]
+    pub fn disc_mass(&self) -> DiscMass {
+        DiscMass {
+            m: self.m,
+            inv_inertia: self.inv_inertia,
+            kick_m: self.kick_m,
+            kick_i: self.kick_i,
+        }
+    }
 }
 
 /// Placeholder where the discs are not all alike (never read).
-const NO_MONO: Mono = Mono {
+pub(crate) const NO_MONO: Mono = Mono {
     r: 0.0,
     m: 0.0,
     inv_inertia: 0.0,
@@ -798,12 +809,7 @@ fn sweep<
         .map_or((usize::MAX, NO_COEFFS), |h| (h.from, h.coeffs));
     let mass_of = |l: usize| {
         if MONO {
-            DiscMass {
-                m: mono.m,
-                inv_inertia: mono.inv_inertia,
-                kick_m: mono.kick_m,
-                kick_i: mono.kick_i,
-            }
+            mono.disc_mass()
         } else {
             DiscMass::of(inp, i0 + l)
         }

@@ -35,7 +35,7 @@ use crate::math::Vec2;
 use crate::stats::ChunkStats;
 use crate::sweep::{
     wall_closest_point, wall_crossed, Acc, BlockPlan, Body, Kernels, SweepInput, SweepStats,
-    DISC_CHUNK,
+    DISC_CHUNK, NO_MONO,
 };
 use std::ops::Range;
 
@@ -425,24 +425,36 @@ fn general_choice(inp: &SweepInput, class: Option<&PairClass>, b: GeneralBlock, 
         (Some(c), false) => choice_code(c.pm.choice),
         _ => DYNAMIC,
     };
-    match (want, code) {
-        (true, _) => sweep::<true, DYNAMIC>(inp, class, b),
-        (false, HM) => sweep::<false, HM>(inp, class, b),
-        (false, HM_CT) => sweep::<false, HM_CT>(inp, class, b),
-        (false, HM_EPSD) => sweep::<false, HM_EPSD>(inp, class, b),
-        (false, HL) => sweep::<false, HL>(inp, class, b),
-        (false, HL_CT) => sweep::<false, HL_CT>(inp, class, b),
-        (false, HL_EPSD) => sweep::<false, HL_EPSD>(inp, class, b),
-        (false, _) => sweep::<false, DYNAMIC>(inp, class, b),
+    // Discs all alike (`inp.mono`, with the class's effective bodies): no per-disc loads.
+    let mono = inp.mono.is_some() && class.is_some_and(|c| c.bodies.is_some());
+    match (want, code, mono) {
+        (true, _, _) => sweep::<true, DYNAMIC, false>(inp, class, b),
+        (false, HM, true) => sweep::<false, HM, true>(inp, class, b),
+        (false, HM, false) => sweep::<false, HM, false>(inp, class, b),
+        (false, HM_CT, true) => sweep::<false, HM_CT, true>(inp, class, b),
+        (false, HM_CT, false) => sweep::<false, HM_CT, false>(inp, class, b),
+        (false, HM_EPSD, true) => sweep::<false, HM_EPSD, true>(inp, class, b),
+        (false, HM_EPSD, false) => sweep::<false, HM_EPSD, false>(inp, class, b),
+        (false, HL, true) => sweep::<false, HL, true>(inp, class, b),
+        (false, HL, false) => sweep::<false, HL, false>(inp, class, b),
+        (false, HL_CT, true) => sweep::<false, HL_CT, true>(inp, class, b),
+        (false, HL_CT, false) => sweep::<false, HL_CT, false>(inp, class, b),
+        (false, HL_EPSD, true) => sweep::<false, HL_EPSD, true>(inp, class, b),
+        (false, HL_EPSD, false) => sweep::<false, HL_EPSD, false>(inp, class, b),
+        (false, _, _) => sweep::<false, DYNAMIC, false>(inp, class, b),
     }
 }
 
+/// The sweep of one block. `MONO`: the discs are all alike (`inp.mono` set, free, one radius,
+/// mass, inertia and material; the class's bodies), so their shared values replace the per-disc
+/// arrays — the same values, so the same bits.
 #[inline(always)]
-fn sweep<const WANT: bool, const CODE: u8>(
+fn sweep<const WANT: bool, const CODE: u8, const MONO: bool>(
     inp: &SweepInput,
     class: Option<&PairClass>,
     b: GeneralBlock,
 ) {
+    let mono = inp.mono.unwrap_or(NO_MONO);
     let Range { start: i0, end: i1 } = b.plan.discs.clone();
     let nd = i1 - i0;
     let (x, v) = (&mut b.x[..nd], &mut b.v[..nd]);
@@ -458,16 +470,20 @@ fn sweep<const WANT: bool, const CODE: u8>(
         let mut st = SweepStats::default();
         for li in c0..c1 {
             let i = i0 + li;
-            let r = inp.radius[i];
-            let inv_i = inp.inv_inertia[i];
+            let r = if MONO { mono.r } else { inp.radius[i] };
+            let inv_i = if MONO {
+                mono.inv_inertia
+            } else {
+                inp.inv_inertia[i]
+            };
             let a = Body {
                 x: x[li],
                 v: v[li],
                 w_r: omega[li] * r,
                 r,
-                m: inp.mass[i],
-                inv_m: inp.inv_mass[i],
-                mat: inp.material[i],
+                m: if MONO { mono.m } else { inp.mass[i] },
+                inv_m: if MONO { 1.0 } else { inp.inv_mass[i] }, // never read with MONO
+                mat: if MONO { mono.mat } else { inp.material[i] },
             };
             let (mut f_row, mut t_row, mut m_row) = (Vec2::ZERO, 0.0, 0.0);
             let (p0, p1) = (first[li] as usize, first[li + 1] as usize);
@@ -483,7 +499,7 @@ fn sweep<const WANT: bool, const CODE: u8>(
             for (k, &j) in js.iter().enumerate() {
                 let j = j as usize;
                 let (s, h) = (&mut states[k], &mut models[k]);
-                let r_b = inp.radius[j];
+                let r_b = if MONO { mono.r } else { inp.radius[j] };
                 let hit = if k < n_in {
                     let lj = j - i0;
                     let (x_b, v_b, w_b) = (x[lj], v[lj], omega[lj]);
@@ -534,7 +550,8 @@ fn sweep<const WANT: bool, const CODE: u8>(
             }
             let sum = std::mem::take(&mut acc[li]);
             let pure = std::mem::take(&mut acc_torque[li]);
-            let force = ((sum.f + f_row) + f_wall) + inp.gravity * a.m;
+            let weight = if MONO { mono.weight } else { inp.gravity * a.m };
+            let force = ((sum.f + f_row) + f_wall) + weight;
             let torque = ((sum.t + t_row) + t_wall) * r; // (P15)
                                                          // Added only when present, so that the linear law gives the fast sweep's bits.
             let torque = if pure != 0.0 || m_row != 0.0 || m_wall != 0.0 {
@@ -545,7 +562,11 @@ fn sweep<const WANT: bool, const CODE: u8>(
             advance::<WANT>(
                 inp,
                 i,
-                &DiscMass::of(inp, i),
+                &if MONO {
+                    mono.disc_mass()
+                } else {
+                    DiscMass::of(inp, i)
+                },
                 force,
                 torque,
                 &mut x[li],

@@ -1226,18 +1226,8 @@ impl World {
         let p = &mut self.particles;
         // All alike, or all alike but the held discs (numbered last: disc 0 is free).
         let held_alike = self.held_alike.filter(|_| self.mono_path && !self.alike);
-        let mono = (self.alike && self.mono_path || held_alike.is_some()).then(|| {
-            let g = self.params.gravity;
-            Mono::new(
-                p.radius[0],
-                p.mass[0],
-                p.inv_mass[0],
-                p.inv_inertia[0],
-                p.material[0],
-                kick,
-                g,
-            )
-        });
+        let mono = (self.alike && self.mono_path || held_alike.is_some())
+            .then(|| first_disc_mono(p, kick, self.params.gravity));
         let wc = &mut self.wall_contacts;
         let inp = SweepInput {
             radius: &p.radius,
@@ -1397,6 +1387,9 @@ impl World {
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let p = &mut self.particles;
         let class = self.pair_class.as_ref();
+        // All alike (free, one radius, mass, inertia, material): the shared values.
+        let mono =
+            (self.alike && self.mono_path).then(|| first_disc_mono(p, kick, self.params.gravity));
         let wc = &mut self.wall_contacts;
         let inp = SweepInput {
             radius: &p.radius,
@@ -1424,7 +1417,7 @@ impl World {
             overlap_limit: self.params.max_overlap_ratio,
             overlap_floor: 0.0,
             uniform: None,
-            mono: None,
+            mono,
             held: None,
             lanes: false,
             gravity: self.params.gravity,
@@ -2200,4 +2193,18 @@ impl World {
             }
         }
     }
+}
+
+/// The shared values of the monodisperse sweeps, taken from disc 0 (free whenever they apply),
+/// with the leapfrog factor `kick` and gravity `g` (m/s²).
+fn first_disc_mono(p: &Particles, kick: f64, g: Vec2) -> Mono {
+    Mono::new(
+        p.radius[0],
+        p.mass[0],
+        p.inv_mass[0],
+        p.inv_inertia[0],
+        p.material[0],
+        kick,
+        g,
+    )
 }
