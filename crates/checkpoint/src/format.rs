@@ -19,6 +19,7 @@
 
 use crate::crc::crc32;
 use crate::error::CheckpointError;
+use dem2d_engine::contact::model::HISTORY_SLOTS;
 use dem2d_engine::contact::store::{ContactState, PairList, WallContactList};
 use dem2d_engine::*;
 use std::path::Path;
@@ -31,8 +32,11 @@ pub const MAGIC: &[u8; 8] = b"DEM2DCKP";
 /// and, after the fields of version 1, the periodic boundaries (periodic axes, shear rate), the
 /// pairs across a periodic seam and the step of the last neighbour-list build; a version-1 file
 /// reads as an open domain without those walls. Version 3 added, after every version-2 field,
-/// the shapes of the circular-arc walls (a version-2 file has straight walls only).
-pub const FORMAT_VERSION: u32 = 3;
+/// the shapes of the circular-arc walls (a version-2 file has straight walls only). Version 4
+/// added, after every version-3 field, the contact models: the materials' model properties,
+/// the run-wide choice of sub-models, the `[[interactions]]` overrides and every contact's
+/// history slots (an older file has the linear law and no slots).
+pub const FORMAT_VERSION: u32 = 4;
 
 /// The oldest format version this build reads.
 pub const OLDEST_READABLE_VERSION: u32 = 1;
@@ -120,6 +124,9 @@ fn write_state(w: &mut Writer, s: &WorldState, version: u32) {
     let WorldState {
         params,
         materials,
+        material_models,
+        choice,
+        interactions,
         particles,
         walls,
         pairs,
@@ -172,6 +179,224 @@ fn write_state(w: &mut Writer, s: &WorldState, version: u32) {
     if version >= 3 {
         write_arcs(w, walls);
     }
+    if version >= 4 {
+        w.seq(material_models, write_material_model);
+        write_choice(w, choice);
+        w.seq(interactions, write_interaction);
+        w.seq(&pairs.model, write_model_state);
+        w.seq(&wall_contacts.model, write_model_state);
+        w.seq(&images.model, write_model_state);
+    }
+}
+
+// ----- contact models (version 4 on) ----------------------------------------------------
+
+// The model fields are of fixed size, `None` included (a u8 flag and then the value, 0 when
+// absent), so that a sequence of them never decodes into more than twice its bytes.
+
+fn write_opt_f64(w: &mut Writer, x: &Option<f64>) {
+    w.u8(x.is_some() as u8);
+    w.f64(x.unwrap_or(0.0));
+}
+
+fn read_opt_f64(r: &mut Reader, what: &str) -> DecodeResult<Option<f64>> {
+    let some = r.tag(2, what)? == 1;
+    let v = r.f64(what)?;
+    Ok(some.then_some(v))
+}
+
+/// A material's model properties: nine `Option<f64>` (flag u8 and f64 each, 0 when absent) in
+/// declaration order.
+fn write_material_model(w: &mut Writer, m: &MaterialModel) {
+    let MaterialModel {
+        youngs_modulus,
+        poisson_ratio,
+        restitution,
+        rolling_friction,
+        rolling_damping,
+        surface_energy,
+        liquid_volume,
+        surface_tension,
+        contact_angle,
+    } = m;
+    for x in [
+        youngs_modulus,
+        poisson_ratio,
+        restitution,
+        rolling_friction,
+        rolling_damping,
+        surface_energy,
+        liquid_volume,
+        surface_tension,
+        contact_angle,
+    ] {
+        write_opt_f64(w, x);
+    }
+}
+
+fn read_material_model(r: &mut Reader) -> DecodeResult<MaterialModel> {
+    Ok(MaterialModel {
+        youngs_modulus: read_opt_f64(r, "material_model.youngs_modulus")?,
+        poisson_ratio: read_opt_f64(r, "material_model.poisson_ratio")?,
+        restitution: read_opt_f64(r, "material_model.restitution")?,
+        rolling_friction: read_opt_f64(r, "material_model.rolling_friction")?,
+        rolling_damping: read_opt_f64(r, "material_model.rolling_damping")?,
+        surface_energy: read_opt_f64(r, "material_model.surface_energy")?,
+        liquid_volume: read_opt_f64(r, "material_model.liquid_volume")?,
+        surface_tension: read_opt_f64(r, "material_model.surface_tension")?,
+        contact_angle: read_opt_f64(r, "material_model.contact_angle")?,
+    })
+}
+
+/// The variants of each sub-model in the order of their tags.
+const NORMALS: [NormalModel; 2] = [NormalModel::Linear, NormalModel::Hertz];
+const TANGENTIALS: [TangentialModel; 2] =
+    [TangentialModel::LinearHistory, TangentialModel::Mindlin];
+const ROLLINGS: [RollingModel; 3] = [
+    RollingModel::None,
+    RollingModel::ConstantTorque,
+    RollingModel::Epsd,
+];
+const ADHESIONS: [AdhesionModel; 4] = [
+    AdhesionModel::None,
+    AdhesionModel::Dmt,
+    AdhesionModel::Jkr,
+    AdhesionModel::Capillary,
+];
+
+/// The tag of `x`: its index in `all` (every variant is listed).
+fn tag_of<T: PartialEq>(all: &[T], x: &T) -> u8 {
+    all.iter().position(|v| v == x).unwrap_or(0) as u8
+}
+
+/// The variant of the tag read next, refused unless it is below `all.len()`.
+fn read_variant<T: Copy>(r: &mut Reader, all: &[T], what: &str) -> DecodeResult<T> {
+    Ok(all[r.tag(all.len() as u8, what)? as usize])
+}
+
+/// The choice of sub-models: four u8 tags (normal 0 linear, 1 hertz; tangential 0
+/// linear_history, 1 mindlin; rolling 0 none, 1 constant_torque, 2 epsd; adhesion 0 none,
+/// 1 dmt, 2 jkr, 3 capillary).
+fn write_choice(w: &mut Writer, c: &ModelChoice) {
+    let ModelChoice {
+        normal,
+        tangential,
+        rolling,
+        adhesion,
+    } = c;
+    w.u8(tag_of(&NORMALS, normal));
+    w.u8(tag_of(&TANGENTIALS, tangential));
+    w.u8(tag_of(&ROLLINGS, rolling));
+    w.u8(tag_of(&ADHESIONS, adhesion));
+}
+
+fn read_choice(r: &mut Reader) -> DecodeResult<ModelChoice> {
+    Ok(ModelChoice {
+        normal: read_variant(r, &NORMALS, "choice.normal")?,
+        tangential: read_variant(r, &TANGENTIALS, "choice.tangential")?,
+        rolling: read_variant(r, &ROLLINGS, "choice.rolling")?,
+        adhesion: read_variant(r, &ADHESIONS, "choice.adhesion")?,
+    })
+}
+
+/// An `[[interactions]]` override: the two material indices (u64), the four sub-models as
+/// a flag u8 and their tag u8 each, k_n, k_s, friction, cohesion as `Option<f64>`, the damping
+/// (u8 0 none, 1 β, 2 ζ, then an f64), and the model properties: 150 bytes.
+fn write_interaction(w: &mut Writer, o: &Interaction) {
+    let Interaction {
+        materials,
+        normal,
+        tangential,
+        rolling,
+        adhesion,
+        k_n,
+        k_s,
+        friction,
+        cohesion,
+        damping,
+        model,
+    } = o;
+    w.usize(materials[0]);
+    w.usize(materials[1]);
+    let opt_tag = |w: &mut Writer, t: Option<u8>| {
+        w.u8(t.is_some() as u8);
+        w.u8(t.unwrap_or(0));
+    };
+    opt_tag(w, normal.map(|m| tag_of(&NORMALS, &m)));
+    opt_tag(w, tangential.map(|m| tag_of(&TANGENTIALS, &m)));
+    opt_tag(w, rolling.map(|m| tag_of(&ROLLINGS, &m)));
+    opt_tag(w, adhesion.map(|m| tag_of(&ADHESIONS, &m)));
+    for x in [k_n, k_s, friction, cohesion] {
+        write_opt_f64(w, x);
+    }
+    let (tag, value) = match damping {
+        None => (0, 0.0),
+        Some(Damping::Beta(b)) => (1, *b),
+        Some(Damping::Ratio(z)) => (2, *z),
+    };
+    w.u8(tag);
+    w.f64(value);
+    write_material_model(w, model);
+}
+
+fn read_interaction(r: &mut Reader) -> DecodeResult<Interaction> {
+    let materials = [
+        r.usize("interaction.materials")?,
+        r.usize("interaction.materials")?,
+    ];
+    fn opt<T: Copy>(r: &mut Reader, all: &[T], what: &str) -> DecodeResult<Option<T>> {
+        let some = r.tag(2, what)? == 1;
+        Ok(Some(read_variant(r, all, what)?).filter(|_| some))
+    }
+    let normal = opt(r, &NORMALS, "interaction.normal")?;
+    let tangential = opt(r, &TANGENTIALS, "interaction.tangential")?;
+    let rolling = opt(r, &ROLLINGS, "interaction.rolling")?;
+    let adhesion = opt(r, &ADHESIONS, "interaction.adhesion")?;
+    let k_n = read_opt_f64(r, "interaction.k_n")?;
+    let k_s = read_opt_f64(r, "interaction.k_s")?;
+    let friction = read_opt_f64(r, "interaction.friction")?;
+    let cohesion = read_opt_f64(r, "interaction.cohesion")?;
+    let tag = r.tag(3, "interaction.damping")?;
+    let value = r.f64("interaction.damping")?;
+    let damping = match tag {
+        0 => None,
+        1 => Some(Damping::Beta(value)),
+        _ => Some(Damping::Ratio(value)),
+    };
+    let model = read_material_model(r)?;
+    Ok(Interaction {
+        materials,
+        normal,
+        tangential,
+        rolling,
+        adhesion,
+        k_n,
+        k_s,
+        friction,
+        cohesion,
+        damping,
+        model,
+    })
+}
+
+/// A contact's history slots and its last pure torque: five f64.
+fn write_model_state(w: &mut Writer, h: &ModelState) {
+    let ModelState { slots, torque } = h;
+    for x in slots {
+        w.f64(*x);
+    }
+    w.f64(*torque);
+}
+
+fn read_model_state(r: &mut Reader, what: &str) -> DecodeResult<ModelState> {
+    let mut slots = [0.0; HISTORY_SLOTS];
+    for x in &mut slots {
+        *x = r.f64(what)?;
+    }
+    Ok(ModelState {
+        slots,
+        torque: r.f64(what)?,
+    })
 }
 
 /// The arc walls, after every version-2 field: a sequence of (wall index u64, centre (m),
@@ -280,6 +505,7 @@ fn write_images(w: &mut Writer, p: &ImagePairs) {
         image,
         state,
         f_n,
+        model: _, // written after the version-3 fields (see write_state)
     } = p;
     w.seq(i, |w, &x| w.u32(x));
     w.seq(j, |w, &x| w.u32(x));
@@ -310,6 +536,7 @@ fn read_images(r: &mut Reader) -> DecodeResult<ImagePairs> {
             read_contact_state(r, "images.state")
         })?,
         f_n: r.seq(8, "images.f_n", |r| r.f64("images.f_n"))?,
+        model: Vec::new(), // read after the version-3 fields (see read_state)
     })
 }
 
@@ -510,8 +737,7 @@ fn write_pairs(w: &mut Writer, p: &PairList) {
         state,
         f_n,
         incremental,
-        // Not stored: only a world with the plain linear law is checkpointed (the scenario
-        // refuses checkpoints with other contact models), and there these are empty / false.
+        // Written after the version-3 fields (see write_state); `general` follows from them.
         model: _,
         general: _,
     } = p;
@@ -531,7 +757,7 @@ fn write_wall_contacts(w: &mut Writer, c: &WallContactList) {
         f_n,
         incremental,
         side,
-        // Not stored, as for the pairs.
+        // As for the pairs.
         model: _,
         general: _,
     } = c;
@@ -934,8 +1160,8 @@ fn read_state(r: &mut Reader, version: u32) -> DecodeResult<WorldState> {
     let materials = r.seq(57, "materials", read_material)?;
     let mut particles = read_particles(r)?;
     let mut walls = r.seq(49, "walls", |r| read_wall(r, version))?;
-    let pairs = read_pairs(r)?;
-    let wall_contacts = read_wall_contacts(r)?;
+    let mut pairs = read_pairs(r)?;
+    let mut wall_contacts = read_wall_contacts(r)?;
     let sources = r.seq(122, "sources", read_source)?;
     let source_state = r.seq(57, "source states", read_source_state)?;
     let sinks = r.seq(48, "sinks", read_sink)?;
@@ -988,9 +1214,59 @@ fn read_state(r: &mut Reader, version: u32) -> DecodeResult<WorldState> {
     if version >= 3 {
         read_arcs(r, &mut walls)?;
     }
+    let mut images = images;
+    // Before version 4: the linear law everywhere, no overrides, no history slots.
+    let (material_models, choice, interactions) = if version >= 4 {
+        let models = r.seq(81, "material models", read_material_model)?;
+        let choice = read_choice(r)?;
+        let interactions = r.seq(150, "interactions", read_interaction)?;
+        pairs.model = r.seq(40, "pairs.model", |r| read_model_state(r, "pairs.model"))?;
+        wall_contacts.model = r.seq(40, "wall_contacts.model", |r| {
+            read_model_state(r, "wall_contacts.model")
+        })?;
+        images.model = r.seq(40, "images.model", |r| read_model_state(r, "images.model"))?;
+        (models, choice, interactions)
+    } else {
+        (
+            vec![MaterialModel::default(); materials.len()],
+            ModelChoice::default(),
+            Vec::new(),
+        )
+    };
+    if material_models.len() != materials.len() {
+        return Err(format!(
+            "{} material model property sets for {} materials",
+            material_models.len(),
+            materials.len()
+        ));
+    }
+    let general =
+        !(pairs.model.is_empty() && wall_contacts.model.is_empty() && images.model.is_empty());
+    let slots_ok = |n: usize, m: usize| m == n || m == 0;
+    if general
+        && !(slots_ok(pairs.j.len(), pairs.model.len())
+            && slots_ok(wall_contacts.wall.len(), wall_contacts.model.len())
+            && slots_ok(images.i.len(), images.model.len()))
+    {
+        return Err(format!(
+            "contact-model history slots: {} for {} pairs, {} for {} wall candidates, {} for \
+             {} image pairs",
+            pairs.model.len(),
+            pairs.j.len(),
+            wall_contacts.model.len(),
+            wall_contacts.wall.len(),
+            images.model.len(),
+            images.i.len()
+        ));
+    }
+    pairs.general = general;
+    wall_contacts.general = general;
     Ok(WorldState {
         params,
         materials,
+        material_models,
+        choice,
+        interactions,
         particles,
         walls,
         pairs,
@@ -1326,28 +1602,42 @@ mod tests {
             b.step().unwrap();
         }
         assert_eq!(a.state_hash(), b.state_hash());
-        // Version 3 is what this build writes.
-        let v3 = encode_state(&a.to_state());
-        assert_eq!(u32::from_le_bytes([v3[8], v3[9], v3[10], v3[11]]), 3);
+        // Version 4 is what this build writes.
+        let v4 = encode_state(&a.to_state());
+        assert_eq!(u32::from_le_bytes([v4[8], v4[9], v4[10], v4[11]]), 4);
     }
 
-    #[test]
-    fn version_2_files_are_read_and_resume_the_same() {
-        let world = translating_world();
-        let state = world.to_state();
-        let v2 = encode_state_version(&state, 2);
-        assert_eq!(u32::from_le_bytes([v2[8], v2[9], v2[10], v2[11]]), 2);
-        let read = decode_state(&v2, Path::new("v2.bin")).unwrap();
+    /// Encodes the translating world in format `version`, reads it back, and checks that
+    /// both states resume the same; returns the state read.
+    fn resumes_the_same(version: u32) -> WorldState {
+        let state = translating_world().to_state();
+        let old = encode_state_version(&state, version);
+        assert_eq!(
+            u32::from_le_bytes([old[8], old[9], old[10], old[11]]),
+            version
+        );
+        let read = decode_state(&old, Path::new("old.bin")).unwrap();
         assert_eq!(read.walls, state.walls);
         let (mut a, mut b) = (
             World::from_state(state).unwrap(),
-            World::from_state(read).unwrap(),
+            World::from_state(read.clone()).unwrap(),
         );
         for _ in 0..300 {
             a.step().unwrap();
             b.step().unwrap();
         }
         assert_eq!(a.state_hash(), b.state_hash());
+        read
+    }
+
+    #[test]
+    fn version_2_and_3_files_are_read_and_resume_the_same() {
+        resumes_the_same(2);
+        // Before version 4: the linear law, no overrides, no history slots.
+        let read = resumes_the_same(3);
+        assert_eq!(read.choice, ModelChoice::default());
+        assert!(read.interactions.is_empty() && read.pairs.model.is_empty());
+        assert_eq!(read.material_models, vec![MaterialModel::default()]);
     }
 
     #[test]

@@ -24,7 +24,7 @@ fn body_offset(bytes: &[u8]) -> usize {
 fn valid_file_reads_back() {
     let bytes = small_checkpoint();
     assert_eq!(&bytes[..8], b"DEM2DCKP");
-    assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 3);
+    assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 4);
     let s = decode_state(&bytes, &fake_path()).unwrap();
     assert_eq!(s.step, 3000);
     assert!(encode_state(&s) == bytes);
@@ -124,7 +124,7 @@ fn other_format_version_is_refused() {
             err,
             CheckpointError::Version {
                 found: 7,
-                expected: 3,
+                expected: 4,
                 ..
             }
         ),
@@ -136,15 +136,15 @@ fn other_format_version_is_refused() {
         )),
         "{msg}"
     );
-    assert!(msg.ends_with("reads versions 1 to 3"), "{msg}");
+    assert!(msg.ends_with("reads versions 1 to 4"), "{msg}");
     // A future version whose header is only magic + version + CRC.
     let mut tiny = b"DEM2DCKP".to_vec();
-    tiny.extend_from_slice(&4u32.to_le_bytes());
+    tiny.extend_from_slice(&5u32.to_le_bytes());
     tiny.extend_from_slice(&[0; 4]);
     fix_crc(&mut tiny);
     let msg = decode_state(&tiny, &fake_path()).unwrap_err().to_string();
     assert!(
-        msg.contains("checkpoint format version 4, this dem2d"),
+        msg.contains("checkpoint format version 5, this dem2d"),
         "{msg}"
     );
 }

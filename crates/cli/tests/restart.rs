@@ -163,6 +163,73 @@ fn resumed_run_is_bit_identical_to_a_straight_one() {
     assert!(!crashed.join(".particles_000007.vtu.tmp").exists());
 }
 
+/// The newest checkpoint of a run folder, decoded, with the thread count cleared.
+fn final_state(dir: &Path) -> dem2d_engine::WorldState {
+    let ck = dem2d_checkpoint::latest_checkpoint(&dir.join("checkpoints"))
+        .unwrap()
+        .unwrap_or_else(|| panic!("no checkpoint in {}", dir.display()));
+    let mut s = dem2d_checkpoint::read_checkpoint(&ck).unwrap();
+    s.params.threads = 0;
+    s
+}
+
+#[test]
+fn resumed_run_with_contact_models_is_bit_identical_to_a_straight_one() {
+    // tests/data/hertz_jkr.toml: Hertz–Mindlin, EPSD rolling resistance, restitutions, and JKR
+    // between two of its materials through [[interactions]]. T = 0.1 s, 2T = 0.2 s.
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/hertz_jkr.toml");
+    let run = |dir: &Path, extra: &[&str]| {
+        let mut args = vec!["run", p(&data), "--out", p(dir), "--quiet"];
+        args.extend_from_slice(&["--set", "output.checkpoint_interval=0.1"]);
+        args.extend_from_slice(extra);
+        dem2d(&args)
+    };
+    let root = tempfile::tempdir().unwrap();
+    let straight = root.path().join("straight");
+    let o = run(&straight, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let hash = state_hash(&o);
+    let ext = root.path().join("extended");
+    let o = run(&ext, &["--set", "time.end=0.1"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let at_t = final_state(&ext);
+    // History slots cross T: Mindlin radii, rolling springs and JKR bonds.
+    let used = |slot: usize| {
+        at_t.pairs
+            .model
+            .iter()
+            .filter(|h| h.slots[slot] != 0.0)
+            .count()
+    };
+    assert!(
+        used(0) > 10 && used(1) > 10 && used(2) > 0,
+        "slots in use at T: {} {} {}",
+        used(0),
+        used(1),
+        used(2)
+    );
+    let o = dem2d(&[
+        "run",
+        "--resume",
+        p(&ext),
+        "--set",
+        "time.end=0.2",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(state_hash(&o), hash, "{}", text(&o));
+    assert_same_outputs(&straight, &ext);
+    // Every history slot of every contact, through the final checkpoints.
+    let (a, b) = (final_state(&straight), final_state(&ext));
+    assert_eq!(
+        dem2d_checkpoint::encode_state(&a),
+        dem2d_checkpoint::encode_state(&b),
+        "the final states differ"
+    );
+    assert!(!a.pairs.model.is_empty() && a.pairs.model == b.pairs.model);
+    assert_eq!(a.wall_contacts.model, b.wall_contacts.model);
+}
+
 #[test]
 fn resume_refuses_what_it_cannot_do() {
     let root = tempfile::tempdir().unwrap();

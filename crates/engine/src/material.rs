@@ -178,6 +178,10 @@ pub struct MaterialTable {
     calibrated_for: Option<bool>,
     /// Whether the table has `[[interactions]]` overrides.
     overridden: bool,
+    /// The run-wide choice of sub-models and the overrides the table was built from (kept so
+    /// that a checkpoint can build the same table again).
+    choice: ModelChoice,
+    interactions: Vec<Interaction>,
 }
 
 impl MaterialTable {
@@ -278,7 +282,19 @@ impl MaterialTable {
             general,
             calibrated_for,
             overridden: !interactions.is_empty(),
+            choice,
+            interactions: interactions.to_vec(),
         })
+    }
+
+    /// The run-wide choice of sub-models the table was built with (before overrides).
+    pub fn choice(&self) -> ModelChoice {
+        self.choice
+    }
+
+    /// The `[[interactions]]` overrides the table was built with.
+    pub fn interactions(&self) -> &[Interaction] {
+        &self.interactions
     }
 
     /// The resolved model of materials `a` and `b`.
@@ -299,7 +315,7 @@ impl MaterialTable {
     }
 
     /// Whether the table is exactly what [`MaterialTable::new`] makes of its materials: the
-    /// linear law everywhere, no overrides and no restitution (what a checkpoint stores).
+    /// linear law everywhere, no overrides and no restitution.
     pub fn is_plain(&self) -> bool {
         !self.general && !self.overridden && self.calibrated_for.is_none()
     }

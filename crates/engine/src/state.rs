@@ -8,6 +8,7 @@
 //! files.
 
 use crate::contact::image_pairs::ImagePairs;
+use crate::contact::model::{Interaction, MaterialModel, ModelChoice};
 use crate::contact::store::{PairList, WallContactList};
 use crate::material::Material;
 use crate::math::Vec2;
@@ -24,6 +25,13 @@ pub struct WorldState {
     pub params: Params,
     /// Materials in index order.
     pub materials: Vec<Material>,
+    /// The materials' contact-model properties (moduli, restitution, …), in index order (all
+    /// default for the linear law).
+    pub material_models: Vec<MaterialModel>,
+    /// The run-wide choice of contact sub-models.
+    pub choice: ModelChoice,
+    /// The `[[interactions]]` overrides of chosen pairs of materials.
+    pub interactions: Vec<Interaction>,
     /// Discs.
     pub particles: Particles,
     /// Walls as given (their current position follows from the time).

@@ -93,11 +93,11 @@ pub(crate) struct GeneralCross<'a> {
 /// state (tangential spring, force on a, F_s + D_s) and history slots `h` (with the pure torque
 /// on a). Returns the overlap δ (m; negative across an adhesive gap), or `None` when the discs
 /// do not interact (history dropped).
+/// Also returns the energy stored in the contact's springs (J). The entry of the pass over
+/// the pairs across a periodic seam (`crate::sweep_images`), which shifts the second disc to
+/// its image first; the sweep itself calls `pair_law_energy`.
 #[inline]
 #[allow(clippy::too_many_arguments)]
-// The entry for a pass over pairs with an image offset (periodic boundaries), which shifts
-// the second disc first; the sweep itself calls `pair_law_energy`.
-#[allow(dead_code)]
 pub(crate) fn pair_law_model(
     inp: &SweepInput,
     a: &Body,
@@ -109,8 +109,8 @@ pub(crate) fn pair_law_model(
     b: usize,
     s: &mut ContactState,
     h: &mut ModelState,
-) -> Option<f64> {
-    pair_law_energy::<DYNAMIC>(inp, None, a, inv_i_a, x_b, v_b, w_b, r_b, b, s, h).map(|x| x.0)
+) -> Option<(f64, f64)> {
+    pair_law_energy::<DYNAMIC>(inp, None, a, inv_i_a, x_b, v_b, w_b, r_b, b, s, h)
 }
 
 /// [`pair_law_model`], returning also the energy stored in the contact's springs (J), with

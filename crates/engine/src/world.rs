@@ -16,6 +16,7 @@ use crate::broad_phase::periodic::PeriodicBuilder;
 use crate::broad_phase::BroadPhase;
 use crate::contact::cundall_strack::ContactCoeffs;
 use crate::contact::image_pairs::ImagePairs;
+use crate::contact::model::ModelState;
 use crate::contact::store::{PairList, WallContactList};
 use crate::contact::{LawOptions, NormalForceMode};
 use crate::error::{BlowUpKind, Diagnosis, EngineError};
@@ -37,7 +38,7 @@ use crate::sweep::{
 use crate::sweep_general::{
     alike_bodies, cross_pairs_general, sweep_general_block, GeneralBlock, GeneralCross, PairClass,
 };
-use crate::sweep_images::{image_pairs, ImageInput};
+use crate::sweep_images::{image_pairs, image_pairs_general, ImageInput};
 use crate::threads::Threads;
 use crate::timestep::critical_time_step;
 use crate::tuner::{Lanes, Tuner};
@@ -59,6 +60,27 @@ const MIN_PARALLEL_CHUNKS: usize = 4;
 const BLOCKS_PER_THREAD: usize = 1;
 
 /// Takes the first `n` elements off the front of a mutable slice.
+/// The positions the skin test measures displacements from (in a sheared cell those of the
+/// last build carried along the affine flow, `x_affine`) and the walls' end points the law
+/// uses (their effective ends `eff` in a periodic cell), for both sweeps.
+fn sweep_frame<'a>(
+    boundary: Option<&Boundary>,
+    x_build: &'a [Vec2],
+    x_affine: &'a [Vec2],
+    eff: (&'a [Vec2], &'a [Vec2]),
+    walls: &'a Walls,
+) -> (&'a [Vec2], &'a [Vec2], &'a [Vec2]) {
+    let x = if boundary.is_some_and(|b| b.sheared()) {
+        x_affine
+    } else {
+        x_build
+    };
+    match boundary {
+        Some(_) => (x, eff.0, eff.1),
+        None => (x, &walls.p, &walls.q),
+    }
+}
+
 fn take_front<'a, T>(s: &mut &'a mut [T], n: usize) -> &'a mut [T] {
     let (a, b) = std::mem::take(s).split_at_mut(n);
     *s = b;
@@ -229,14 +251,6 @@ impl World {
             }
         }
         let boundary = Boundary::new(&params.periodic, params.domain.as_ref());
-        if general && boundary.is_some() {
-            return Err(EngineError::InvalidInput(
-                "periodic boundaries work with the linear contact law only for now (the pairs \
-                 across a seam do not keep the other models' history slots); the materials use \
-                 other contact models"
-                    .into(),
-            ));
-        }
         Ok(Self {
             params,
             materials,
@@ -330,6 +344,12 @@ impl World {
             };
             self.wall_contacts.model = if on {
                 vec![Default::default(); nw]
+            } else {
+                Vec::new()
+            };
+            let ni = self.images.len();
+            self.images.model = if on {
+                vec![Default::default(); ni]
             } else {
                 Vec::new()
             };
@@ -901,8 +921,7 @@ impl World {
         if self.needs_rebuild && self.materials.is_general() {
             self.reach = self.materials.reach(self.particles.max_radius());
         }
-        // Candidates within R_i + R_j + skin, and the adhesive reach (0 without adhesion;
-        // the general models are refused with periodic boundaries, so 0 there).
+        // Candidates within R_i + R_j + skin, and the adhesive reach (0 without adhesion).
         let cut = skin + self.reach;
         if let Some(b) = self.boundary {
             // Bring the discs back into the cell with the offset of this build.
@@ -913,14 +932,14 @@ impl World {
             }
             self.build_offset = s;
             self.build_step = self.step;
-            self.build_reach = 2.0 * self.particles.max_radius() + skin;
+            self.build_reach = 2.0 * self.particles.max_radius() + cut;
             let p = &self.particles;
             if let Err(e) = self.periodic_builder.build(
                 &b,
                 s,
                 &p.position,
                 &p.radius,
-                skin,
+                cut,
                 &mut self.pairs,
                 &mut self.images,
                 self.pool.as_ref(),
@@ -1195,11 +1214,6 @@ impl World {
             self.external.preload(&self.particles, &mut self.acc);
         }
         let n_chunks = self.update_plan(n);
-        if self.general {
-            return self.sweep_general(law, want, n_chunks);
-        }
-        let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
-        let offset = self.image_offset();
         // In a Lees–Edwards cell the skin test measures displacements from the affine flow
         // (γ̇ (y − y_mid) t, 0): the positions of the last build carried along it to t_{N+1}
         // (one pass over the discs, sheared cells only; the open path reads `x_build`).
@@ -1213,16 +1227,18 @@ impl World {
                     .map(|x| Vec2::new(x.x + a * (x.y - y_mid), x.y)),
             );
         }
-        let x_build = if self.boundary.is_some_and(|b| b.sheared()) {
-            &self.x_affine
-        } else {
-            &self.x_build
-        };
-        let (wall_p, wall_q) = if self.boundary.is_some() {
-            (&self.wall_p_eff, &self.wall_q_eff)
-        } else {
-            (&self.walls.p, &self.walls.q)
-        };
+        if self.general {
+            return self.sweep_general(law, want, n_chunks);
+        }
+        let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
+        let offset = self.image_offset();
+        let (x_build, wall_p, wall_q) = sweep_frame(
+            self.boundary.as_ref(),
+            &self.x_build,
+            &self.x_affine,
+            (&self.wall_p_eff, &self.wall_q_eff),
+            &self.walls,
+        );
         let p = &mut self.particles;
         // All alike, or all alike but the held discs (numbered last: disc 0 is free).
         let held_alike = self.held_alike.filter(|_| self.mono_path && !self.alike);
@@ -1282,15 +1298,10 @@ impl World {
         // Pairs across a periodic seam first: their forces start the discs' sums.
         let mut image_stats = ChunkStats::default();
         if let Some(b) = &self.boundary {
+            let d = ImageInput::new(p, b, offset);
             image_pairs(
                 &inp,
-                &ImageInput {
-                    x: &p.position,
-                    v: &p.velocity,
-                    omega: &p.omega,
-                    boundary: b,
-                    offset,
-                },
+                &d,
                 &mut self.images,
                 &mut self.acc,
                 want,
@@ -1395,6 +1406,14 @@ impl World {
             self.acc_torque.resize(n, 0.0);
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
+        let offset = self.image_offset();
+        let (x_build, wall_p, wall_q) = sweep_frame(
+            self.boundary.as_ref(),
+            &self.x_build,
+            &self.x_affine,
+            (&self.wall_p_eff, &self.wall_q_eff),
+            &self.walls,
+        );
         let p = &mut self.particles;
         let class = self.pair_class.as_ref();
         let wc = &mut self.wall_contacts;
@@ -1404,15 +1423,14 @@ impl World {
             inv_mass: &p.inv_mass,
             inv_inertia: &p.inv_inertia,
             material: &p.material,
-            // No shear: the general models are refused with periodic boundaries.
-            x_build: &self.x_build,
+            x_build,
             first: &self.pairs.first,
             j: &self.pairs.j,
             wall_first: &wc.first,
             wall: &wc.wall,
             wall_side: &wc.side,
-            wall_p: &self.walls.p,
-            wall_q: &self.walls.q,
+            wall_p,
+            wall_q,
             wall_velocity: &self.walls.velocity,
             wall_omega: &self.walls.omega,
             wall_centre: &self.walls.centre,
@@ -1432,6 +1450,13 @@ impl World {
             kick,
             dt: self.params.dt,
         };
+        // Pairs across a periodic seam first: their forces and pure torques start the sums.
+        let mut image_stats = ChunkStats::default();
+        if let Some(b) = &self.boundary {
+            let d = ImageInput::new(p, b, offset);
+            let acc = (&mut self.acc[..], &mut self.acc_torque[..]);
+            image_pairs_general(&inp, &d, &mut self.images, acc, want, &mut image_stats);
+        }
         cross_pairs_general(
             &inp,
             class,
@@ -1497,7 +1522,10 @@ impl World {
                 .into_iter()
                 .for_each(|b| sweep_general_block(&inp, class, b, want, kernels)),
         }
-        let mut total = SweepStats::default();
+        let mut total = SweepStats {
+            pairs: image_stats,
+            ..SweepStats::default()
+        };
         for s in &self.stats {
             total.pairs = total.pairs.merge(&s.pairs);
             total.walls = total.walls.merge(&s.walls);
@@ -1846,14 +1874,17 @@ impl World {
 
     // ----- checkpoints ----------------------------------------------------------------------
 
-    /// Copies out the complete state (see [`crate::state`]). The state holds the materials,
-    /// not the contact models of a table made by [`MaterialTable::with_models`] nor the
-    /// general models' history slots: it restores such a world with the linear law (which is
-    /// why the scenario refuses checkpoints with other models; [`MaterialTable::is_plain`]).
+    /// Copies out the complete state (see [`crate::state`]): with the materials their
+    /// contact-model properties, the choice of sub-models and the `[[interactions]]`
+    /// overrides (from which [`World::from_state`] resolves the same table), and with every
+    /// contact its history slots.
     pub fn to_state(&self) -> WorldState {
         WorldState {
             params: self.params.clone(),
             materials: self.materials.materials().to_vec(),
+            material_models: self.materials.models().to_vec(),
+            choice: self.materials.choice(),
+            interactions: self.materials.interactions().to_vec(),
             particles: self.particles.clone(),
             walls: self.walls.walls.clone(),
             pairs: self.pairs.clone(),
@@ -1878,7 +1909,17 @@ impl World {
     /// state is inconsistent (array lengths, indices).
     pub fn from_state(s: WorldState) -> Result<Self, EngineError> {
         let bad = |what: &str| EngineError::InvalidInput(format!("inconsistent state: {what}"));
-        let materials = MaterialTable::new(s.materials).map_err(EngineError::InvalidInput)?;
+        if s.material_models.len() != s.materials.len() {
+            return Err(bad("contact-model properties of the materials"));
+        }
+        let materials = MaterialTable::with_models(
+            s.materials,
+            s.material_models,
+            s.choice,
+            &s.interactions,
+            s.params.no_tension,
+        )
+        .map_err(EngineError::InvalidInput)?;
         let mut world = World::new(s.params, materials)?;
         let n = s.particles.len();
         let p = &s.particles;
@@ -1976,16 +2017,30 @@ impl World {
         {
             return Err(bad("normal-force history or wall sides"));
         }
+        // The general models' history slots: one per candidate, or none (a state of a world
+        // with the linear law, e.g. an import into one with other models: new contacts).
+        let general = world.general;
+        let slots = |len: usize, model: Vec<ModelState>| match model.len() {
+            _ if !general => Ok(Vec::new()),
+            0 => Ok(vec![ModelState::default(); len]),
+            l if l == len => Ok(model),
+            _ => Err(bad("contact-model history slots")),
+        };
+        let (pair_model, wall_model, image_model) = (
+            slots(s.pairs.j.len(), s.pairs.model)?,
+            slots(s.wall_contacts.wall.len(), s.wall_contacts.model)?,
+            slots(s.images.i.len(), s.images.model)?,
+        );
         world.pairs = PairList {
             incremental,
-            general: false,
-            model: Vec::new(),
+            general,
+            model: pair_model,
             ..s.pairs
         };
         world.wall_contacts = WallContactList {
             incremental,
-            general: false,
-            model: Vec::new(),
+            general,
+            model: wall_model,
             ..s.wall_contacts
         };
         world.sources = s.sources;
@@ -2009,13 +2064,16 @@ impl World {
                 .iter()
                 .zip(&s.images.j)
                 .all(|(&a, &b)| a < b && (b as usize) < n);
-        if !images_ok || (world.boundary.is_none() && !s.images.is_empty()) {
+        if !images_ok || (world.boundary.is_none() && !s.images.i.is_empty()) {
             return Err(bad("periodic image pairs"));
         }
         if s.build_step > s.step {
             return Err(bad("build step after the current step"));
         }
-        world.images = s.images;
+        world.images = ImagePairs {
+            model: image_model,
+            ..s.images
+        };
         world.build_step = s.build_step;
         if let Some(b) = world.boundary {
             world.build_offset = b.offset_at(s.build_step as f64 * world.params.dt);
@@ -2024,9 +2082,14 @@ impl World {
         world.update_wall_ends();
         world.uniform = world.uniform_coeffs();
         world.alike = world.all_alike();
+        if general {
+            // As the last build made them (the next build keeps pairs within this reach).
+            world.reach = world.materials.reach(world.particles.max_radius());
+            world.pair_class = world.general_class();
+        }
         // The discs are those of the last build (any change since sets `needs_rebuild`).
         world.build_skin = world.skin();
-        world.build_reach = 2.0 * world.particles.max_radius() + world.build_skin;
+        world.build_reach = 2.0 * world.particles.max_radius() + world.build_skin + world.reach;
         Ok(world)
     }
 
@@ -2161,7 +2224,8 @@ impl World {
                     continue;
                 }
                 let shift = b.shift(im.image[k], s);
-                if let Some(v) = pair(i, j, shift, im.state[k].force, 0.0) {
+                let torque = im.model.get(k).map_or(0.0, |h| h.torque);
+                if let Some(v) = pair(i, j, shift, im.state[k].force, torque) {
                     f(v);
                 }
             }

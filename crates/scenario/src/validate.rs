@@ -604,6 +604,20 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
 
     // ----- contact (thickness and skin need the radii; see below) -----
     let normal_force = c.normal_force.unwrap_or(NormalForceFile::Overlap);
+    if normal_force == NormalForceFile::Incremental && table.is_general() {
+        // The paper's increments ΔF_n = k_n v_n Δt integrate a linear spring. The other
+        // models' elastic forces are functions of the overlap (Hertz, JKR), which the overlap
+        // form evaluates exactly; increments of a non-linear spring would drift from it and
+        // make the contact store or lose energy over a load cycle.
+        return Err(v.err(
+            "contact.normal_force",
+            "\"incremental\" integrates the paper's linear spring; with the contact models \
+             chosen here (normal, tangential, rolling or adhesion other than the linear law's) \
+             the normal force is computed from the overlap"
+                .into(),
+            "\"overlap\" (the default), or the linear law everywhere",
+        ));
+    }
     let no_tension = c.no_tension.unwrap_or(true);
     let mass_kind = c.mass_model.unwrap_or(MassModelFile::Disc);
     let global_damping = v.non_negative(
@@ -1552,24 +1566,6 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         Some(c) => Some(v.positive("output.checkpoint_interval", c, "s")?),
         None => None,
     };
-    if !raw.imports.is_empty() && !table.is_plain() {
-        return Err(v.err(
-            "imports[0]",
-            "imports carry a run's contacts into a world with the linear law only; contact \
-             models other than it, [[interactions]] and restitutions are not carried yet"
-                .into(),
-            "remove [[imports]], or use the linear law with β or damping_ratio",
-        ));
-    }
-    if checkpoint_interval.is_some() && !table.is_plain() {
-        return Err(v.err(
-            "output.checkpoint_interval",
-            "checkpoints do not yet store contact models other than the linear law, \
-             [[interactions]] or restitutions"
-                .into(),
-            "remove `checkpoint_interval`, or use the linear law with β or damping_ratio",
-        ));
-    }
     let checkpoint_keep = o.checkpoint_keep.unwrap_or(DEFAULT_CHECKPOINT_KEEP);
     if !(1..=MAX_CHECKPOINT_KEEP).contains(&checkpoint_keep) {
         return Err(v.err(

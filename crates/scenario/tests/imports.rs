@@ -99,22 +99,48 @@ fn bits(w: &World) -> Vec<u64> {
     out
 }
 
-#[test]
-fn run_continued_from_its_checkpoint_is_bit_identical() {
-    const N: usize = 1500;
-    let mut straight = world(&format!("{PHYSICS}{LATTICE}"));
-    steps(&mut straight, 2 * N);
+/// The worlds of a continuation: `physics` with `discs` run straight to 2n steps, the same run
+/// to n steps with its checkpoint written to a run folder `name`, and `physics` importing that
+/// folder (not yet stepped); with the `[[imports]]` table and the folder.
+struct Continuation {
+    straight: World,
+    first: World,
+    continued: World,
+    import: String,
+    dir: PathBuf,
+}
 
-    let dir = temp("continue");
-    let mut first = world(&format!("{PHYSICS}{LATTICE}"));
-    steps(&mut first, N);
-    let before = first.builds();
+fn continuation(physics: &str, discs: &str, n: usize, name: &str) -> Continuation {
+    let mut straight = world(&format!("{physics}{discs}"));
+    steps(&mut straight, 2 * n);
+    let dir = temp(name);
+    let mut first = world(&format!("{physics}{discs}"));
+    steps(&mut first, n);
     let ck = dir.join("checkpoints");
     std::fs::create_dir_all(&ck).unwrap();
     dem2d_checkpoint::write_checkpoint(&ck, &first, 1).unwrap();
-
     let import = format!("[[imports]]\nrun = \"{}\"\n", dir.display());
-    let mut continued = world(&format!("{PHYSICS}{import}"));
+    let continued = world(&format!("{physics}{import}"));
+    Continuation {
+        straight,
+        first,
+        continued,
+        import,
+        dir,
+    }
+}
+
+#[test]
+fn run_continued_from_its_checkpoint_is_bit_identical() {
+    const N: usize = 1500;
+    let Continuation {
+        straight,
+        first,
+        mut continued,
+        import,
+        dir,
+    } = continuation(PHYSICS, LATTICE, N, "continue");
+    let before = first.builds();
     assert_eq!(
         bits(&continued),
         bits(&first),
@@ -231,6 +257,99 @@ fn csv_fixed_column_makes_fixed_discs_that_never_move() {
     assert!(
         w.particles().position[3].y < 0.02 - 1e-3,
         "the free disc fell"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// [`PHYSICS`] with Hertz–Mindlin contacts, restitutions and EPSD rolling resistance, and JKR
+/// adhesion between the discs and the box through `[[interactions]]`.
+const MODELS: &str = r#"
+seed = 3
+[time]
+end = 1.0
+dt = 1e-5
+[contact]
+thickness = 0.01
+skin = 0.0001
+normal = "hertz"
+tangential = "mindlin"
+rolling = "epsd"
+[[materials]]
+name = "glass"
+density = 2500.0
+friction = 0.5
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+restitution = 0.5
+rolling_friction = 0.1
+[[materials]]
+name = "steel"
+density = 7800.0
+youngs_modulus = 2e7
+poisson_ratio = 0.3
+restitution = 0.5
+rolling_friction = 0.2
+[[interactions]]
+materials = ["glass", "steel"]
+adhesion = "jkr"
+surface_energy = 0.2
+[[boxes]]
+min = [0.0, 0.0]
+max = [0.3, 0.2]
+material = "steel"
+"#;
+
+/// [`LATTICE`] packed closer (gaps of 20 µm), so that contacts form within the run.
+const DENSE: &str = r#"
+[[lattices]]
+origin = [0.0055, 0.00252]
+kind = "square"
+nx = 50
+ny = 22
+radius = 0.0025
+spacing = 0.00502
+jitter = 0.000005
+velocity = [0.05, 0.0]
+material = "glass"
+"#;
+
+/// Every history slot of every disc–disc and disc–wall contact.
+fn slot_bits(w: &World) -> Vec<u64> {
+    (w.pairs().model.iter())
+        .chain(&w.wall_contacts().model)
+        .flat_map(|h| h.slots.iter().chain([&h.torque]).map(|x| x.to_bits()))
+        .collect()
+}
+
+#[test]
+fn run_with_contact_models_continued_through_an_import_is_bit_identical() {
+    const N: usize = 1500;
+    let Continuation {
+        straight,
+        first,
+        mut continued,
+        dir,
+        ..
+    } = continuation(MODELS, DENSE, N, "continue-models");
+    let before = first.builds();
+    assert!(continued.general_path());
+    assert_eq!(bits(&continued), bits(&first));
+    assert_eq!(
+        slot_bits(&continued),
+        slot_bits(&first),
+        "the slots are carried"
+    );
+    // Mindlin radii, rolling springs, and JKR bonds with the walls cross the import.
+    let (pm, wm) = (&first.pairs().model, &first.wall_contacts().model);
+    let rolling = pm.iter().filter(|h| h.slots[0] > 0.0 && h.slots[1] != 0.0);
+    assert!(rolling.count() > 100);
+    assert!(wm.iter().any(|h| h.slots[2] != 0.0));
+    steps(&mut continued, N);
+    let after = continued.builds();
+    assert!(after / 20 > before / 20, "{before} → {after}");
+    assert!(
+        bits(&continued) == bits(&straight) && slot_bits(&continued) == slot_bits(&straight),
+        "the continued run differs from the uninterrupted one"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -12,6 +12,7 @@
 
 use crate::boundary::{Boundary, Image};
 use crate::contact::image_pairs::ImagePairs;
+use crate::contact::model::ModelState;
 use crate::contact::store::{ContactState, PairList};
 use crate::math::Vec2;
 use crate::threads::Threads;
@@ -202,6 +203,7 @@ struct Block {
     j: Vec<u32>,
     f_s: Vec<f64>,
     f_n: Vec<f64>,
+    model: Vec<ModelState>,
     images: ImagePairs,
 }
 
@@ -217,28 +219,34 @@ struct Ctx<'a> {
     old: &'a PairList,
     old_images: &'a ImagePairs,
     incremental: bool,
+    /// Whether the lists keep the general models' history slots.
+    general: bool,
 }
 
 impl Ctx<'_> {
-    /// The springs (F_s, F_n) of the contact (i, j), i < j, in the old lists, or zeros.
-    fn history(&self, i: usize, j: u32) -> (f64, f64) {
+    /// The springs (F_s, F_n) and the history slots of the contact (i, j), i < j, in the old
+    /// lists, or zeros.
+    fn history(&self, i: usize, j: u32) -> (f64, f64, ModelState) {
         let old = self.old;
         let keep_n = |f_n: &[f64], k: usize| f_n.get(k).copied().unwrap_or(0.0);
+        let keep_h =
+            |h: &[ModelState], k: usize| h.get(k).map_or_else(Default::default, |h| h.history());
         if i < old.discs() {
             let row = old.row(i);
             let js = &old.j[row.clone()];
             let k = js.partition_point(|&x| x < j);
             if k < js.len() && js[k] == j {
                 let p = row.start + k;
-                return (old.state[p].f_s, keep_n(&old.f_n, p));
+                return (old.state[p].f_s, keep_n(&old.f_n, p), keep_h(&old.model, p));
             }
         }
         match self.old_images.find(i as u32, j) {
             Some(k) => (
                 self.old_images.state[k].f_s,
                 keep_n(&self.old_images.f_n, k),
+                keep_h(&self.old_images.model, k),
             ),
-            None => (0.0, 0.0),
+            None => (0.0, 0.0, ModelState::default()),
         }
     }
 
@@ -248,6 +256,7 @@ impl Ctx<'_> {
             j: Vec::with_capacity(range.len() * 4),
             f_s: Vec::with_capacity(range.len() * 4),
             f_n: Vec::new(),
+            model: Vec::new(),
             images: ImagePairs::default(),
         };
         let mut row: Vec<u32> = Vec::with_capacity(32);
@@ -274,22 +283,25 @@ impl Ctx<'_> {
             row.sort_unstable();
             across.sort_unstable();
             for &j in &row {
-                let (f_s, f_n) = self.history(i, j);
+                let (f_s, f_n, h) = self.history(i, j);
                 out.j.push(j);
                 out.f_s.push(f_s);
                 if self.incremental {
                     out.f_n.push(f_n);
                 }
+                if self.general {
+                    out.model.push(h);
+                }
             }
             out.lengths.push(row.len() as u32);
             for &(j, img) in &across {
-                let (f_s, f_n) = self.history(i, j);
+                let (f_s, f_n, h) = self.history(i, j);
                 let state = ContactState {
                     f_s,
                     ..ContactState::default()
                 };
-                out.images
-                    .push(i as u32, j, img, state, self.incremental.then_some(f_n));
+                let (f_n, h) = (self.incremental.then_some(f_n), self.general.then_some(h));
+                out.images.push(i as u32, j, img, state, f_n, h);
             }
         }
         out
@@ -319,7 +331,7 @@ impl PeriodicBuilder {
         self.layout = Some(layout);
         self.grid.build(&layout, positions);
         let n = positions.len();
-        let incremental = pairs.incremental;
+        let (incremental, general) = (pairs.incremental, pairs.general);
         let ctx = Ctx {
             layout: &layout,
             grid: &self.grid,
@@ -331,6 +343,7 @@ impl PeriodicBuilder {
             old: pairs,
             old_images: images,
             incremental,
+            general,
         };
         let n_chunks = n.div_ceil(BUILD_CHUNK);
         let rows = |k: usize| ctx.rows(k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n));
@@ -354,6 +367,7 @@ impl PeriodicBuilder {
         };
         let mut next = PairList {
             incremental,
+            general,
             ..PairList::default()
         };
         let mut next_images = ImagePairs::default();
@@ -370,12 +384,14 @@ impl PeriodicBuilder {
                 ..ContactState::default()
             }));
             next.f_n.extend_from_slice(&part.f_n);
+            next.model.extend_from_slice(&part.model);
             let im = part.images;
             next_images.i.extend_from_slice(&im.i);
             next_images.j.extend_from_slice(&im.j);
             next_images.image.extend_from_slice(&im.image);
             next_images.state.extend_from_slice(&im.state);
             next_images.f_n.extend_from_slice(&im.f_n);
+            next_images.model.extend_from_slice(&im.model);
         }
         *pairs = next;
         *images = next_images;

@@ -7,6 +7,7 @@
 //! alone: the history follows the pair from this list to the ordinary pair list and back when a
 //! disc is brought back into the cell.
 
+use super::model::ModelState;
 use super::store::ContactState;
 use crate::boundary::Image;
 
@@ -23,6 +24,9 @@ pub struct ImagePairs {
     pub state: Vec<ContactState>,
     /// Normal spring force (N), incremental mode only (else empty).
     pub f_n: Vec<f64>,
+    /// History slots and pure torque (on i) for the general contact models
+    /// ([`crate::contact::model`]); empty on the linear law's fast path.
+    pub model: Vec<ModelState>,
 }
 
 impl ImagePairs {
@@ -43,6 +47,7 @@ impl ImagePairs {
         self.image.clear();
         self.state.clear();
         self.f_n.clear();
+        self.model.clear();
     }
 
     /// The index of the pair (a, b), a < b, if listed.
@@ -53,8 +58,17 @@ impl ImagePairs {
         (k < to && self.j[k] == b).then_some(k)
     }
 
-    /// Appends a pair (callers append in (i, j) order).
-    pub fn push(&mut self, i: u32, j: u32, image: Image, state: ContactState, f_n: Option<f64>) {
+    /// Appends a pair (callers append in (i, j) order), with its normal spring in incremental
+    /// mode and its history slots with the general models.
+    pub fn push(
+        &mut self,
+        i: u32,
+        j: u32,
+        image: Image,
+        state: ContactState,
+        f_n: Option<f64>,
+        model: Option<ModelState>,
+    ) {
         self.i.push(i);
         self.j.push(j);
         self.image.push(image);
@@ -62,11 +76,15 @@ impl ImagePairs {
         if let Some(f) = f_n {
             self.f_n.push(f);
         }
+        if let Some(h) = model {
+            self.model.push(h);
+        }
     }
 
     /// Drops the pairs (i, j) with `drop(i, j)`, keeping the order of the rest.
     pub(crate) fn drop_pairs(&mut self, drop: impl Fn(usize, usize) -> bool) {
         let incremental = !self.f_n.is_empty();
+        let general = !self.model.is_empty();
         let mut k = 0;
         for p in 0..self.len() {
             if !drop(self.i[p] as usize, self.j[p] as usize) {
@@ -76,6 +94,9 @@ impl ImagePairs {
                 self.state[k] = self.state[p];
                 if incremental {
                     self.f_n[k] = self.f_n[p];
+                }
+                if general {
+                    self.model[k] = self.model[p];
                 }
                 k += 1;
             }
@@ -87,13 +108,19 @@ impl ImagePairs {
         if incremental {
             self.f_n.truncate(k);
         }
+        if general {
+            self.model.truncate(k);
+        }
     }
 
     /// Renumbers discs as [`super::store::PairList::remap`] does (`map[old] = new`, or
-    /// `u32::MAX` for a removed disc); a pair whose order flips gets the opposite image.
+    /// `u32::MAX` for a removed disc); a pair whose order flips gets the opposite image (and
+    /// its history slots seen from the other disc, [`ModelState::swapped`]).
     pub(crate) fn remap(&mut self, map: &[u32]) {
         let incremental = !self.f_n.is_empty();
-        let mut entries: Vec<(u32, u32, Image, ContactState, f64)> = Vec::with_capacity(self.len());
+        let general = !self.model.is_empty();
+        type Entry = (u32, u32, Image, ContactState, f64, ModelState);
+        let mut entries: Vec<Entry> = Vec::with_capacity(self.len());
         for k in 0..self.len() {
             let (a, b) = (map[self.i[k] as usize], map[self.j[k] as usize]);
             if a == u32::MAX || b == u32::MAX {
@@ -101,17 +128,22 @@ impl ImagePairs {
             }
             let f_n = if incremental { self.f_n[k] } else { 0.0 };
             let s = self.state[k].history();
+            let h = self
+                .model
+                .get(k)
+                .map_or_else(Default::default, |h| h.history());
             if a < b {
-                entries.push((a, b, self.image[k], s, f_n));
+                entries.push((a, b, self.image[k], s, f_n, h));
             } else {
                 let img = self.image[k];
-                entries.push((b, a, [-img[0], -img[1]], s, f_n));
+                entries.push((b, a, [-img[0], -img[1]], s, f_n, h.swapped()));
             }
         }
         entries.sort_unstable_by_key(|e| (e.0, e.1));
         self.clear();
-        for (a, b, img, s, f_n) in entries {
-            self.push(a, b, img, s, incremental.then_some(f_n));
+        for (a, b, img, s, f_n, h) in entries {
+            let f_n = incremental.then_some(f_n);
+            self.push(a, b, img, s, f_n, general.then_some(h));
         }
     }
 }
@@ -127,9 +159,9 @@ mod tests {
             f_s: f,
             ..ContactState::default()
         };
-        p.push(0, 3, [1, 0], s(1.0), None);
-        p.push(1, 2, [0, -1], s(2.0), None);
-        p.push(1, 4, [-1, 1], s(3.0), None);
+        p.push(0, 3, [1, 0], s(1.0), None, None);
+        p.push(1, 2, [0, -1], s(2.0), None, None);
+        p.push(1, 4, [-1, 1], s(3.0), None, None);
         assert_eq!(p.find(1, 4), Some(2));
         assert_eq!(p.find(1, 3), None);
         assert_eq!(p.find(5, 6), None);
@@ -140,5 +172,28 @@ mod tests {
         assert_eq!(p.image, vec![[1, -1], [-1, 0]]);
         assert_eq!(p.state[0].f_s, 3.0);
         assert_eq!(p.state[1].f_s, 1.0);
+    }
+
+    #[test]
+    fn a_flipped_pair_sees_its_rolling_spring_from_the_other_disc() {
+        use crate::contact::model::{SLOT_BOND, SLOT_RADIUS, SLOT_ROLLING};
+        let mut p = ImagePairs::default();
+        let h = |m: f64| ModelState {
+            slots: [1e-4, m, 1.0, 0.0],
+            torque: 0.5,
+        };
+        p.push(0, 1, [1, 0], ContactState::default(), None, Some(h(2e-3)));
+        p.push(0, 2, [0, 1], ContactState::default(), None, Some(h(3e-3)));
+        // Disc 0 becomes 2: (0, 1) flips to (1, 2), (0, 2) to (0, 2) seen from the old 2.
+        p.remap(&[2, 1, 0]);
+        assert_eq!((p.i.clone(), p.j.clone()), (vec![0, 1], vec![2, 2]));
+        for (k, m) in [(0, -3e-3), (1, -2e-3)] {
+            let s = p.model[k].slots;
+            assert_eq!(
+                (s[SLOT_RADIUS], s[SLOT_ROLLING], s[SLOT_BOND]),
+                (1e-4, m, 1.0)
+            );
+            assert_eq!(p.model[k].torque, 0.0, "the last torque is not history");
+        }
     }
 }

@@ -93,6 +93,8 @@ impl PairList {
                         .model
                         .get(p)
                         .map_or_else(Default::default, |h| h.history());
+                    // Seen from the other disc when the renumbering flips the pair's order.
+                    let h = if a < b { h } else { h.swapped() };
                     entries.push((a.min(b), a.max(b), self.state[p].history(), f_n, h));
                 }
             }
@@ -135,6 +137,9 @@ impl PairList {
                     if self.incremental {
                         self.f_n[k] = self.f_n[p];
                     }
+                    if self.general {
+                        self.model[k] = self.model[p];
+                    }
                     k += 1;
                 }
             }
@@ -145,6 +150,9 @@ impl PairList {
         self.state.truncate(k);
         if self.incremental {
             self.f_n.truncate(k);
+        }
+        if self.general {
+            self.model.truncate(k);
         }
     }
 }
@@ -165,6 +173,9 @@ impl WallContactList {
                     if self.incremental {
                         self.f_n[k] = self.f_n[p];
                     }
+                    if self.general {
+                        self.model[k] = self.model[p];
+                    }
                     k += 1;
                 }
             }
@@ -177,6 +188,9 @@ impl WallContactList {
         self.side.truncate(k);
         if self.incremental {
             self.f_n.truncate(k);
+        }
+        if self.general {
+            self.model.truncate(k);
         }
     }
 }
@@ -283,5 +297,49 @@ impl WallContactList {
         for k in 0..n_new {
             self.first[k + 1] += self.first[k];
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::model::{SLOT_RADIUS, SLOT_ROLLING};
+
+    #[test]
+    fn remap_keeps_every_slot_and_turns_the_rolling_spring_of_a_flipped_pair() {
+        // Discs 0–1–2 with pairs (0, 1) and (1, 2), each with a Mindlin radius and a rolling
+        // spring torque M on its first disc (N·m).
+        let h = |a: f64, m: f64| ModelState {
+            slots: [a, m, 0.0, 0.0],
+            torque: 0.0,
+        };
+        let state = |f_s| ContactState {
+            f_s,
+            ..ContactState::default()
+        };
+        let mut p = PairList {
+            first: vec![0, 1, 2, 2],
+            j: vec![1, 2],
+            state: vec![state(0.1), state(0.2)],
+            general: true,
+            model: vec![h(1e-4, 2e-3), h(2e-4, -5e-3)],
+            ..PairList::default()
+        };
+        // Reverse the numbering: (0, 1) becomes (1, 2) with disc 2 first before, so the torque
+        // on the new first disc is the opposite; F_s along t is unchanged (t turns with e).
+        p.remap(&[2, 1, 0], 3);
+        assert_eq!(p.first, vec![0, 1, 2, 2]);
+        assert_eq!(p.j, vec![1, 2]);
+        assert_eq!(p.state[0].f_s, 0.2);
+        assert_eq!(p.model[0].slots[SLOT_RADIUS], 2e-4);
+        assert_eq!(p.model[0].slots[SLOT_ROLLING], 5e-3);
+        assert_eq!(p.model[1].slots[SLOT_ROLLING], -2e-3);
+        // A renumbering that keeps the order keeps the sign.
+        p.remap(&[0, 1, 2], 3);
+        assert_eq!(p.model[1].slots[SLOT_ROLLING], -2e-3);
+        // Dropping a pair drops its slots with it.
+        p.drop_pairs(|i, _| i == 0);
+        assert_eq!((p.j.len(), p.model.len()), (1, 1));
+        assert_eq!(p.model[0].slots[SLOT_ROLLING], -2e-3);
     }
 }

@@ -598,9 +598,10 @@ fn remap_pairs(pairs: &PairList, map: &[u32], n: usize) -> Option<PairList> {
         state: Vec::new(),
         f_n: Vec::new(),
         incremental: pairs.incremental,
-        // Imported from a checkpoint, which only holds the linear law (no model slots).
+        // The contact models' history slots, when the run kept them (the world that takes
+        // the pairs keeps them if it has such models, `World::from_state`).
         model: Vec::new(),
-        general: false,
+        general: pairs.general && pairs.model.len() == pairs.j.len(),
     };
     for i in 0..pairs.discs() {
         if map[i] == u32::MAX {
@@ -613,6 +614,9 @@ fn remap_pairs(pairs: &PairList, map: &[u32], n: usize) -> Option<PairList> {
                 out.state.push(pairs.state[k]);
                 if pairs.incremental {
                     out.f_n.push(pairs.f_n[k]);
+                }
+                if out.general {
+                    out.model.push(pairs.model[k]);
                 }
             }
         }

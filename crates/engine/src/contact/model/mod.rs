@@ -61,6 +61,18 @@ impl ModelState {
             torque: 0.0,
         }
     }
+
+    /// The same contact's state seen with its two bodies in the other order (a renumbering
+    /// that puts the second disc first): the rolling spring's torque on the first body
+    /// changes sign (as ω_a − ω_b does); the contact radius and the bond are symmetric; the
+    /// pure torque on the (new) first body is the old second's.
+    #[inline]
+    pub fn swapped(&self) -> Self {
+        let mut s = *self;
+        s.slots[SLOT_ROLLING] = -s.slots[SLOT_ROLLING];
+        s.torque = -s.torque;
+        s
+    }
 }
 
 /// Normal sub-model.
