@@ -159,7 +159,7 @@ pub fn build_with(
 ) -> Result<World, EngineError> {
     let (nx, nrows) = lattice_size(particles);
     if case == Case::Shear {
-        return build_shear(nx, nrows + nrows % 2, threads, seed);
+        return build_shear(nx, nrows + nrows % 2, threads, seed, table);
     }
     let d = DIAMETER;
     let r = 0.5 * d;
@@ -220,7 +220,13 @@ pub fn build_with(
 
 /// The `shear` case: `nx` × `nrows` (even) touching discs on the hexagonal lattice, which
 /// tiles the periodic cell nx d × nrows d √3/2 exactly.
-fn build_shear(nx: usize, nrows: usize, threads: usize, seed: u64) -> Result<World, EngineError> {
+fn build_shear(
+    nx: usize,
+    nrows: usize,
+    threads: usize,
+    seed: u64,
+    table: MaterialTable,
+) -> Result<World, EngineError> {
     let d = DIAMETER;
     let row_height = d * 3f64.sqrt() / 2.0;
     let size = Vec2::new(nx as f64 * d, nrows as f64 * row_height);
@@ -239,7 +245,7 @@ fn build_shear(nx: usize, nrows: usize, threads: usize, seed: u64) -> Result<Wor
         },
         ..Params::default()
     };
-    let mut world = World::new(params, materials())?;
+    let mut world = World::new(params, table)?;
     world.reserve_discs(nx * nrows);
     let y_mid = 0.5 * size.y;
     for j in 0..nrows {
@@ -409,18 +415,8 @@ pub fn run_model(
     sweep: &Sweep,
     model: Model,
 ) -> Result<BenchReport, String> {
-    let mut world = if case == Case::Shear {
-        if model != Model::Linear {
-            return Err(format!(
-                "--model {}: the shear case runs the linear law only (periodic cell)",
-                model.name()
-            ));
-        }
-        build(case, particles, threads, 1)
-    } else {
-        build_with(case, particles, threads, 1, model.materials())
-    }
-    .map_err(|e| e.to_string())?;
+    let mut world =
+        build_with(case, particles, threads, 1, model.materials()).map_err(|e| e.to_string())?;
     world.set_kernels(sweep.kernels);
     world.set_monodisperse_path(sweep.monodisperse);
     world.set_lanes(sweep.lanes);
