@@ -1,7 +1,9 @@
 //! The general contact models across a periodic seam: a Hertz head-on impact of two equal
 //! discs through the seam of a periodic cell gives the analytic maximum overlap, and the same
 //! bits as the same impact away from any seam with the second disc shifted by the period; an
-//! EPSD rolling spring across the seam keeps its history through the rebuilds.
+//! EPSD rolling spring across the seam keeps its history through the rebuilds; a JKR pair
+//! parts across the seam at the pull-off gap. And a renumbering of the discs that flips a
+//! pair's order turns its rolling spring (the dimer test).
 
 mod common;
 
@@ -26,20 +28,29 @@ fn material() -> Material {
     }
 }
 
-fn hertz_table(rolling: RollingModel) -> MaterialTable {
+/// Hertz–Mindlin with `rolling` and `adhesion` on the test material (E, ν and `extra`).
+fn hm_table(rolling: RollingModel, adhesion: AdhesionModel, extra: MaterialModel) -> MaterialTable {
     let model = MaterialModel {
         youngs_modulus: Some(E),
         poisson_ratio: Some(NU),
-        rolling_friction: Some(0.2),
-        ..MaterialModel::default()
+        ..extra
     };
     let choice = ModelChoice {
         normal: NormalModel::Hertz,
         tangential: TangentialModel::Mindlin,
         rolling,
-        ..ModelChoice::default()
+        adhesion,
     };
     MaterialTable::with_models(vec![material()], vec![model], choice, &[], false).unwrap()
+}
+
+/// Without adhesion, μ_r = 0.2.
+fn hertz_table(rolling: RollingModel) -> MaterialTable {
+    let extra = MaterialModel {
+        rolling_friction: Some(0.2),
+        ..MaterialModel::default()
+    };
+    hm_table(rolling, AdhesionModel::None, extra)
 }
 
 /// The cell [2, 3) × [0, 1) m, periodic along x. Its coordinates lie in [2, 4) with their
@@ -72,27 +83,46 @@ fn disc(x: f64, v: f64) -> DiscInit {
     }
 }
 
+/// The pair a, b — each (x (m), v_x (m/s)), b at the left side of the cell — in the periodic
+/// cell and in the open domain with b at its image b + L (parameters `p(periodic)`).
+fn seam_and_away(
+    p: impl Fn(bool) -> Params,
+    table: impl Fn() -> MaterialTable,
+    a: (f64, f64),
+    b: (f64, f64),
+) -> (World, World) {
+    let mut seam = World::new(p(true), table()).unwrap();
+    seam.add_disc(disc(a.0, a.1)).unwrap();
+    seam.add_disc(disc(b.0, b.1)).unwrap();
+    let mut away = World::new(p(false), table()).unwrap();
+    away.add_disc(disc(a.0, a.1)).unwrap();
+    away.add_disc(disc(b.0 + 1.0, b.1)).unwrap();
+    (seam, away)
+}
+
+/// Steps both worlds of [`seam_and_away`] and asserts the same bits, b seen at its image.
+fn step_both(seam: &mut World, away: &mut World) {
+    seam.step().unwrap();
+    away.step().unwrap();
+    let (ps, pa) = (seam.particles(), away.particles());
+    assert_eq!(ps.position[0], pa.position[0]);
+    assert_eq!(ps.position[1] + Vec2::new(1.0, 0.0), pa.position[1]);
+    assert_eq!(ps.velocity, pa.velocity);
+}
+
 #[test]
 fn hertz_impact_across_the_seam_matches_the_analytic_overlap_and_the_shifted_impact_bit_for_bit() {
     let (v, dt, gap) = (1.0, 2e-7, 1e-6);
     // Disc a at the right side of the cell moving right, disc b at the left side moving left:
     // they meet at the seam x = 3 ≡ 2. Away from the seam: b at its image, b + L.
     let (xa, xb) = (3.0 - R - gap, 2.0 + R + gap);
-    let mut seam = World::new(params(dt, true), hertz_table(RollingModel::None)).unwrap();
-    seam.add_disc(disc(xa, 0.5 * v)).unwrap();
-    seam.add_disc(disc(xb, -0.5 * v)).unwrap();
-    let mut away = World::new(params(dt, false), hertz_table(RollingModel::None)).unwrap();
-    away.add_disc(disc(xa, 0.5 * v)).unwrap();
-    away.add_disc(disc(xb + 1.0, -0.5 * v)).unwrap();
+    let table = || hertz_table(RollingModel::None);
+    let (mut seam, mut away) =
+        seam_and_away(|p| params(dt, p), table, (xa, 0.5 * v), (xb, -0.5 * v));
     let (mut delta_max, mut touched, mut crossed_seam) = (0.0f64, false, false);
     for _ in 0..100_000 {
-        seam.step().unwrap();
-        away.step().unwrap();
-        let (ps, pa) = (seam.particles(), away.particles());
-        // The same bits, disc b seen at its image.
-        assert_eq!(ps.position[0], pa.position[0]);
-        assert_eq!(ps.position[1] + Vec2::new(1.0, 0.0), pa.position[1]);
-        assert_eq!(ps.velocity, pa.velocity);
+        step_both(&mut seam, &mut away);
+        let pa = away.particles();
         crossed_seam |= !seam.images().is_empty() && seam.pairs().is_empty();
         let overlap = 2.0 * R - (pa.position[1].x - pa.position[0].x);
         if overlap > 0.0 {
@@ -157,22 +187,13 @@ fn rolling_spring_across_the_seam_keeps_its_history_and_holds_the_pair() {
 /// every half turn; with the reordering at every build the spring must be seen from the new
 /// first disc each time (its torque's sign turned) to give the run without reordering.
 fn dimer(reorder: u32) -> Vec<(f64, f64)> {
-    let model = MaterialModel {
-        youngs_modulus: Some(E),
-        poisson_ratio: Some(NU),
+    let extra = MaterialModel {
         restitution: Some(0.5),
         rolling_friction: Some(0.2),
         surface_energy: Some(0.2),
         ..MaterialModel::default()
     };
-    let choice = ModelChoice {
-        normal: NormalModel::Hertz,
-        tangential: TangentialModel::Mindlin,
-        rolling: RollingModel::Epsd,
-        adhesion: AdhesionModel::Jkr,
-    };
-    let table =
-        MaterialTable::with_models(vec![material()], vec![model], choice, &[], false).unwrap();
+    let table = hm_table(RollingModel::Epsd, AdhesionModel::Jkr, extra);
     let p = Params {
         reorder_interval: reorder,
         ..params(1e-5, false)
@@ -261,4 +282,82 @@ fn reordering_the_discs_turns_a_rolling_spring_seen_from_its_other_disc() {
             "sample {k}: {p:?} vs {q:?}"
         );
     }
+}
+
+/// Without rolling resistance, with `adhesion`.
+fn adhesive_table(adhesion: AdhesionModel, extra: MaterialModel) -> MaterialTable {
+    hm_table(RollingModel::None, adhesion, extra)
+}
+
+/// Two discs overlapping by `overlap` (m) across the seam pull apart at `v` (m/s), step by
+/// step with the bits of the same pair in the open domain; returns the gap (m) at the start of
+/// the last step in which they still attracted each other.
+fn part_across_the_seam(table: impl Fn() -> MaterialTable, v: f64, dt: f64, overlap: f64) -> f64 {
+    let (xa, xb) = (3.0 - R + 0.5 * overlap, 2.0 + R - 0.5 * overlap);
+    // A skin of 0.1 mm, below the bridge's reach.
+    let params = |periodic| Params {
+        broad_phase: BroadPhase::VerletCells { skin: Some(1e-4) },
+        ..params(dt, periodic)
+    };
+    let (mut seam, mut away) = seam_and_away(params, table, (xa, -0.5 * v), (xb, 0.5 * v));
+    let mut last_bonded = None;
+    // The force of a step is computed at the positions before it.
+    let mut gap_before = -overlap;
+    for _ in 0..2_000_000 {
+        step_both(&mut seam, &mut away);
+        let pa = away.particles();
+        let gap = (pa.position[1].x - pa.position[0].x) - 2.0 * R;
+        let bonded = (seam.images().state.first()).is_some_and(|s| s.force != Vec2::ZERO);
+        if bonded {
+            last_bonded = Some(gap_before);
+        } else if last_bonded.is_some() && gap > 0.0 {
+            return last_bonded.unwrap_or(0.0);
+        }
+        gap_before = gap;
+    }
+    panic!("the discs never parted (last bonded at gap {last_bonded:?})");
+}
+
+#[test]
+fn jkr_pair_across_the_seam_parts_at_the_pull_off_gap_with_the_bits_of_the_shifted_pair() {
+    // The bond (its slot carried by the image pair) holds across a gap until the JKR pull-off
+    // overlap δ_c = −(3/4) c (c R*/4)^{1/3}, c = 2√(πγ/E*).
+    let gamma = 0.05;
+    let extra = MaterialModel {
+        surface_energy: Some(gamma),
+        ..MaterialModel::default()
+    };
+    let gap = part_across_the_seam(
+        || adhesive_table(AdhesionModel::Jkr, extra),
+        0.5,
+        4e-9,
+        1e-7,
+    );
+    let (r_eff, e_star) = (0.5 * R, E / (2.0 * (1.0 - NU * NU)));
+    let c = 2.0 * (std::f64::consts::PI * gamma / e_star).sqrt();
+    let delta_c = -0.75 * c * (c * r_eff / 4.0).cbrt();
+    // 1 %: a bond dropped at δ = 0, or a pull-off of the wrong R*, parts elsewhere.
+    assert!(
+        rel(-gap, delta_c) < 0.01,
+        "parted at gap {gap}, δ_c {delta_c}"
+    );
+}
+
+#[test]
+fn liquid_bridge_across_the_seam_holds_beyond_the_skin_to_its_rupture_distance() {
+    // A bridge of V = 1e-9 m³ ruptures at s_c = V^{1/3} = 1 mm, ten skins: the periodic broad
+    // phase must keep the pair within R_a + R_b + skin + s_c, as the open one does.
+    let extra = MaterialModel {
+        liquid_volume: Some(1e-9),
+        surface_tension: Some(0.072),
+        ..MaterialModel::default()
+    };
+    let gap = part_across_the_seam(
+        || adhesive_table(AdhesionModel::Capillary, extra),
+        1.0,
+        2e-7,
+        1e-7,
+    );
+    // Within one step's travel (v Δt = 2e-7 m) below s_c.
+    assert!(gap < 1e-3 && gap > 1e-3 - 3e-7, "parted at gap {gap}");
 }
