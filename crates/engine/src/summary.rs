@@ -19,7 +19,9 @@ pub struct StepSummary {
     pub kinetic_energy: f64,
     /// Rotational kinetic energy Σ ½ I ω² (J).
     pub rotational_energy: f64,
-    /// Elastic energy in the contact springs Σ ½ k_n δ² + ½ F_s²/k_s (J).
+    /// Elastic energy in the contact springs Σ ½ k_n δ² + ½ F_s²/k_s (J); with the other
+    /// contact models their springs' energies and the adhesive forces' potential (docs/model.md,
+    /// "Contact models").
     pub elastic_energy: f64,
     /// Gravitational potential energy −Σ m g·x (J), zero at the origin.
     pub potential_energy: f64,

@@ -212,3 +212,75 @@ fn a_disc_hangs_by_dmt_adhesion_below_the_pull_off_force_and_falls_above() {
     assert!(hanging(0.95 * g_c) < 1e-5);
     assert!(hanging(1.05 * g_c) > 1e-3);
 }
+
+/// The normal force (N) and the energy the summary counts (J) of a bonded contact at overlap
+/// `delta` (m), quasi-statically (no damping, no tangential spring).
+fn force_and_energy(t: &MaterialTable, delta: f64) -> (f64, f64) {
+    let (pc, pm) = (t.pair(0, 0), t.pair_model(0, 0));
+    let mut h = ModelState {
+        slots: [0.0, 0.0, 1.0, 0.0], // bonded (JKR, capillary)
+        torque: 0.0,
+    };
+    let mut f_s = 0.0;
+    let f = model_law(pc, pm, &kin(delta), &BODIES, false, 1e-6, &mut f_s, &mut h).unwrap();
+    (f.normal, f.elastic)
+}
+
+#[test]
+fn the_summary_counts_the_adhesive_potential_whose_slope_is_the_force() {
+    // dU/dδ = F (compression positive) along the whole bonded range, by central differences:
+    // the energy is the potential of the force, adhesion included, so that the summary's total
+    // energy is conserved by an undamped adhesive contact (leaving out −F_adh δ, or the
+    // bridge's work across the gap, breaks this by the whole adhesive force).
+    let jkr = table(NormalModel::Hertz, AdhesionModel::Jkr);
+    let d_c = jkr_pulloff_overlap(jkr.pair_model(0, 0), R);
+    let s_c = table(NormalModel::Linear, AdhesionModel::Capillary)
+        .pair_model(0, 0)
+        .rupture_distance();
+    let cases = [
+        (
+            NormalModel::Hertz,
+            AdhesionModel::Dmt,
+            vec![1e-7, 1e-6, 1e-5],
+        ),
+        (
+            NormalModel::Hertz,
+            AdhesionModel::Jkr,
+            vec![1e-6, 1e-7, 0.5 * d_c, 0.9 * d_c],
+        ),
+        (
+            NormalModel::Linear,
+            AdhesionModel::Capillary,
+            vec![1e-6, -1e-5, -0.5 * s_c],
+        ),
+    ];
+    for (normal, adhesion, deltas) in cases {
+        let t = table(normal, adhesion);
+        for d in deltas {
+            let h = 1e-4 * d.abs();
+            let (f, _) = force_and_energy(&t, d);
+            let slope = (force_and_energy(&t, d + h).1 - force_and_energy(&t, d - h).1) / (2.0 * h);
+            assert!(
+                (slope - f).abs() < 1e-4 * f.abs(),
+                "{adhesion:?} at δ = {d}: dU/dδ {slope} vs F {f}"
+            );
+        }
+    }
+    // The bridge's potential vanishes at its rupture distance (no jump when it breaks).
+    let t = table(NormalModel::Linear, AdhesionModel::Capillary);
+    let u0 = force_and_energy(&t, 0.0).1;
+    let u_end = force_and_energy(&t, -(1.0 - 1e-9) * s_c).1;
+    assert!(
+        u0 < 0.0 && u_end.abs() < 1e-6 * u0.abs(),
+        "U(0) {u0}, U(s_c) {u_end}"
+    );
+    // JKR: a contact releases 0.3 E* c² a₀² as it forms at δ = 0 and loses 0.2 E* c² a_c² as it
+    // breaks at pull-off; both are losses, so the total energy never rises at these events.
+    let u = |d: f64| force_and_energy(&jkr, d).1;
+    assert!(
+        u(0.0) < 0.0 && u(0.999 * d_c) > 0.0,
+        "{} {}",
+        u(0.0),
+        u(0.999 * d_c)
+    );
+}

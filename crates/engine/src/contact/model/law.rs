@@ -38,8 +38,8 @@ pub struct ModelForce {
     pub tangential: f64,
     /// Pure (rolling) torque on the first body (N·m); the second gets −torque.
     pub torque: f64,
-    /// Energy stored in the contact's springs (J): normal (without adhesion), tangential and
-    /// rolling.
+    /// Energy stored in the contact (J): its normal spring with the adhesive force's potential
+    /// ([`adhesion_energy`], [`jkr_energy`]), its tangential and rolling springs.
     pub elastic: f64,
 }
 
@@ -93,6 +93,40 @@ pub fn capillary_force(pm: &PairModel, r_eff: f64, gap: f64) -> f64 {
     let r = 2.0 * r_eff;
     let s = 0.5 * gap.max(0.0) * (r / pm.volume).sqrt();
     2.0 * PI * r * pm.tension * pm.angle.cos() / (1.0 + 2.1 * s + 10.0 * s * s)
+}
+
+/// The potential of the adhesive force (J, zero for bodies apart), for the summary's energy:
+/// −F_adh δ for DMT (a constant pull while touching); for a liquid bridge −F₀ max(δ, 0) minus the
+/// work of its force from the gap max(−δ, 0) to rupture at s_c, ∫ F ds =
+/// (F₀/k) [G(k s_c) − G(k s)] with k = ½√(R/V) and G(u) = (2/√Δ) atan((20u + 2.1)/√Δ),
+/// Δ = 40 − 2.1² (Willett's force integrated); 0 otherwise (JKR's is in [`jkr_energy`]).
+pub fn adhesion_energy(pm: &PairModel, adhesion: AdhesionModel, r_eff: f64, delta: f64) -> f64 {
+    match adhesion {
+        AdhesionModel::Dmt => -4.0 * PI * pm.gamma * r_eff * delta.max(0.0),
+        AdhesionModel::Capillary => {
+            let f0 = capillary_force(pm, r_eff, 0.0);
+            let k = 0.5 * (2.0 * r_eff / pm.volume).sqrt();
+            let root = (40.0f64 - 2.1 * 2.1).sqrt();
+            let g = |u: f64| 2.0 / root * ((20.0 * u + 2.1) / root).atan();
+            let s = (-delta).max(0.0).min(pm.rupture_distance());
+            let work = f0 / k * (g(k * pm.rupture_distance()) - g(k * s));
+            -f0 * delta.max(0.0) - work
+        }
+        _ => 0.0,
+    }
+}
+
+/// The potential of a JKR contact of radius `a` (m), elastic and adhesive together (J): the
+/// integral of its force F = 4E*a³/(3R*) − 2E* c a^{3/2} along δ(a) = a²/R* − c√a from a = 0,
+/// U = 8E*a⁵/(15R*²) − (4/3) E* c a^{7/2}/R* + ½E* c² a², c = 2√(πγ/E*). At the JKR radius of
+/// δ = 0 it is −0.3 E* c² a₀² (the energy a contact releases as it forms), at pull-off
+/// +0.2 E* c² a_c² (what it loses as it breaks).
+pub fn jkr_energy(pm: &PairModel, r_eff: f64, a: f64) -> f64 {
+    let c = 2.0 * (PI * pm.gamma / pm.e_star).sqrt();
+    let e = pm.e_star;
+    let a2 = a * a;
+    8.0 * e * a2 * a2 * a / (15.0 * r_eff * r_eff) - 4.0 / 3.0 * e * c * a2 * a.sqrt() * a / r_eff
+        + 0.5 * e * c * c * a2
 }
 
 /// Applies the pair's model (`pc`: its linear coefficients, friction and cohesion; `pm`: its
@@ -281,6 +315,7 @@ pub fn model_law_for<const CODE: u8>(
         h.slots[SLOT_RADIUS] = 0.0;
         h.slots[SLOT_ROLLING] = 0.0;
         h.torque = 0.0;
+        out.elastic = adhesion_energy(pm, choice.adhesion, r, delta);
         return Some(out);
     }
     // Tangential spring.
@@ -305,10 +340,11 @@ pub fn model_law_for<const CODE: u8>(
         *f_s = trial;
         out.tangential = trial + c_t * k.v_s;
     }
-    let normal_energy = match choice.normal {
-        NormalModel::Linear => 0.5 * f_e * delta,
-        NormalModel::Hertz => 0.4 * f_e * delta,
-    };
+    let normal_energy = match (choice.normal, choice.adhesion) {
+        (_, AdhesionModel::Jkr) => jkr_energy(pm, r, a),
+        (NormalModel::Linear, _) => 0.5 * f_e * delta,
+        (NormalModel::Hertz, _) => 0.4 * f_e * delta,
+    } + adhesion_energy(pm, choice.adhesion, r, delta);
     out.elastic = normal_energy
         + if k_t > 0.0 {
             0.5 * *f_s * *f_s / k_t
