@@ -60,6 +60,9 @@ pub(crate) struct LaneLaw {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl")]
 #[allow(clippy::too_many_arguments)]
+// Kept out of line: inlined into the sweep's group loop, the `HELD` compilation ran 11 % slower
+// (`bench/held`, lanes always), and the open-box cases gained nothing (2026-12-15).
+#[inline(never)]
 pub(crate) fn pairs<const HELD: bool>(
     law: &LaneLaw,
     held: (&LaneLaw, u32),
