@@ -46,6 +46,8 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 mod edit;
+mod part;
+pub use part::{Kinematics, CHUNK_DISCS};
 
 /// Below this many chunks the sweep runs on the calling thread: waking the pool costs more than
 /// it saves (measured: the paper's 1692-disc collapse ran 14 % slower on 2 threads). The
@@ -837,7 +839,9 @@ impl World {
         }
     }
 
-    fn update_broad_phase(&mut self) -> Result<(), EngineError> {
+    /// Whether this step's broad phase rebuilds the lists: the disc set changed, the paper's
+    /// linked list (every step), or a disc or a wall moved more than skin/2 since the last build.
+    fn lists_stale(&self) -> bool {
         // The skin of the last build (the default skin scans the radii, so only at a build).
         let half2 = 0.25 * self.build_skin * self.build_skin;
         let linked = matches!(self.params.broad_phase, BroadPhase::LinkedList);
@@ -869,9 +873,14 @@ impl World {
             }
             _ => self.max_disp2 > half2,
         };
-        if !(self.needs_rebuild || linked || moved || walls_moved) {
+        self.needs_rebuild || linked || moved || walls_moved
+    }
+
+    fn update_broad_phase(&mut self) -> Result<(), EngineError> {
+        if !self.lists_stale() {
             return Ok(());
         }
+        let linked = matches!(self.params.broad_phase, BroadPhase::LinkedList);
         let method = if linked {
             CellMethod::LinkedList
         } else {

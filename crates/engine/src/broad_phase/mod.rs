@@ -57,6 +57,13 @@ impl CellLayout {
     /// grows when the box would need more than about four cells per disc (a disc far away
     /// must not allocate a huge grid). Returns `None` if a position is not finite.
     pub fn covering(positions: &[Vec2], min_cell: f64) -> Option<Self> {
+        let (lo, hi) = Self::bounds(positions);
+        Self::covering_box(lo, hi, positions.len(), min_cell)
+    }
+
+    /// The componentwise least and greatest of `positions` (m), both zero when there are none:
+    /// the box [`CellLayout::covering`] lays its cells over.
+    pub fn bounds(positions: &[Vec2]) -> (Vec2, Vec2) {
         let mut lo = Vec2::splat(f64::INFINITY);
         let mut hi = Vec2::splat(f64::NEG_INFINITY);
         for &p in positions {
@@ -64,14 +71,20 @@ impl CellLayout {
             hi = hi.max(p);
         }
         if positions.is_empty() {
-            lo = Vec2::ZERO;
-            hi = Vec2::ZERO;
+            return (Vec2::ZERO, Vec2::ZERO);
         }
+        (lo, hi)
+    }
+
+    /// [`CellLayout::covering`] for `n` discs spanning the box `lo`–`hi` (m): the same layout
+    /// from the box alone, so that the ranks of a distributed run, each holding a part of the
+    /// discs, lay the serial run's cells from the reduced box and count.
+    pub fn covering_box(lo: Vec2, hi: Vec2, n: usize, min_cell: f64) -> Option<Self> {
         if !(lo.is_finite() && hi.is_finite() && min_cell.is_finite() && min_cell > 0.0) {
             return None;
         }
         let size = hi - lo;
-        let max_cells = 4 * positions.len() + 64;
+        let max_cells = 4 * n + 64;
         let mut cell = min_cell;
         loop {
             // `as usize` saturates for huge values; the sum must not overflow either.

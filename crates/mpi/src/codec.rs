@@ -1,0 +1,438 @@
+//! Discs and their contact history as bytes, for migration, ghosts and gathering.
+//!
+//! A disc record is its serial index (`gid`), its whole state, its position at the last build,
+//! and its rows of the candidate lists: the disc–disc pairs it heads (partners by gid) and its
+//! disc–wall candidates, each with its history. Little-endian throughout.
+
+use dem2d_engine::contact::store::{ContactState, PairList, WallContactList};
+use dem2d_engine::{DiscKind, ModelState, Particles, Vec2, World};
+
+/// Writes little-endian values into a byte buffer.
+pub struct Writer<'a>(pub &'a mut Vec<u8>);
+
+impl Writer<'_> {
+    /// A u64.
+    pub fn u64(&mut self, x: u64) {
+        self.0.extend_from_slice(&x.to_le_bytes());
+    }
+    /// An f64 by its bits.
+    pub fn f64(&mut self, x: f64) {
+        self.u64(x.to_bits());
+    }
+    /// A 2-vector.
+    pub fn vec2(&mut self, v: Vec2) {
+        self.f64(v.x);
+        self.f64(v.y);
+    }
+}
+
+/// Reads what a [`Writer`] wrote, in the same order.
+pub struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    /// Reads `bytes` from the start.
+    pub fn new(bytes: &'a [u8]) -> Self {
+        Self { bytes, at: 0 }
+    }
+    /// Whether everything was read.
+    pub fn done(&self) -> bool {
+        self.at >= self.bytes.len()
+    }
+    /// A u64 (0 past the end: a message is read only as far as it was written).
+    pub fn u64(&mut self) -> u64 {
+        let end = (self.at + 8).min(self.bytes.len());
+        let mut b = [0u8; 8];
+        b[..end - self.at].copy_from_slice(&self.bytes[self.at..end]);
+        self.at += 8;
+        u64::from_le_bytes(b)
+    }
+    /// An f64.
+    pub fn f64(&mut self) -> f64 {
+        f64::from_bits(self.u64())
+    }
+    /// A 2-vector.
+    pub fn vec2(&mut self) -> Vec2 {
+        let x = self.f64();
+        Vec2::new(x, self.f64())
+    }
+}
+
+/// One disc of a record set.
+#[derive(Debug, Clone, Copy)]
+pub struct DiscRec {
+    /// Index in the serial run's arrays.
+    pub gid: u64,
+    /// Whether the receiving rank owns it (else it is a ghost there).
+    pub owned: bool,
+    /// Stable id.
+    pub id: u32,
+    /// Position (m), velocity (m/s), angle (rad), spin (rad/s).
+    pub x: Vec2,
+    /// Velocity (m/s).
+    pub v: Vec2,
+    /// Angle (rad).
+    pub theta: f64,
+    /// Spin (rad/s).
+    pub omega: f64,
+    /// Radius (m).
+    pub radius: f64,
+    /// Mass (kg).
+    pub mass: f64,
+    /// 1/m (1/kg).
+    pub inv_mass: f64,
+    /// 1/I (1/(kg m²)).
+    pub inv_inertia: f64,
+    /// Material index.
+    pub material: u16,
+    /// Free, fixed or driven.
+    pub kind: DiscKind,
+    /// Position at the last build (m).
+    pub x_build: Vec2,
+}
+
+/// A disc–disc candidate by the gids of its two discs, with its history.
+#[derive(Debug, Clone, Copy)]
+pub struct PairRec {
+    /// The two discs (gids).
+    pub a: u64,
+    /// Second disc.
+    pub b: u64,
+    /// Tangential spring (N).
+    pub f_s: f64,
+    /// Normal spring (N), incremental mode.
+    pub f_n: f64,
+    /// History slots of the general models.
+    pub model: ModelState,
+}
+
+/// A disc–wall candidate by disc gid, with its history.
+#[derive(Debug, Clone, Copy)]
+pub struct WallRec {
+    /// Disc gid.
+    pub disc: u64,
+    /// Wall index.
+    pub wall: u16,
+    /// Tangential spring (N).
+    pub f_s: f64,
+    /// Normal spring (N), incremental mode.
+    pub f_n: f64,
+    /// Side of the wall.
+    pub side: i8,
+    /// History slots of the general models.
+    pub model: ModelState,
+}
+
+/// Discs with their candidates, as read from one or more messages.
+#[derive(Debug, Default)]
+pub struct Records {
+    /// Discs.
+    pub discs: Vec<DiscRec>,
+    /// Disc–disc candidates.
+    pub pairs: Vec<PairRec>,
+    /// Disc–wall candidates.
+    pub walls: Vec<WallRec>,
+}
+
+fn model_slots(w: &mut Writer, m: &ModelState) {
+    for s in m.slots {
+        w.f64(s);
+    }
+    w.f64(m.torque);
+}
+
+fn read_model(r: &mut Reader) -> ModelState {
+    let mut m = ModelState::default();
+    for s in &mut m.slots {
+        *s = r.f64();
+    }
+    m.torque = r.f64();
+    m
+}
+
+/// Appends disc `i` of `world` (its serial index `gid[i]`) to `out`: its state, and its rows —
+/// every candidate when `all`, else only those with history (a rebuild finds the others).
+pub fn write_disc(out: &mut Vec<u8>, world: &World, gid: &[u64], i: usize, owned: bool, all: bool) {
+    let p = world.particles();
+    let mut w = Writer(out);
+    w.u64(gid[i]);
+    w.u64(owned as u64 | (p.id[i] as u64) << 1);
+    w.vec2(p.position[i]);
+    w.vec2(p.velocity[i]);
+    w.f64(p.theta[i]);
+    w.f64(p.omega[i]);
+    w.f64(p.radius[i]);
+    w.f64(p.mass[i]);
+    w.f64(p.inv_mass[i]);
+    w.f64(p.inv_inertia[i]);
+    w.u64(p.material[i] as u64);
+    match p.kind[i] {
+        DiscKind::Free => w.u64(0),
+        DiscKind::Fixed => w.u64(1),
+        DiscKind::Driven {
+            wall,
+            anchor,
+            theta0,
+        } => {
+            w.u64(2 | (wall as u64) << 8);
+            w.vec2(anchor);
+            w.f64(theta0);
+        }
+    }
+    let xb = world
+        .build_positions()
+        .get(i)
+        .copied()
+        .unwrap_or(p.position[i]);
+    w.vec2(xb);
+    let pairs = world.pairs();
+    let rows = if i < pairs.discs() {
+        pairs.row(i)
+    } else {
+        0..0
+    };
+    let h = Held(&pairs.state, &pairs.f_n, &pairs.model);
+    h.write(&mut w, rows, all, |q| gid[pairs.j[q] as usize]);
+    let wc = world.wall_contacts();
+    let rows = if i + 1 < wc.first.len() {
+        wc.first[i] as usize..wc.first[i + 1] as usize
+    } else {
+        0..0
+    };
+    let h = Held(&wc.state, &wc.f_n, &wc.model);
+    h.write(&mut w, rows, all, |q| {
+        wc.wall[q] as u64 | ((wc.side[q] as u8 as u64) << 16)
+    });
+}
+
+/// The history arrays of a candidate list, read: springs, normal springs (empty unless
+/// incremental), model slots (empty unless general).
+struct Held<'a>(&'a [ContactState], &'a [f64], &'a [ModelState]);
+
+impl Held<'_> {
+    fn has_history(&self, q: usize) -> bool {
+        let f_n = self.1.get(q).copied().unwrap_or(0.0);
+        let slots = self
+            .2
+            .get(q)
+            .is_some_and(|m| m.slots.iter().any(|&s| s != 0.0));
+        self.0[q].f_s != 0.0 || f_n != 0.0 || slots
+    }
+
+    /// Writes the candidates `rows` (all, or those with history): their count, then for each
+    /// `key(q)` and its history.
+    fn write(
+        &self,
+        w: &mut Writer,
+        rows: std::ops::Range<usize>,
+        all: bool,
+        key: impl Fn(usize) -> u64,
+    ) {
+        let chosen = || rows.clone().filter(|&q| all || self.has_history(q));
+        w.u64(chosen().count() as u64);
+        for q in chosen() {
+            w.u64(key(q));
+            w.f64(self.0[q].f_s);
+            w.f64(self.1.get(q).copied().unwrap_or(0.0));
+            model_slots(w, &self.2.get(q).copied().unwrap_or_default());
+        }
+    }
+}
+
+/// One candidate as [`Held::write`] wrote it: key, F_s, F_n, slots.
+fn read_entry(r: &mut Reader) -> (u64, f64, f64, ModelState) {
+    let key = r.u64();
+    let (f_s, f_n) = (r.f64(), r.f64());
+    (key, f_s, f_n, read_model(r))
+}
+
+/// Reads every disc record of `bytes` into `into`.
+pub fn read_discs(bytes: &[u8], into: &mut Records) {
+    let mut r = Reader::new(bytes);
+    while !r.done() {
+        let gid = r.u64();
+        let flags = r.u64();
+        let x = r.vec2();
+        let v = r.vec2();
+        let (theta, omega, radius) = (r.f64(), r.f64(), r.f64());
+        let (mass, inv_mass, inv_inertia) = (r.f64(), r.f64(), r.f64());
+        let material = r.u64() as u16;
+        let k = r.u64();
+        let kind = match k & 0xff {
+            0 => DiscKind::Free,
+            1 => DiscKind::Fixed,
+            _ => {
+                let anchor = r.vec2();
+                DiscKind::Driven {
+                    wall: (k >> 8) as u16,
+                    anchor,
+                    theta0: r.f64(),
+                }
+            }
+        };
+        let x_build = r.vec2();
+        into.discs.push(DiscRec {
+            gid,
+            owned: flags & 1 == 1,
+            id: (flags >> 1) as u32,
+            x,
+            v,
+            theta,
+            omega,
+            radius,
+            mass,
+            inv_mass,
+            inv_inertia,
+            material,
+            kind,
+            x_build,
+        });
+        for _ in 0..r.u64() {
+            let (b, f_s, f_n, model) = read_entry(&mut r);
+            let (a, model) = (gid, model);
+            into.pairs.push(PairRec {
+                a,
+                b,
+                f_s,
+                f_n,
+                model,
+            });
+        }
+        for _ in 0..r.u64() {
+            let (ws, f_s, f_n, model) = read_entry(&mut r);
+            let (wall, side) = (ws as u16, (ws >> 16) as u8 as i8);
+            let disc = gid;
+            into.walls.push(WallRec {
+                disc,
+                wall,
+                side,
+                f_s,
+                f_n,
+                model,
+            });
+        }
+    }
+}
+
+/// The history arrays of a candidate list: springs, normal springs, model slots.
+struct History<'a>(
+    &'a mut Vec<ContactState>,
+    &'a mut Vec<f64>,
+    &'a mut Vec<ModelState>,
+);
+
+impl History<'_> {
+    /// Appends one candidate's history (F_s, F_n, slots), F_n only if `incremental` and the
+    /// slots only if `general`.
+    fn push(self, (f_s, f_n, model): (f64, f64, ModelState), incremental: bool, general: bool) {
+        self.0.push(ContactState {
+            f_s,
+            ..ContactState::default()
+        });
+        if incremental {
+            self.1.push(f_n);
+        }
+        if general {
+            self.2.push(ModelState {
+                torque: 0.0,
+                ..model
+            });
+        }
+    }
+}
+
+/// Row counts (in `first[1..]`) to row offsets.
+fn running_sum(first: &mut [u32]) {
+    for k in 1..first.len() {
+        first[k] += first[k - 1];
+    }
+}
+
+/// The discs of `recs` in ascending gid order as arrays, with their candidate lists (pairs
+/// and wall candidates of discs not among them dropped), for [`World::replace_discs`] or a
+/// whole world's state: (particles, pairs, wall candidates, positions at the last build, gids,
+/// owned flags). `incremental` and `general` say which history the lists keep.
+pub fn assemble(
+    mut recs: Records,
+    incremental: bool,
+    general: bool,
+) -> (
+    Particles,
+    PairList,
+    WallContactList,
+    Vec<Vec2>,
+    Vec<u64>,
+    Vec<bool>,
+) {
+    recs.discs.sort_unstable_by_key(|d| d.gid);
+    let gid: Vec<u64> = recs.discs.iter().map(|d| d.gid).collect();
+    let index = |g: u64| gid.binary_search(&g).ok();
+    let mut p = Particles::default();
+    p.reserve_exact(recs.discs.len());
+    let mut x_build = Vec::with_capacity(recs.discs.len());
+    let mut owned = Vec::with_capacity(recs.discs.len());
+    for d in &recs.discs {
+        p.id.push(d.id);
+        p.position.push(d.x);
+        p.velocity.push(d.v);
+        p.theta.push(d.theta);
+        p.omega.push(d.omega);
+        p.radius.push(d.radius);
+        p.mass.push(d.mass);
+        p.inv_mass.push(d.inv_mass);
+        p.inv_inertia.push(d.inv_inertia);
+        p.material.push(d.material);
+        p.kind.push(d.kind);
+        x_build.push(d.x_build);
+        owned.push(d.owned);
+    }
+    let n = gid.len();
+    // Disc–disc candidates by local index, (lower, higher), sorted.
+    let mut pairs: Vec<(u32, u32, PairRec)> = recs
+        .pairs
+        .iter()
+        .filter_map(|e| {
+            let (a, b) = (index(e.a)?, index(e.b)?);
+            Some((a.min(b) as u32, a.max(b) as u32, *e))
+        })
+        .collect();
+    pairs.sort_unstable_by_key(|e| (e.0, e.1));
+    pairs.dedup_by_key(|e| (e.0, e.1));
+    let mut list = PairList {
+        incremental,
+        general,
+        ..PairList::default()
+    };
+    list.first = vec![0; n + 1];
+    for &(a, b, e) in &pairs {
+        list.first[a as usize + 1] += 1;
+        list.j.push(b);
+        let h = History(&mut list.state, &mut list.f_n, &mut list.model);
+        h.push((e.f_s, e.f_n, e.model), incremental, general);
+    }
+    running_sum(&mut list.first);
+    let mut walls: Vec<(u32, WallRec)> = recs
+        .walls
+        .iter()
+        .filter_map(|e| Some((index(e.disc)? as u32, *e)))
+        .collect();
+    walls.sort_unstable_by_key(|e| (e.0, e.1.wall));
+    let mut wl = WallContactList {
+        incremental,
+        general,
+        ..WallContactList::default()
+    };
+    wl.first = vec![0; n + 1];
+    for &(i, e) in &walls {
+        wl.first[i as usize + 1] += 1;
+        wl.wall.push(e.wall);
+        wl.disc.push(i);
+        wl.side.push(e.side);
+        let h = History(&mut wl.state, &mut wl.f_n, &mut wl.model);
+        h.push((e.f_s, e.f_n, e.model), incremental, general);
+    }
+    running_sum(&mut wl.first);
+    (p, list, wl, x_build, gid, owned)
+}

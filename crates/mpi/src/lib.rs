@@ -1,0 +1,557 @@
+//! # dem2d-mpi
+//!
+//! Domain decomposition of a dem2d world over ranks (MPI with the feature `mpi`, or threads
+//! in one process for tests), with results **bit-identical to the serial run** on any number
+//! of ranks. The design is written out in `docs/mpi.md`; in short:
+//!
+//! - Each rank holds a [`World`] of the discs it owns plus ghost copies of every disc within
+//!   reach of them, in ascending order of their index in the serial run's arrays (their
+//!   *gid*). Its neighbour lists, built over those discs with the serial cut-off, are the
+//!   serial lists restricted to them; the sweep sums each disc's forces in row order (earlier
+//!   rows first, then its own row), so an owned disc, all of whose partners are present, gets
+//!   exactly the serial sum and ends the step with the serial bits. Ghosts are stepped too but
+//!   their (incomplete) result is overwritten from their owners after every step.
+//! - Ownership: slabs of whole cell rows of the serial run's cell layout, the boundaries chosen
+//!   for equal disc counts at every reordering (every `reorder_interval` builds). Rows are
+//!   numbered in the serial cell order, so the discs a rank owns are a contiguous range of the
+//!   serial reordering and their new gids are an offset (the counts of the ranks before it)
+//!   plus their order on the rank.
+//! - Rebuilds happen at the serial steps: the skin test compares the largest displacement of
+//!   any owned disc over every rank. At a rebuild the discs move to their new owner and the
+//!   ghost sets are made anew, each disc carrying the history of the candidates it heads
+//!   (keyed by the pair of gids) from its previous owner, which had all of them.
+
+pub mod codec;
+pub mod comm;
+#[cfg(feature = "mpi")]
+pub mod mpi_comm;
+
+use codec::{assemble, read_discs, write_disc, Reader, Records, Writer};
+use comm::Comm;
+use dem2d_engine::broad_phase::CellLayout;
+use dem2d_engine::world::CHUNK_DISCS;
+use dem2d_engine::{BroadPhase, EngineError, Params, Vec2, World};
+
+/// One rank's part of a distributed world.
+pub struct Part<C: Comm> {
+    comm: C,
+    /// Owned discs and ghosts, in gid order.
+    world: World,
+    /// The whole world's parameters (the part's own pin the skin and turn reordering off).
+    params: Params,
+    /// Serial index of each local disc (ascending).
+    gid: Vec<u64>,
+    /// Whether this rank owns each local disc.
+    owned: Vec<bool>,
+    /// The cell layout rows are counted in, and the first row of each rank (len size + 1).
+    layout: CellLayout,
+    cuts: Vec<usize>,
+    /// Ghost rows on either side of a slab.
+    band: usize,
+    skin: f64,
+    r_max: f64,
+    n_global: usize,
+    held_global: usize,
+    /// Per rank: the local indices of owned discs it holds as ghosts, and of the ghosts it
+    /// owns here, both in gid order.
+    send: Vec<Vec<u32>>,
+    recv: Vec<Vec<u32>>,
+    sbuf: Vec<Vec<u8>>,
+    rbuf: Vec<Vec<u8>>,
+}
+
+/// What stops a distributed run.
+#[derive(Debug)]
+pub enum PartError {
+    /// The engine refused or diagnosed something on this rank.
+    Engine(EngineError),
+    /// Another rank failed in the same step.
+    Elsewhere,
+    /// What the decomposition does not support yet.
+    Unsupported(String),
+}
+
+impl std::fmt::Display for PartError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PartError::Engine(e) => write!(f, "{e}"),
+            PartError::Elsewhere => write!(f, "another rank stopped the run"),
+            PartError::Unsupported(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl std::error::Error for PartError {}
+
+impl From<EngineError> for PartError {
+    fn from(e: EngineError) -> Self {
+        PartError::Engine(e)
+    }
+}
+
+/// The steps `dem2d run` takes on a fresh run of `s` (`dem2d_driver::Run::complete`): to
+/// `time.end`, plus one when the last record fell before it (the step that records the state
+/// at `time.end`).
+pub fn run_steps(s: &dem2d_scenario::Scenario) -> u64 {
+    let steps = s.steps();
+    let (dt, interval) = (s.params.dt, s.output.interval);
+    let half = 0.5 * dt;
+    let (mut k_next, mut last_record) = (0u64, f64::NEG_INFINITY);
+    for n in 0..steps {
+        let t = n as f64 * dt;
+        if t + half >= k_next as f64 * interval {
+            last_record = t;
+            while k_next as f64 * interval <= t + half {
+                k_next += 1;
+            }
+        }
+    }
+    steps + u64::from(last_record + half < s.end_time)
+}
+
+/// Why a world cannot be distributed yet, if it cannot.
+pub fn unsupported(w: &World) -> Option<String> {
+    let p = w.params();
+    let why = if w.boundary().is_some() {
+        "periodic boundaries"
+    } else if w.sources().next().is_some() {
+        "sources"
+    } else if !w.sinks().is_empty() {
+        "sinks"
+    } else if w
+        .walls()
+        .walls
+        .iter()
+        .any(|x| matches!(x.motion, dem2d_engine::WallMotion::Servo(_)))
+    {
+        "servo walls (their force must be summed in the serial order)"
+    } else if w.particles().held() > 0
+        && (p.reorder_interval == 0 || matches!(p.broad_phase, BroadPhase::LinkedList))
+    {
+        "held discs without reordering by cell"
+    } else if w.has_external_forces() {
+        "external forces"
+    } else {
+        return None;
+    };
+    Some(format!(
+        "the domain decomposition does not support {why} yet (docs/mpi.md, \"What is missing\"); \
+         run it without mpirun"
+    ))
+}
+
+/// The rank owning row `row`: the last r with cuts[r] ≤ row.
+fn owner_of(cuts: &[usize], row: usize) -> usize {
+    let r = cuts.partition_point(|&c| c <= row);
+    r.saturating_sub(1).min(cuts.len() - 2)
+}
+
+/// Slab boundaries over `counts` (discs per row) for `ranks` ranks: rank r starts at the first
+/// row where the running count reaches r/ranks of the total.
+fn choose_cuts(counts: &[f64], ranks: usize) -> Vec<usize> {
+    let total: f64 = counts.iter().sum();
+    let mut cuts = vec![0usize; ranks + 1];
+    cuts[ranks] = counts.len();
+    let mut run = 0.0;
+    let mut r = 1;
+    for (row, &c) in counts.iter().enumerate() {
+        while r < ranks && run >= total * r as f64 / ranks as f64 {
+            cuts[r] = row;
+            r += 1;
+        }
+        run += c;
+    }
+    while r < ranks {
+        cuts[r] = counts.len();
+        r += 1;
+    }
+    cuts
+}
+
+impl<C: Comm> Part<C> {
+    /// Splits `full`, the whole world as every rank built it (from the scenario or a
+    /// checkpoint, identically), keeping this rank's part. Fails on what is not supported yet
+    /// ([`unsupported`]).
+    pub fn new(comm: C, mut full: World) -> Result<Self, PartError> {
+        if let Some(why) = unsupported(&full) {
+            return Err(PartError::Unsupported(why));
+        }
+        let params = full.params().clone();
+        let skin = full.make_part();
+        let p = full.particles();
+        let n = p.len();
+        let r_max = p.max_radius();
+        let held_global = p.held();
+        let gid: Vec<u64> = (0..n as u64).collect();
+        // Ownership by the positions of the last build: the candidates were found there.
+        let xb = full.build_positions().to_vec();
+        let (lo, hi) = CellLayout::bounds(&xb);
+        let layout = Self::layout_for(lo, hi, n, r_max, skin)?;
+        let mut counts = vec![0.0; layout.ny];
+        for x in &xb {
+            counts[layout.coords(*x).1] += 1.0;
+        }
+        let cuts = choose_cuts(&counts, comm.size());
+        let size = comm.size();
+        let mut part = Part {
+            comm,
+            world: full,
+            params,
+            gid,
+            owned: vec![true; n],
+            layout,
+            cuts,
+            band: 0,
+            skin,
+            r_max,
+            n_global: n,
+            held_global,
+            send: vec![Vec::new(); size],
+            recv: vec![Vec::new(); size],
+            sbuf: vec![Vec::new(); size],
+            rbuf: vec![Vec::new(); size],
+        };
+        part.band = part.band_rows();
+        // Keep this rank's discs: the records it would receive from itself.
+        let me = part.comm.rank();
+        let mut bytes = Vec::new();
+        for (i, &x) in xb.iter().enumerate() {
+            let (owner, lo_r, hi_r) = part.holders(x);
+            if (lo_r..=hi_r).contains(&me) {
+                write_disc(&mut bytes, &part.world, &part.gid, i, owner == me, true);
+            }
+        }
+        let mut recs = Records::default();
+        read_discs(&bytes, &mut recs);
+        part.install(recs, None, true)?;
+        Ok(part)
+    }
+
+    fn layout_for(
+        lo: Vec2,
+        hi: Vec2,
+        n: usize,
+        r_max: f64,
+        skin: f64,
+    ) -> Result<CellLayout, PartError> {
+        // As the serial reordering lays its cells (NeighborBuilder::cell_order).
+        CellLayout::covering_box(lo, hi, n, (2.0 * r_max + skin).max(f64::MIN_POSITIVE))
+            .ok_or_else(|| PartError::Unsupported("a disc position is not finite".into()))
+    }
+
+    /// Ghost rows on each side of a slab: every candidate partner of an owned disc (within
+    /// 2 R_max + skin of it at the build) lies within this many rows, with one row to spare
+    /// for rounding at row boundaries.
+    fn band_rows(&self) -> usize {
+        let reach = 2.0 * self.r_max + self.skin;
+        (reach / self.layout.cell).floor() as usize + 1
+    }
+
+    /// The owner of a disc at `x`, and the range of ranks that hold it (owner or ghost).
+    fn holders(&self, x: Vec2) -> (usize, usize, usize) {
+        let row = self.layout.coords(x).1;
+        let owner = owner_of(&self.cuts, row);
+        let size = self.cuts.len() - 1;
+        let (mut lo, mut hi) = (owner, owner);
+        while lo > 0 && row < self.cuts[lo] + self.band {
+            lo -= 1;
+        }
+        while hi + 1 < size && row + self.band >= self.cuts[hi + 1] {
+            hi += 1;
+        }
+        (owner, lo, hi)
+    }
+
+    /// Makes the local world from `recs` (this rank's discs, owned and ghosts), renumbered
+    /// first by `renumber` (old gid → new gid, sorted by old gid) if given; sets the ghost
+    /// exchange lists. `split`: a part cut from the whole world (whose lists hold until the
+    /// serial run's next build; holders by the positions of the last build), else a part made
+    /// at a rebuild (holders by the present positions, which the build is about to take).
+    fn install(
+        &mut self,
+        mut recs: Records,
+        renumber: Option<&[(u64, u64)]>,
+        split: bool,
+    ) -> Result<(), PartError> {
+        if let Some(map) = renumber {
+            let new = |g: u64| {
+                map.binary_search_by_key(&g, |e| e.0)
+                    .map_or(u64::MAX, |k| map[k].1)
+            };
+            for d in &mut recs.discs {
+                d.gid = new(d.gid);
+            }
+            for e in &mut recs.pairs {
+                (e.a, e.b) = (new(e.a), new(e.b));
+            }
+            for e in &mut recs.walls {
+                e.disc = new(e.disc);
+            }
+        }
+        let (inc, gen) = (self.world.pairs().incremental, self.world.pairs().general);
+        let (p, pairs, walls, x_build, gid, owned) = assemble(recs, inc, gen);
+        if gid.last() == Some(&u64::MAX) {
+            return Err(PartError::Unsupported(
+                "a ghost disc got no new number at a reordering (internal error)".into(),
+            ));
+        }
+        for s in &mut self.send {
+            s.clear();
+        }
+        for r in &mut self.recv {
+            r.clear();
+        }
+        let me = self.comm.rank();
+        let at = if split { &x_build } else { &p.position };
+        for (i, &x) in at.iter().enumerate() {
+            let (owner, lo, hi) = self.holders(x);
+            if owned[i] {
+                for d in (lo..=hi).filter(|&d| d != me) {
+                    self.send[d].push(i as u32);
+                }
+            } else {
+                self.recv[owner].push(i as u32);
+            }
+        }
+        self.world.replace_discs(p, pairs, walls, x_build, !split)?;
+        self.gid = gid;
+        self.owned = owned;
+        Ok(())
+    }
+
+    /// The local world (owned discs and ghosts).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The communicator.
+    pub fn comm(&self) -> &C {
+        &self.comm
+    }
+
+    /// Number of discs this rank owns.
+    pub fn owned_count(&self) -> usize {
+        self.owned.iter().filter(|&&o| o).count()
+    }
+
+    /// The serial index of each local disc and whether it is owned here.
+    pub fn local_discs(&self) -> (&[u64], &[bool]) {
+        (&self.gid, &self.owned)
+    }
+
+    /// Disc–disc contacts (overlapping now) between a disc owned here and a ghost (owned by
+    /// another rank): the contacts whose forces cross a slab boundary.
+    pub fn boundary_contacts(&self) -> usize {
+        let (pairs, p) = (self.world.pairs(), self.world.particles());
+        (0..pairs.discs())
+            .flat_map(|i| pairs.row(i).map(move |q| (i, pairs.j[q] as usize)))
+            .filter(|&(i, j)| {
+                let reach = p.radius[i] + p.radius[j];
+                self.owned[i] != self.owned[j]
+                    && (p.position[j] - p.position[i]).length_squared() < reach * reach
+            })
+            .count()
+    }
+
+    /// Advances one step on every rank (a collective call). An error on any rank is reported
+    /// on every rank (there as [`PartError::Elsewhere`]).
+    pub fn step(&mut self) -> Result<(), PartError> {
+        if self.world.rebuild_due() {
+            let interval = self.params.reorder_interval as u64;
+            let linked = matches!(self.params.broad_phase, BroadPhase::LinkedList);
+            let reorder = !linked
+                && interval > 0
+                && self.world.builds().is_multiple_of(interval)
+                && self.n_global > CHUNK_DISCS;
+            self.redistribute(reorder)?;
+        }
+        let result = self.world.step();
+        let mut d2 = 0.0f64;
+        {
+            let p = self.world.particles();
+            let xb = self.world.build_positions();
+            for i in (0..p.len()).filter(|&i| self.owned[i]) {
+                d2 = d2.max((p.position[i] - xb[i]).length_squared());
+            }
+        }
+        let mut m = [d2, result.is_err() as u8 as f64];
+        self.comm.all_max(&mut m);
+        result?;
+        if m[1] > 0.0 {
+            return Err(PartError::Elsewhere);
+        }
+        self.refresh_ghosts();
+        self.world.set_max_displacement2(m[0]);
+        Ok(())
+    }
+
+    /// Sends every owned disc's kinematics to the ranks holding it as a ghost.
+    fn refresh_ghosts(&mut self) {
+        let p = self.world.particles();
+        for (d, list) in self.send.iter().enumerate() {
+            let buf = &mut self.sbuf[d];
+            buf.clear();
+            let mut w = Writer(buf);
+            for &i in list {
+                let i = i as usize;
+                w.vec2(p.position[i]);
+                w.vec2(p.velocity[i]);
+                w.f64(p.theta[i]);
+                w.f64(p.omega[i]);
+            }
+        }
+        self.comm.exchange(&self.sbuf, &mut self.rbuf);
+        let k = self.world.kinematics_mut();
+        for (s, list) in self.recv.iter().enumerate() {
+            let mut r = Reader::new(&self.rbuf[s]);
+            for &i in list {
+                let i = i as usize;
+                k.position[i] = r.vec2();
+                k.velocity[i] = r.vec2();
+                k.theta[i] = r.f64();
+                k.omega[i] = r.f64();
+            }
+        }
+    }
+
+    /// At a rebuild: new slabs (at a reordering), discs to their new owners and ghosts to the
+    /// ranks within reach, each with the history of the candidates it heads; at a reordering
+    /// the serial renumbering by cell.
+    fn redistribute(&mut self, reorder: bool) -> Result<(), PartError> {
+        let size = self.comm.size();
+        let me = self.comm.rank();
+        let positions = self.world.particles().position.clone();
+        if reorder {
+            // The serial layout: the box of every position, the whole count.
+            let mut b = [f64::NEG_INFINITY; 4];
+            for (_, x) in positions.iter().enumerate().filter(|(i, _)| self.owned[*i]) {
+                b = [b[0].max(-x.x), b[1].max(-x.y), b[2].max(x.x), b[3].max(x.y)];
+            }
+            self.comm.all_max(&mut b);
+            let (lo, hi) = (Vec2::new(-b[0], -b[1]), Vec2::new(b[2], b[3]));
+            self.layout = Self::layout_for(lo, hi, self.n_global, self.r_max, self.skin)?;
+            let mut counts = vec![0.0; self.layout.ny];
+            for (i, x) in positions.iter().enumerate() {
+                if self.owned[i] {
+                    counts[self.layout.coords(*x).1] += 1.0;
+                }
+            }
+            self.comm.all_sum(&mut counts);
+            self.cuts = choose_cuts(&counts, size);
+            self.band = self.band_rows();
+        }
+        for b in &mut self.sbuf {
+            b.clear();
+        }
+        for (i, &x) in positions.iter().enumerate() {
+            if !self.owned[i] {
+                continue;
+            }
+            let (owner, lo, hi) = self.holders(x);
+            for d in lo..=hi {
+                write_disc(
+                    &mut self.sbuf[d],
+                    &self.world,
+                    &self.gid,
+                    i,
+                    d == owner,
+                    false,
+                );
+            }
+        }
+        self.comm.exchange(&self.sbuf, &mut self.rbuf);
+        let mut recs = Records::default();
+        for s in 0..size {
+            read_discs(&self.rbuf[s], &mut recs);
+        }
+        if !reorder {
+            return self.install(recs, None, false);
+        }
+        // The serial reordering: by cell (row-major), within a cell by old index, held discs
+        // after every free one. This rank's owned discs are a contiguous run of it.
+        let held_last = self.held_global > 0;
+        let key = |d: &codec::DiscRec| {
+            let cell = self.layout.index(d.x) as u64;
+            (held_last && d.kind.is_held(), cell, d.gid)
+        };
+        let mut mine: Vec<(bool, u64, u64)> =
+            recs.discs.iter().filter(|d| d.owned).map(key).collect();
+        mine.sort_unstable();
+        let held_here = mine.iter().filter(|k| k.0).count();
+        let mut counts = vec![0.0; 2 * size];
+        counts[2 * me] = (mine.len() - held_here) as f64;
+        counts[2 * me + 1] = held_here as f64;
+        self.comm.all_sum(&mut counts);
+        let free_total: f64 = (0..size).map(|r| counts[2 * r]).sum();
+        let free_before: f64 = (0..me).map(|r| counts[2 * r]).sum();
+        let held_before: f64 = (0..me).map(|r| counts[2 * r + 1]).sum();
+        let (mut next_free, mut next_held) =
+            (free_before as u64, (free_total + held_before) as u64);
+        let mut map: Vec<(u64, u64)> = Vec::with_capacity(recs.discs.len());
+        for k in &mine {
+            let slot = if k.0 { &mut next_held } else { &mut next_free };
+            map.push((k.2, *slot));
+            *slot += 1;
+        }
+        // The ghosts' new numbers from their owners, along the ghost lists of the new slabs.
+        for b in &mut self.sbuf {
+            b.clear();
+        }
+        map.sort_unstable();
+        let owned_recs: Vec<(u64, Vec2)> = recs
+            .discs
+            .iter()
+            .filter(|d| d.owned)
+            .map(|d| (d.gid, d.x))
+            .collect();
+        for &(g, x) in &owned_recs {
+            let (_, lo, hi) = self.holders(x);
+            let ng = map
+                .binary_search_by_key(&g, |e| e.0)
+                .map_or(u64::MAX, |k| map[k].1);
+            for d in (lo..=hi).filter(|&d| d != me) {
+                let mut w = Writer(&mut self.sbuf[d]);
+                w.u64(g);
+                w.u64(ng);
+            }
+        }
+        self.comm.exchange(&self.sbuf, &mut self.rbuf);
+        for s in 0..size {
+            let mut r = Reader::new(&self.rbuf[s]);
+            while !r.done() {
+                let g = r.u64();
+                map.push((g, r.u64()));
+            }
+        }
+        map.sort_unstable();
+        self.install(recs, Some(&map), false)
+    }
+
+    /// The whole world, gathered on rank 0 in the serial order (`None` on the other ranks; a
+    /// collective call): the state a serial run would hold, for its hash and checkpoints.
+    pub fn gather(&mut self) -> Result<Option<World>, PartError> {
+        for b in &mut self.sbuf {
+            b.clear();
+        }
+        for i in (0..self.gid.len()).filter(|&i| self.owned[i]) {
+            write_disc(&mut self.sbuf[0], &self.world, &self.gid, i, true, true);
+        }
+        self.comm.exchange(&self.sbuf, &mut self.rbuf);
+        if self.comm.rank() != 0 {
+            return Ok(None);
+        }
+        let mut recs = Records::default();
+        for b in &self.rbuf {
+            read_discs(b, &mut recs);
+        }
+        let (inc, gen) = (self.world.pairs().incremental, self.world.pairs().general);
+        let (p, pairs, walls, x_build, _, _) = assemble(recs, inc, gen);
+        let mut state = self.world.to_state();
+        state.params = self.params.clone();
+        state.particles = p;
+        state.pairs = pairs;
+        state.wall_contacts = walls;
+        state.x_build = x_build;
+        Ok(Some(World::from_state(state)?))
+    }
+}

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The MPI tests (docs/mpi.md): `dem2d-mpi` under mpirun on 1, 2, 3 and 4 ranks (3 and 4
+# oversubscribed on a 2-core machine) must print the state hash of the same steps run serially
+# (`--serial`), bit for bit, on the paper's collapse cut to 1 s and the settling bed of 1e5 discs.
+#
+#   bash scripts/mpi_test.sh [BIN]     (BIN: a dem2d-mpi built with --features mpi;
+#                                       default target/release/dem2d-mpi)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${1:-target/release/dem2d-mpi}
+[ -x "$bin" ] || { echo "$bin not found: cargo build --release -p dem2d-mpi --features mpi" >&2; exit 1; }
+command -v mpirun >/dev/null || { echo "mpirun not found: apt-get install openmpi-bin libopenmpi-dev" >&2; exit 1; }
+mpirun=(mpirun --oversubscribe)
+[ "$(id -u)" = 0 ] && mpirun+=(--allow-run-as-root)
+failed=0
+check() {
+    local name=$1; shift
+    local ref got np
+    ref=$("$bin" "$@" --serial | grep '^state-hash:')
+    echo "$name: serial $ref"
+    for np in 1 2 3 4; do
+        got=$("${mpirun[@]}" -np "$np" "$bin" "$@" | grep '^state-hash:' || true)
+        if [ "$got" = "$ref" ]; then
+            echo "$name: -np $np $got"
+        else
+            echo "$name: -np $np gave '${got:-no hash}', serial '$ref'" >&2
+            failed=1
+        fi
+    done
+}
+check "collapse to 1 s" run scenarios/collapse.toml --set time.end=1
+check "settling bed 1e5" bench --case settling --particles 100000
+exit $failed
