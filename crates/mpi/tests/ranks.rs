@@ -222,3 +222,27 @@ fn hot_gas_loses_and_duplicates_nothing() {
     });
     assert_eq!(whole.state_hash(), w.state_hash());
 }
+
+/// A run checkpointed on 3 ranks (the state gathered on rank 0, written as an ordinary
+/// checkpoint) and resumed from the file on 2 ranks ends in the straight serial run's state.
+/// Step 3001 falls between two neighbour-list builds, so the resumed parts start from the
+/// checkpoint's lists rather than a rebuild.
+#[test]
+fn checkpoint_on_3_ranks_resumes_on_2() {
+    let (first, second) = (3001, 2999);
+    let reference = serial(first + second, collapse);
+    let mid = split_run(3, first, collapse, |_, _| {});
+    let dir = std::env::temp_dir().join(format!("dem2d-mpi-ckpt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let file = dem2d_checkpoint::write_checkpoint(&dir, &mid, 1).expect("write");
+    let mut resumed = dem2d_checkpoint::load_world(&file, 1).expect("read");
+    assert!(
+        !resumed.rebuild_due(),
+        "the checkpoint should fall between builds"
+    );
+    let load = || dem2d_checkpoint::load_world(&file, 1).expect("read");
+    let whole = split_run(2, second, load, |_, _| {});
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(whole.step_count(), first + second);
+    assert_eq!(whole.state_hash(), reference.state_hash());
+}
