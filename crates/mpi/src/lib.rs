@@ -58,6 +58,19 @@ pub struct Part<C: Comm> {
     recv: Vec<Vec<u32>>,
     sbuf: Vec<Vec<u8>>,
     rbuf: Vec<Vec<u8>>,
+    /// Wall time spent redistributing at rebuilds and exchanging ghosts (s), for reports.
+    pub timing: Timing,
+}
+
+/// Where a part's time went outside the engine's step (wall seconds).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Timing {
+    /// Moving discs to their owners and ghosts at rebuilds (including renumbering).
+    pub redistribute: f64,
+    /// Exchanging ghost kinematics and the skin test's reduction, every step.
+    pub exchange: f64,
+    /// Rebuilds redistributed.
+    pub rebuilds: u64,
 }
 
 /// What stops a distributed run.
@@ -210,6 +223,7 @@ impl<C: Comm> Part<C> {
             recv: vec![Vec::new(); size],
             sbuf: vec![Vec::new(); size],
             rbuf: vec![Vec::new(); size],
+            timing: Timing::default(),
         };
         part.band = part.band_rows();
         // Keep this rank's discs: the records it would receive from itself.
@@ -363,17 +377,25 @@ impl<C: Comm> Part<C> {
                 && interval > 0
                 && self.world.builds().is_multiple_of(interval)
                 && self.n_global > CHUNK_DISCS;
+            let t0 = std::time::Instant::now();
             self.redistribute(reorder)?;
+            self.timing.redistribute += t0.elapsed().as_secs_f64();
+            self.timing.rebuilds += 1;
         }
         let result = self.world.step();
-        let mut d2 = 0.0f64;
-        {
-            let p = self.world.particles();
-            let xb = self.world.build_positions();
-            for i in (0..p.len()).filter(|&i| self.owned[i]) {
-                d2 = d2.max((p.position[i] - xb[i]).length_squared());
-            }
-        }
+        let t0 = std::time::Instant::now();
+        // The serial skin test compares the largest displacement of any disc with skin/2. The
+        // step's own maximum here covers the ghosts too, whose state is not yet their owners':
+        // it bounds the owned discs' maximum from above, so only when it is over skin/2 does
+        // the decision need the owned discs' exact maximum. Below, every rank's value is below
+        // skin/2 as the serial maximum is, and the next step rebuilds on every rank exactly
+        // when the serial run does (the value itself is recomputed by every step; `gather`
+        // sets the exact one for checkpoints).
+        let half2 = 0.25 * self.skin * self.skin;
+        let d2 = match self.world.max_displacement2() {
+            d2 if d2 > half2 => self.owned_max_displacement2(),
+            d2 => d2,
+        };
         let mut m = [d2, result.is_err() as u8 as f64];
         self.comm.all_max(&mut m);
         result?;
@@ -382,7 +404,20 @@ impl<C: Comm> Part<C> {
         }
         self.refresh_ghosts();
         self.world.set_max_displacement2(m[0]);
+        self.timing.exchange += t0.elapsed().as_secs_f64();
         Ok(())
+    }
+
+    /// The largest squared displacement since the last build of a disc owned here (m²).
+    /// Branch-free: one pass over the positions.
+    fn owned_max_displacement2(&self) -> f64 {
+        let (x, xb) = (
+            &self.world.particles().position,
+            self.world.build_positions(),
+        );
+        (x.iter().zip(xb).zip(&self.owned)).fold(0.0f64, |m, ((&x, &b), &own)| {
+            m.max(if own { (x - b).length_squared() } else { 0.0 })
+        })
     }
 
     /// Sends every owned disc's kinematics to the ranks holding it as a ghost.
@@ -530,6 +565,8 @@ impl<C: Comm> Part<C> {
     /// The whole world, gathered on rank 0 in the serial order (`None` on the other ranks; a
     /// collective call): the state a serial run would hold, for its hash and checkpoints.
     pub fn gather(&mut self) -> Result<Option<World>, PartError> {
+        let mut d2 = [self.owned_max_displacement2()];
+        self.comm.all_max(&mut d2);
         for b in &mut self.sbuf {
             b.clear();
         }
@@ -552,6 +589,7 @@ impl<C: Comm> Part<C> {
         state.pairs = pairs;
         state.wall_contacts = walls;
         state.x_build = x_build;
+        state.max_disp2 = d2[0];
         Ok(Some(World::from_state(state)?))
     }
 }

@@ -162,8 +162,13 @@ fn finish<C: Comm>(
     let size = part.comm().size();
     let owned = part.owned_count();
     let local = part.world().particles().len();
+    let t = part.timing;
     if let Some(whole) = part.gather().map_err(engine)? {
-        let how = format!("on {size} ranks (rank 0 owns {owned} discs and holds {local})");
+        let how = format!(
+            "on {size} ranks (rank 0 owns {owned} discs and holds {local}; spent {:.3} s \
+             redistributing at {} rebuilds, {:.3} s exchanging ghosts)",
+            t.redistribute, t.rebuilds, t.exchange
+        );
         report(&whole, steps, seconds, &how, ckpt)?;
     }
     Ok(())

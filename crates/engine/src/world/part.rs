@@ -71,6 +71,12 @@ impl World {
         &self.x_build
     }
 
+    /// The largest squared displacement since the last build (m²), as the last step found it
+    /// over every disc this world holds.
+    pub fn max_displacement2(&self) -> f64 {
+        self.max_disp2
+    }
+
     /// Sets the largest squared displacement since the last build (m²) that the skin test of
     /// the next step compares with (skin/2)²: a distributed driver sets the maximum over the
     /// discs every rank owns, so that every rank rebuilds at the serial run's steps.
