@@ -123,13 +123,17 @@ fn main_with<C: Comm>(comm: C) {
             std::process::exit(2);
         }
     };
+    let rank = comm.rank();
     let result = match args.cmd.as_str() {
         "run" => run(comm, &args),
         "bench" => bench(comm, &args),
         c => Err((2, format!("unknown command '{c}': run or bench"))),
     };
     if let Err((code, e)) = result {
-        eprintln!("dem2d-mpi: {e}");
+        // Refusals of the input are the same on every rank: said once.
+        if code != 2 || rank == 0 {
+            eprintln!("dem2d-mpi: {e}");
+        }
         std::process::exit(code);
     }
 }
