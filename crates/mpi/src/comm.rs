@@ -16,8 +16,10 @@ pub trait Comm {
     /// Number of ranks.
     fn size(&self) -> usize;
     /// All to all: `send[d]` goes to rank `d` (`send.len() == size()`); `recv[s]` is replaced by
-    /// what rank `s` sent to this one.
-    fn exchange(&self, send: &[Vec<u8>], recv: &mut [Vec<u8>]);
+    /// what rank `s` sent to this one. The message to this rank itself is not copied: it is
+    /// swapped into `recv[rank()]`, and `send[rank()]` is left empty (with the old receive
+    /// buffer's room); the other send buffers are left as they were.
+    fn exchange(&self, send: &mut [Vec<u8>], recv: &mut [Vec<u8>]);
     /// Element-wise maximum over the ranks, in place (every rank passes the same length).
     fn all_max(&self, x: &mut [f64]);
     /// Element-wise sum over the ranks, in place; exact for integers below 2^53 (counts).
@@ -80,9 +82,9 @@ impl ThreadComm {
 
     fn gather_all(&self, x: &[f64]) -> Vec<Vec<f64>> {
         let bytes: Vec<u8> = x.iter().flat_map(|v| v.to_le_bytes()).collect();
-        let send = vec![bytes; self.size()];
+        let mut send = vec![bytes; self.size()];
         let mut recv = vec![Vec::new(); self.size()];
-        self.exchange(&send, &mut recv);
+        self.exchange(&mut send, &mut recv);
         recv.iter()
             .map(|b| {
                 b.chunks_exact(8)
@@ -102,14 +104,16 @@ impl Comm for ThreadComm {
         self.to.len()
     }
 
-    fn exchange(&self, send: &[Vec<u8>], recv: &mut [Vec<u8>]) {
-        for (d, m) in send.iter().enumerate() {
+    fn exchange(&self, send: &mut [Vec<u8>], recv: &mut [Vec<u8>]) {
+        for (d, m) in send.iter().enumerate().filter(|(d, _)| *d != self.rank) {
             // The receiver outlives every collective call of a well-formed program.
             let _ = self.to[d].send((self.rank, m.clone()));
         }
-        for (s, r) in recv.iter_mut().enumerate() {
+        for (s, r) in recv.iter_mut().enumerate().filter(|(s, _)| *s != self.rank) {
             *r = self.receive_from(s);
         }
+        std::mem::swap(&mut send[self.rank], &mut recv[self.rank]);
+        send[self.rank].clear();
     }
 
     fn all_max(&self, x: &mut [f64]) {

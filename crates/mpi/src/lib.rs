@@ -435,7 +435,7 @@ impl<C: Comm> Part<C> {
                 w.f64(p.omega[i]);
             }
         }
-        self.comm.exchange(&self.sbuf, &mut self.rbuf);
+        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
         let k = self.world.kinematics_mut();
         for (s, list) in self.recv.iter().enumerate() {
             let mut r = Reader::new(&self.rbuf[s]);
@@ -494,7 +494,7 @@ impl<C: Comm> Part<C> {
                 );
             }
         }
-        self.comm.exchange(&self.sbuf, &mut self.rbuf);
+        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
         let mut recs = Records::default();
         for s in 0..size {
             read_discs(&self.rbuf[s], &mut recs);
@@ -550,7 +550,7 @@ impl<C: Comm> Part<C> {
                 w.u64(ng);
             }
         }
-        self.comm.exchange(&self.sbuf, &mut self.rbuf);
+        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
         for s in 0..size {
             let mut r = Reader::new(&self.rbuf[s]);
             while !r.done() {
@@ -573,7 +573,7 @@ impl<C: Comm> Part<C> {
         for i in (0..self.gid.len()).filter(|&i| self.owned[i]) {
             write_disc(&mut self.sbuf[0], &self.world, &self.gid, i, true, true);
         }
-        self.comm.exchange(&self.sbuf, &mut self.rbuf);
+        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
         if self.comm.rank() != 0 {
             return Ok(None);
         }

@@ -49,13 +49,21 @@ impl Comm for MpiComm {
         self.world.size() as usize
     }
 
-    fn exchange(&self, send: &[Vec<u8>], recv: &mut [Vec<u8>]) {
-        let counts: Vec<Count> = send.iter().map(|b| b.len() as Count).collect();
+    fn exchange(&self, send: &mut [Vec<u8>], recv: &mut [Vec<u8>]) {
+        let me = self.rank();
+        // The message to this rank is swapped over below, not sent.
+        let counts: Vec<Count> = (send.iter().enumerate())
+            .map(|(d, b)| if d == me { 0 } else { b.len() as Count })
+            .collect();
         let mut rcounts = vec![0 as Count; counts.len()];
         self.world.all_to_all_into(&counts[..], &mut rcounts[..]);
         // One byte past the counted ones: two empty buffers would share the same dangling
         // address, which Open MPI refuses as sending from the receive buffer (MPI_ERR_ARG).
-        let mut sbuf: Vec<u8> = send.concat();
+        let mut sbuf: Vec<u8> =
+            Vec::with_capacity(counts.iter().map(|&c| c as usize).sum::<usize>() + 1);
+        for (_, b) in send.iter().enumerate().filter(|(d, _)| *d != me) {
+            sbuf.extend_from_slice(b);
+        }
         sbuf.push(0);
         let total: usize = rcounts.iter().map(|&c| c as usize).sum();
         let mut rbuf = vec![0u8; total + 1];
@@ -65,11 +73,13 @@ impl Comm for MpiComm {
             let mut r = PartitionMut::new(&mut rbuf[..], &rcounts[..], &rd[..]);
             self.world.all_to_all_varcount_into(&s, &mut r);
         }
-        for (k, out) in recv.iter_mut().enumerate() {
+        for (k, out) in recv.iter_mut().enumerate().filter(|(k, _)| *k != me) {
             out.clear();
             let at = rd[k] as usize;
             out.extend_from_slice(&rbuf[at..at + rcounts[k] as usize]);
         }
+        std::mem::swap(&mut send[me], &mut recv[me]);
+        send[me].clear();
     }
 
     fn all_max(&self, x: &mut [f64]) {

@@ -196,7 +196,7 @@ fn hot_gas_loses_and_duplicates_nothing() {
         let mut send = vec![Vec::new(); comm.size()];
         send[0] = mine;
         let mut recv = vec![Vec::new(); comm.size()];
-        comm.exchange(&send, &mut recv);
+        comm.exchange(&mut send, &mut recv);
         if comm.rank() != 0 {
             return;
         }
