@@ -4,7 +4,11 @@
 #   2. a virtual environment (.venv, or $DEM2D_VENV) with maturin, pytest and numpy from PyPI;
 #   3. the Python module built into it (maturin develop, profile `ci`: optimised, quick to
 #      compile), linted (clippy -D warnings), and its tests (pytest crates/python/tests) run
-#      against the `dem2d` binary of step 1.
+#      against the `dem2d` binary of step 1;
+#   4. where Open MPI is installed (`mpirun` on the PATH; Debian: openmpi-bin libopenmpi-dev
+#      libclang-dev, which .ci/run installs), `dem2d-mpi` built with `--features mpi` and
+#      scripts/mpi_test.sh run under mpirun on 1–4 ranks (docs/mpi.md); skipped with a note
+#      otherwise, or with DEM2D_MPI_TESTS=0.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -29,3 +33,14 @@ PYO3_PYTHON=$venv/bin/python CARGO_TARGET_DIR=$root/target \
 
 echo "== pytest crates/python/tests"
 DEM2D_BIN=$root/target/debug/dem2d "$venv/bin/python" -m pytest -q crates/python/tests
+
+if [ "${DEM2D_MPI_TESTS:-1}" = 0 ]; then
+    echo "== MPI tests skipped (DEM2D_MPI_TESTS=0)"
+elif command -v mpirun >/dev/null; then
+    echo "== MPI tests: dem2d-mpi under mpirun on 1-4 ranks (docs/mpi.md)"
+    # The test profile (optimised): its dependencies were built by step 1.
+    cargo build --profile test -p dem2d-mpi --features mpi
+    bash scripts/mpi_test.sh target/debug/dem2d-mpi
+else
+    echo "== MPI tests skipped: mpirun not found (apt-get install openmpi-bin libopenmpi-dev libclang-dev)"
+fi
