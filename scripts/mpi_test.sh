@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The MPI tests (docs/mpi.md): `dem2d-mpi` under mpirun on 1, 2, 3 and 4 ranks (3 and 4
 # oversubscribed on a 2-core machine) must print the state hash of the same steps run serially
-# (`--serial`), bit for bit, on the paper's collapse cut to 1 s and the settling bed of 1e5 discs;
-# and the collapse checkpointed on 3 ranks and resumed on 2 must end as the straight run.
+# (`--serial`), bit for bit, on the paper's collapse cut to 1 s, the settling bed of 1e5 discs
+# and the cascade (an inlet inserting discs: sources) cut to 2 s; and the collapse checkpointed
+# on 3 ranks and resumed on 2 must end as the straight run.
 #
 #   bash scripts/mpi_test.sh [BIN]     (BIN: a dem2d-mpi built with --features mpi;
 #                                       default target/release/dem2d-mpi)
@@ -31,6 +32,7 @@ check() {
 }
 check "collapse to 1 s" run scenarios/collapse.toml --set time.end=1
 check "settling bed 1e5" bench --case settling --particles 100000
+check "cascade to 2 s" run scenarios/cascade.toml --set time.end=2
 # Checkpointed on 3 ranks at 0.5 s, resumed from the file on 2 ranks to 1 s: the straight run.
 ckpt=$(mktemp -d)
 "${mpirun[@]}" -np 3 "$bin" run scenarios/collapse.toml --set time.end=0.5 --checkpoint "$ckpt" >/dev/null

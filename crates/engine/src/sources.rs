@@ -226,3 +226,10 @@ pub(crate) fn random_centre(region: &Aabb, r: f64, rng: &mut Rng) -> Option<Vec2
     }
     Some(Vec2::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y)))
 }
+
+/// One placement attempt of source `s`: a radius drawn from its distribution, then a centre
+/// for it (`None` if the disc cannot fit in the region), both from `rng`.
+pub(crate) fn source_attempt(s: &Source, rng: &mut Rng) -> Option<(Vec2, f64)> {
+    let r = s.size.sample(rng);
+    random_centre(&s.region, r, rng).map(|c| (c, r))
+}

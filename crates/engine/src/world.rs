@@ -27,7 +27,7 @@ use crate::params::Params;
 use crate::particles::DiscKind;
 use crate::particles::{DiscInit, Particles};
 use crate::rng::Rng;
-use crate::sources::{is_free, random_centre, Sink, Source, SourceState};
+use crate::sources::{is_free, source_attempt, Sink, Source, SourceState};
 use crate::state::WorldState;
 use crate::stats::ChunkStats;
 use crate::summary::StepSummary;
@@ -178,6 +178,9 @@ pub struct World {
     held_alike: Option<(ContactCoeffs, HeldLast)>,
     /// Whether the sweep may use its monodisperse compilation when `alike` (same bits).
     mono_path: bool,
+    /// A part of a distributed world ([`World::make_part`]): the step leaves sinks and
+    /// sources to the driver, which applies them after its ghost exchange.
+    part_edits: bool,
     /// Whether the law runs in eight-lane groups where it can, and the timing behind `Auto`.
     lanes: Lanes,
     tuner: Tuner,
@@ -298,6 +301,7 @@ impl World {
             alike: false,
             held_alike: None,
             mono_path: true,
+            part_edits: false,
             lanes: Lanes::Auto,
             tuner: Tuner::default(),
             general,
@@ -718,8 +722,10 @@ impl World {
         };
         self.update_build_box();
         self.diagnose(&pair_stats, &wall_stats, &disc_stats)?;
-        self.apply_sinks();
-        self.apply_sources()?;
+        if !self.part_edits {
+            self.apply_sinks();
+            self.apply_sources()?;
+        }
         Ok(summary)
     }
 
@@ -1805,71 +1811,118 @@ impl World {
     }
 
     fn apply_sources(&mut self) -> Result<(), EngineError> {
-        let t = self.time();
-        let dt = self.params.dt;
         for k in 0..self.sources.len() {
-            let s = &self.sources[k];
-            if t < s.start || t >= s.end {
+            if !self.source_owes(k) {
                 continue;
             }
-            let st = &mut self.source_state[k];
-            if !st.started {
-                st.started = true;
-                st.owed += s.initial as f64;
-            }
-            st.owed += s.rate * dt;
-            while st.owed >= 1.0 && s.max_count.is_none_or(|m| st.inserted < m) {
+            while self.source_due(k) {
+                let s = &self.sources[k];
+                let mut rng = self.source_state[k].rng.clone();
                 let mut placed = None;
                 for _ in 0..s.attempts.max(1) {
-                    let r = s.size.sample(&mut st.rng);
-                    let Some(c) = random_centre(&s.region, r, &mut st.rng) else {
-                        continue;
-                    };
-                    let p = &self.particles;
-                    let (wall_p, wall_q) = if self.boundary.is_some() {
-                        (&self.wall_p_eff, &self.wall_q_eff)
-                    } else {
-                        (&self.walls.p, &self.walls.q)
-                    };
-                    let near = |a: Vec2, b: Vec2| match &self.boundary {
-                        Some(bd) => bd.nearest(a, b, bd.offset_at(t)),
-                        None => b - a,
-                    };
-                    let arcs = &self.walls.arc;
-                    if is_free(c, r, &p.position, &p.radius, wall_p, wall_q, arcs, near) {
-                        placed = Some(DiscInit {
-                            position: c,
-                            velocity: s.velocity,
-                            omega: s.omega,
-                            radius: r,
-                            material: s.material,
-                        });
-                        break;
+                    match source_attempt(s, &mut rng) {
+                        Some((c, r)) if self.spot_free(c, r) => {
+                            placed = Some((c, r));
+                            break;
+                        }
+                        _ => {}
                     }
                 }
-                let Some(d) = placed else {
-                    st.failed_attempts += 1;
+                self.source_state[k].rng = rng;
+                let Some((c, r)) = placed else {
+                    self.source_state[k].failed_attempts += 1;
                     break;
                 };
-                st.owed -= 1.0;
-                st.inserted += 1;
-                let rho = self.materials.materials()[d.material].density;
-                let (m, inertia) = self.params.mass_model.mass_inertia(d.radius, rho);
-                let id = self.next_id;
-                let Some(next) = self.next_id.checked_add(1) else {
-                    // The same rule as `add_disc`: ids are never reused.
-                    return Err(EngineError::InvalidInput(format!(
-                        "source '{}': more than 2^32 discs inserted over the run (disc ids would repeat)",
-                        s.name
-                    )));
-                };
-                self.next_id = next;
-                self.particles.push(id, &d, m, inertia, DiscKind::Free);
-                self.x_build.push(d.position);
-                self.build_box = None;
-                self.r_min = self.r_min.min(d.radius);
-                self.needs_rebuild = true;
+                self.insert_source_disc(k, c, r, true)?;
             }
+        }
+        Ok(())
+    }
+
+    /// Whether source `k` is active at the end of the step just taken; if so adds what it owes
+    /// for the step (and its initial batch the first time).
+    fn source_owes(&mut self, k: usize) -> bool {
+        let t = self.time();
+        let s = &self.sources[k];
+        if t < s.start || t >= s.end {
+            return false;
+        }
+        let st = &mut self.source_state[k];
+        if !st.started {
+            st.started = true;
+            st.owed += s.initial as f64;
+        }
+        st.owed += s.rate * self.params.dt;
+        true
+    }
+
+    /// Whether source `k` owes a disc now and may still insert one.
+    fn source_due(&self, k: usize) -> bool {
+        let (s, st) = (&self.sources[k], &self.source_state[k]);
+        st.owed >= 1.0 && s.max_count.is_none_or(|m| st.inserted < m)
+    }
+
+    /// Whether a disc of radius `r` (m) centred at `c` overlaps no disc of this world and no
+    /// wall.
+    fn spot_free(&self, c: Vec2, r: f64) -> bool {
+        let t = self.time();
+        let p = &self.particles;
+        let (wall_p, wall_q) = self.wall_ends();
+        let near = |a: Vec2, b: Vec2| match &self.boundary {
+            Some(bd) => bd.nearest(a, b, bd.offset_at(t)),
+            None => b - a,
+        };
+        is_free(
+            c,
+            r,
+            &p.position,
+            &p.radius,
+            wall_p,
+            wall_q,
+            &self.walls.arc,
+            near,
+        )
+    }
+
+    /// Counts a disc of radius `r` (m) at `c` placed by source `k` and gives it the next id;
+    /// with `keep` adds it to this world's discs (last), else only the count and the id change
+    /// (a part of a distributed world whose disc another part keeps). Either way the next step
+    /// rebuilds the lists.
+    fn insert_source_disc(
+        &mut self,
+        k: usize,
+        c: Vec2,
+        r: f64,
+        keep: bool,
+    ) -> Result<(), EngineError> {
+        let s = &self.sources[k];
+        let d = DiscInit {
+            position: c,
+            velocity: s.velocity,
+            omega: s.omega,
+            radius: r,
+            material: s.material,
+        };
+        let id = self.next_id;
+        let Some(next) = self.next_id.checked_add(1) else {
+            // The same rule as `add_disc`: ids are never reused.
+            return Err(EngineError::InvalidInput(format!(
+                "source '{}': more than 2^32 discs inserted over the run (disc ids would repeat)",
+                s.name
+            )));
+        };
+        let st = &mut self.source_state[k];
+        st.owed -= 1.0;
+        st.inserted += 1;
+        self.next_id = next;
+        self.needs_rebuild = true;
+        if keep {
+            let rho = self.materials.materials()[d.material].density;
+            let (m, inertia) = self.params.mass_model.mass_inertia(d.radius, rho);
+            self.particles.push(id, &d, m, inertia, DiscKind::Free);
+            self.x_build.push(d.position);
+            self.build_box = None;
+            self.r_min = self.r_min.min(d.radius);
         }
         Ok(())
     }

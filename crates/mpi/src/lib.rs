@@ -49,6 +49,9 @@ pub struct Part<C: Comm> {
     /// Ghost rows on either side of a slab.
     band: usize,
     skin: f64,
+    /// Whether the skin is the default, 0.2 R_max of the whole world (re-pinned at every
+    /// rebuild, as sources and sinks change R_max), rather than a scenario's value.
+    default_skin: bool,
     r_max: f64,
     n_global: usize,
     held_global: usize,
@@ -127,10 +130,8 @@ pub fn unsupported(w: &World) -> Option<String> {
     let p = w.params();
     let why = if w.boundary().is_some() {
         "periodic boundaries"
-    } else if w.sources().next().is_some() {
-        "sources"
-    } else if !w.sinks().is_empty() {
-        "sinks"
+    } else if w.particles().held() > 0 && (w.sources().next().is_some() || !w.sinks().is_empty()) {
+        "sources or sinks together with held discs (a changed disc set renumbers held discs last)"
     } else if w
         .walls()
         .walls
@@ -190,6 +191,7 @@ impl<C: Comm> Part<C> {
             return Err(PartError::Unsupported(why));
         }
         let params = full.params().clone();
+        let default_skin = matches!(params.broad_phase, BroadPhase::VerletCells { skin: None });
         let skin = full.make_part();
         let p = full.particles();
         let n = p.len();
@@ -216,6 +218,7 @@ impl<C: Comm> Part<C> {
             cuts,
             band: 0,
             skin,
+            default_skin,
             r_max,
             n_global: n,
             held_global,
@@ -396,7 +399,9 @@ impl<C: Comm> Part<C> {
             d2 if d2 > half2 => self.owned_max_displacement2(),
             d2 => d2,
         };
-        let mut m = [d2, result.is_err() as u8 as f64];
+        // Whether a sink takes an owned disc: every rank learns it from the same reduction.
+        let sunk = !self.world.sinks().is_empty() && self.owned_in_sink().next().is_some();
+        let mut m = [d2, result.is_err() as u8 as f64, sunk as u8 as f64];
         self.comm.all_max(&mut m);
         result?;
         if m[1] > 0.0 {
@@ -404,7 +409,100 @@ impl<C: Comm> Part<C> {
         }
         self.refresh_ghosts();
         self.world.set_max_displacement2(m[0]);
+        // As the serial step ends: sinks, then sources, on the exact states of every disc.
+        if m[2] > 0.0 {
+            self.apply_sinks()?;
+        }
+        if self.world.sources().next().is_some() {
+            self.apply_sources()?;
+        }
         self.timing.exchange += t0.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// The owned discs a sink takes: (local index, index of the first sink containing it).
+    fn owned_in_sink(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let (x, sinks) = (&self.world.particles().position, self.world.sinks());
+        (0..x.len())
+            .filter(|&i| self.owned[i])
+            .filter_map(move |i| {
+                let k = sinks.iter().position(|s| s.region.contains(x[i]))?;
+                Some((i, k))
+            })
+    }
+
+    /// Removes the discs the sinks take on every rank: each rank tells every other one the
+    /// owned discs it removes (gid, sink, mass, held), all count them in gid order (the serial
+    /// order of removal, so the sinks' mass sums have the serial bits), drop every local copy
+    /// and renumber the remaining gids as the serial arrays close up.
+    fn apply_sinks(&mut self) -> Result<(), PartError> {
+        let mut mine = Vec::new();
+        {
+            let p = self.world.particles();
+            let mut w = Writer(&mut mine);
+            for (i, k) in self.owned_in_sink() {
+                w.u64(self.gid[i]);
+                w.u64(k as u64);
+                w.f64(p.mass[i]);
+                w.u64(p.kind[i].is_held() as u64);
+            }
+        }
+        for b in &mut self.sbuf {
+            b.clone_from(&mine);
+        }
+        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
+        let mut gone: Vec<(u64, usize, f64, bool)> = Vec::new();
+        for b in &self.rbuf {
+            let mut r = Reader::new(b);
+            while !r.done() {
+                let (g, k, m, held) = (r.u64(), r.u64() as usize, r.f64(), r.u64() != 0);
+                gone.push((g, k, m, held));
+            }
+        }
+        gone.sort_unstable_by_key(|e| e.0);
+        let removed: Vec<(usize, f64)> = gone.iter().map(|e| (e.1, e.2)).collect();
+        let gids: Vec<u64> = gone.iter().map(|e| e.0).collect();
+        let keep: Vec<bool> = (self.gid.iter())
+            .map(|g| gids.binary_search(g).is_err())
+            .collect();
+        self.world.remove_discs_counted(&keep, &removed)?;
+        let mut k = 0;
+        for (i, _) in keep.iter().enumerate().filter(|e| *e.1) {
+            let g = self.gid[i];
+            self.gid[k] = g - gids.partition_point(|&x| x < g) as u64;
+            self.owned[k] = self.owned[i];
+            k += 1;
+        }
+        self.gid.truncate(k);
+        self.owned.truncate(k);
+        self.n_global -= gone.len();
+        self.held_global -= gone.iter().filter(|e| e.3).count();
+        Ok(())
+    }
+
+    /// The sources' insertions at the end of a step: every rank draws the same attempts, their
+    /// spots are tested against every rank's discs (one reduction per disc placed), and the
+    /// rank owning the row of the chosen spot keeps the disc, numbered as the serial run
+    /// numbers it (after every disc there).
+    fn apply_sources(&mut self) -> Result<(), PartError> {
+        let me = self.comm.rank();
+        let (comm, cuts, layout) = (&self.comm, &self.cuts, &self.layout);
+        let mut kept = Vec::new();
+        let n = self.world.insert_from_sources(
+            |marks| comm.all_max(marks),
+            |x| {
+                let k = owner_of(cuts, layout.coords(x).1) == me;
+                kept.push(k);
+                k
+            },
+        )?;
+        for (q, &k) in kept.iter().enumerate() {
+            if k {
+                self.gid.push((self.n_global + q) as u64);
+                self.owned.push(true);
+            }
+        }
+        self.n_global += n;
         Ok(())
     }
 
@@ -456,14 +554,33 @@ impl<C: Comm> Part<C> {
         let size = self.comm.size();
         let me = self.comm.rank();
         let positions = self.world.particles().position.clone();
-        if reorder {
+        // R_max over every disc, and with it the default skin, as a serial build finds them
+        // (sources and sinks change them).
+        let radius = &self.world.particles().radius;
+        let mut r_max = [(0..radius.len())
+            .filter(|&i| self.owned[i])
+            .fold(0.0, |m: f64, i| m.max(radius[i]))];
+        self.comm.all_max(&mut r_max);
+        self.r_max = r_max[0];
+        if self.default_skin {
+            self.skin = 0.2 * self.r_max;
+            self.world.pin_skin(self.skin);
+        }
+        self.band = self.band_rows();
+        // A world that is never reordered keeps its numbering, but its slabs follow the discs
+        // at every rebuild (a small world with sources starts empty).
+        if reorder || self.n_global <= CHUNK_DISCS {
             // The serial layout: the box of every position, the whole count.
             let mut b = [f64::NEG_INFINITY; 4];
             for (_, x) in positions.iter().enumerate().filter(|(i, _)| self.owned[*i]) {
                 b = [b[0].max(-x.x), b[1].max(-x.y), b[2].max(x.x), b[3].max(x.y)];
             }
             self.comm.all_max(&mut b);
-            let (lo, hi) = (Vec2::new(-b[0], -b[1]), Vec2::new(b[2], b[3]));
+            let (lo, hi) = if self.n_global == 0 {
+                (Vec2::ZERO, Vec2::ZERO) // as `CellLayout::bounds` of no disc
+            } else {
+                (Vec2::new(-b[0], -b[1]), Vec2::new(b[2], b[3]))
+            };
             self.layout = Self::layout_for(lo, hi, self.n_global, self.r_max, self.skin)?;
             let mut counts = vec![0.0; self.layout.ny];
             for (i, x) in positions.iter().enumerate() {

@@ -246,3 +246,120 @@ fn checkpoint_on_3_ranks_resumes_on_2() {
     assert_eq!(whole.step_count(), first + second);
     assert_eq!(whole.state_hash(), reference.state_hash());
 }
+
+/// The paper's cascade (`scenarios/cascade.toml`) with `extra` TOML appended, as `dem2d run`
+/// reads it: an empty box whose inlet inserts 29 discs at t = 0 and 29/s after.
+fn cascade_with(extra: &str) -> dem2d_scenario::Scenario {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(dir.join("../../scenarios/cascade.toml")).expect("read");
+    let path = std::env::temp_dir().join(format!(
+        "dem2d-mpi-cascade-{}-{}.toml",
+        std::process::id(),
+        extra.len()
+    ));
+    std::fs::write(&path, format!("{text}\n{extra}")).expect("write");
+    let s = dem2d_driver::load(&path, &[]).expect("cascade scenario");
+    std::fs::remove_file(&path).ok();
+    s
+}
+
+/// Asserts that `whole` (gathered from the ranks) has the serial run's state hash, disc count,
+/// builds, and the serial counts of its sources and sinks (the sinks' mass sums bit for bit).
+fn assert_same_edits(whole: &World, reference: &World, ranks: usize) {
+    assert_eq!(
+        format!("{:016x}", whole.state_hash()),
+        format!("{:016x}", reference.state_hash()),
+        "{ranks} ranks"
+    );
+    assert_eq!(whole.particles().len(), reference.particles().len());
+    assert_eq!(whole.builds(), reference.builds(), "{ranks} ranks: builds");
+    for ((_, a), (_, b)) in whole.sources().zip(reference.sources()) {
+        assert_eq!(a, b, "{ranks} ranks: source state");
+    }
+    for (a, b) in whole.sinks().iter().zip(reference.sinks()) {
+        assert_eq!(a.removed, b.removed, "{ranks} ranks: removed");
+        assert_eq!(
+            a.mass_removed.to_bits(),
+            b.mass_removed.to_bits(),
+            "{ranks} ranks"
+        );
+    }
+}
+
+/// The cascade for 0.3 s (18 750 steps; 29 discs at t = 0, then 29/s, 37 in all): every disc
+/// placed by the rank owning its spot from the serial random stream and numbered as in the
+/// serial run, so the state hash and the source's generator and counts are the serial ones on
+/// 1–4 ranks; on 3 and 4 ranks more than one rank keeps inserted discs.
+#[test]
+fn cascade_sources_match_serial_on_1_to_4_ranks() {
+    let steps = 18_750;
+    let scenario = cascade_with("");
+    let make = || dem2d_scenario::build_world(&scenario).expect("cascade world");
+    let reference = serial(steps, make);
+    let (_, st) = reference.sources().next().expect("the inlet");
+    // N(t) = 29 + 29 t: 29 + ⌊29 × 0.3⌋ = 37 discs.
+    assert_eq!(st.inserted, 37);
+    assert_eq!(reference.particles().len(), 37);
+    for ranks in 1..=4 {
+        let holding = AtomicUsize::new(0);
+        let whole = split_run(ranks, steps, make, |n, part| {
+            if n + 1 == steps && part.owned_count() > 0 {
+                holding.fetch_add(1, Relaxed);
+            }
+        });
+        assert_same_edits(&whole, &reference, ranks);
+        let holding = holding.into_inner();
+        assert!(
+            ranks < 3 || holding >= 2,
+            "{ranks} ranks: discs on {holding}"
+        );
+    }
+}
+
+/// The cascade with a sink over plate 1 (x 0.25–0.40 m) for 0.5 s (31 250 steps): the discs
+/// that slide into it are removed by their owner, counted in the serial order (the sink's
+/// mass sum bit for bit) and the others renumbered as the serial arrays close up, while the
+/// inlet goes on inserting: the serial state hash on 2 and 3 ranks.
+#[test]
+fn cascade_with_sink_matches_serial() {
+    let steps = 31_250;
+    let sink = "[[sinks]]\nname = \"plate\"\nregion = [[0.25, 1.30], [0.40, 1.60]]\n";
+    let scenario = cascade_with(sink);
+    let make = || dem2d_scenario::build_world(&scenario).expect("cascade world");
+    let reference = serial(steps, make);
+    let removed = reference.sinks()[0].removed;
+    // 29 + ⌊29 × 0.5⌋ = 43 inserted; the initial batch has passed x = 0.25 m by 0.5 s.
+    let (_, st) = reference.sources().next().expect("the inlet");
+    assert_eq!(st.inserted, 43);
+    assert!(removed >= 20, "removed {removed}");
+    assert_eq!(reference.particles().len() as u64, 43 - removed);
+    for ranks in [2, 3] {
+        let whole = split_run(ranks, steps, make, |_, _| {});
+        assert_same_edits(&whole, &reference, ranks);
+    }
+}
+
+/// A second source filling the whole cascade box (300 discs of radius 20 mm, four times the
+/// inlet's, so R_max and the default skin change; at t = 0, then 3000/s, 5
+/// attempts each) for 3000 steps: its spots fall in every slab, far from most ranks' discs,
+/// and many are taken, so only the reduction over every rank of each attempt's test keeps the
+/// ranks drawing the serial stream (without it they disagree at once): the serial state hash
+/// and source states on 2–4 ranks.
+#[test]
+fn crowded_sources_over_every_slab_match_serial() {
+    let steps = 3000;
+    let fill = "[[sources]]\nname = \"fill\"\nregion = [[0.02, 0.02], [0.98, 1.78]]\n\
+                initial = 300\nrate = 3000.0\nvelocity = [0.0, 0.0]\nradius = 0.02\n\
+                material = \"particle\"\nattempts = 5\n";
+    let scenario = cascade_with(fill);
+    let make = || dem2d_scenario::build_world(&scenario).expect("cascade world");
+    let reference = serial(steps, make);
+    let (_, fill) = reference.sources().nth(1).expect("the fill");
+    assert!(fill.inserted >= 400, "{} inserted", fill.inserted);
+    let failed: u64 = reference.sources().map(|(_, s)| s.failed_attempts).sum();
+    assert!(failed > 0, "no placement failed: the test tests nothing");
+    for ranks in 2..=4 {
+        let whole = split_run(ranks, steps, make, |_, _| {});
+        assert_same_edits(&whole, &reference, ranks);
+    }
+}

@@ -16,6 +16,7 @@ use crate::contact::store::{PairList, WallContactList};
 use crate::error::EngineError;
 use crate::math::Vec2;
 use crate::particles::{DiscKind, Particles};
+use crate::sources::source_attempt;
 
 /// Above this many discs a world reorders its discs by cell and numbers held discs last
 /// (`World::step`, broad phase): a distributed driver, which renumbers the discs itself,
@@ -46,7 +47,102 @@ impl World {
             *s = Some(skin);
         }
         self.params.reorder_interval = 0;
+        self.part_edits = true;
         skin
+    }
+
+    /// Pins the skin (m) of the next builds: a distributed driver sets the whole world's
+    /// default skin, 0.2 R_max over every rank's discs, when sources or sinks change R_max.
+    pub fn pin_skin(&mut self, skin: f64) {
+        if let BroadPhase::VerletCells { skin: s } = &mut self.params.broad_phase {
+            *s = Some(skin);
+        }
+    }
+
+    /// On a part ([`World::make_part`], whose steps insert nothing), the sources' insertions
+    /// at the end of the step just taken, drawn from the same generators as in a serial run.
+    /// For each disc owed, all of its placement attempts are drawn at once and marked 1.0
+    /// where the spot is taken (by a disc of this part, a disc inserted by another part in
+    /// this call, or a wall) or cannot fit, 0.0 where free; `agree` must replace the marks by
+    /// their maximum over every part (a collective call), so that every part takes the first
+    /// attempt that is free in the whole world, as the serial run does, and leaves the
+    /// generator where the serial run leaves it. `keep(x)` says whether this part keeps the
+    /// disc placed at `x` (appended to its discs); every part counts it and gives it the next
+    /// id. Returns the number of discs inserted (over every part), in the order of the serial
+    /// run's indices.
+    pub fn insert_from_sources(
+        &mut self,
+        mut agree: impl FnMut(&mut [f64]),
+        mut keep: impl FnMut(Vec2) -> bool,
+    ) -> Result<usize, EngineError> {
+        let mut elsewhere: Vec<(Vec2, f64)> = Vec::new();
+        let mut inserted = 0;
+        for k in 0..self.sources.len() {
+            let owes = self.source_owes(k);
+            while owes && self.source_due(k) {
+                let (s, st) = (&self.sources[k], &self.source_state[k]);
+                let mut rng = st.rng.clone();
+                let attempts = s.attempts.max(1) as usize;
+                let mut tries = Vec::with_capacity(attempts);
+                let mut taken = vec![1.0; attempts];
+                for mark in taken.iter_mut() {
+                    let c = source_attempt(s, &mut rng);
+                    if let Some((c, r)) = c {
+                        let clear = elsewhere
+                            .iter()
+                            .all(|&(x, rx)| (x - c).length_squared() >= (r + rx) * (r + rx));
+                        if clear && self.spot_free(c, r) {
+                            *mark = 0.0;
+                        }
+                    }
+                    tries.push((c, rng.clone()));
+                }
+                agree(&mut taken);
+                let Some(a) = taken.iter().position(|&m| m == 0.0) else {
+                    let st = &mut self.source_state[k];
+                    st.rng = rng;
+                    st.failed_attempts += 1;
+                    break;
+                };
+                let (c, r) = tries[a].0.ok_or_else(|| {
+                    EngineError::InvalidInput(
+                        "insert_from_sources: the parts disagree on a placement".into(),
+                    )
+                })?;
+                self.source_state[k].rng = tries.swap_remove(a).1;
+                let kept = keep(c);
+                if !kept {
+                    elsewhere.push((c, r));
+                }
+                self.insert_source_disc(k, c, r, kept)?;
+                inserted += 1;
+            }
+        }
+        Ok(inserted)
+    }
+
+    /// On a part, what the sinks removed at the end of the step just taken: keeps the discs
+    /// with `keep[i]` (their contacts renumbered with their history) and adds `removed`, the
+    /// (sink index, mass (kg)) of every disc removed over every part in the serial order, to
+    /// the sinks' counts. The next step rebuilds the lists. Fails, changing nothing, on a
+    /// `keep` of the wrong length or a sink index out of range.
+    pub fn remove_discs_counted(
+        &mut self,
+        keep: &[bool],
+        removed: &[(usize, f64)],
+    ) -> Result<(), EngineError> {
+        if keep.len() != self.particles.len() || removed.iter().any(|r| r.0 >= self.sinks.len()) {
+            return Err(EngineError::InvalidInput(
+                "remove_discs_counted: keep does not match the discs or a sink is out of range"
+                    .into(),
+            ));
+        }
+        for &(k, m) in removed {
+            self.sinks[k].removed += 1;
+            self.sinks[k].mass_removed += m;
+        }
+        self.retain_discs(keep);
+        Ok(())
     }
 
     /// The skin (m) the next neighbour-list build uses.
