@@ -20,6 +20,11 @@
 //!   any owned disc over every rank. At a rebuild the discs move to their new owner and the
 //!   ghost sets are made anew, each disc carrying the history of the candidates it heads
 //!   (keyed by the pair of gids) from its previous owner, which had all of them.
+//! - Sources and sinks act after the ghost exchange, as the serial step ends: every rank
+//!   draws every source's attempts from the same generator and one reduction per disc placed
+//!   makes each spot's test the whole world's; the rank owning the spot keeps the disc (the
+//!   next gid). Sinks' removals are told to every rank, counted in gid order, and the gids
+//!   renumbered as the serial arrays close up.
 
 pub mod codec;
 pub mod comm;
