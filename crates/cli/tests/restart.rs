@@ -499,6 +499,15 @@ fn sigkill_at_random_instants_leaves_every_file_readable() {
         "--set",
         "output.checkpoint_interval=0.01",
     ];
+    // The run that is never killed, first: its duration sets the kill instants (a fixed range
+    // of delays would, on a fast machine, land after most runs had finished).
+    let straight = root.path().join("straight");
+    let mut a = vec!["run", s.as_str(), "--out", p(&straight)];
+    a.extend_from_slice(&common);
+    let started = std::time::Instant::now();
+    let o2 = dem2d(&a);
+    let duration_ms = started.elapsed().as_millis() as u64;
+    assert!(o2.status.success(), "{}", text(&o2));
     let mut rng = Rng(5);
     let mut resumed = 0;
     for _ in 0..6 {
@@ -516,7 +525,8 @@ fn sigkill_at_random_instants_leaves_every_file_readable() {
             a
         };
         let child = spawn(&args);
-        let delay = 20 + rng.next() % 400;
+        // Anywhere from 5 % to 95 % of a whole run's duration.
+        let delay = (duration_ms / 20 + rng.next() % (duration_ms * 9 / 10).max(1)).max(1);
         std::thread::sleep(Duration::from_millis(delay));
         signal(&child, "-KILL");
         let o = wait(child, Duration::from_secs(60));
@@ -548,11 +558,6 @@ fn sigkill_at_random_instants_leaves_every_file_readable() {
         dem2d(&a)
     };
     assert!(o.status.success(), "{}", text(&o));
-    let straight = root.path().join("straight");
-    let mut a = vec!["run", s.as_str(), "--out", p(&straight)];
-    a.extend_from_slice(&common);
-    let o2 = dem2d(&a);
-    assert!(o2.status.success(), "{}", text(&o2));
     assert_eq!(state_hash(&o), state_hash(&o2));
     assert_same_outputs(&straight, &dir);
     assert_every_file_parses(&dir);
