@@ -427,21 +427,30 @@ fn general_choice(inp: &SweepInput, class: Option<&PairClass>, b: GeneralBlock, 
     };
     // Discs all alike (`inp.mono`, with the class's effective bodies): no per-disc loads.
     let mono = inp.mono.is_some() && class.is_some_and(|c| c.bodies.is_some());
-    match (want, code, mono) {
-        (true, _, _) => sweep::<true, DYNAMIC, false>(inp, class, b),
-        (false, HM, true) => sweep::<false, HM, true>(inp, class, b),
-        (false, HM, false) => sweep::<false, HM, false>(inp, class, b),
-        (false, HM_CT, true) => sweep::<false, HM_CT, true>(inp, class, b),
-        (false, HM_CT, false) => sweep::<false, HM_CT, false>(inp, class, b),
-        (false, HM_EPSD, true) => sweep::<false, HM_EPSD, true>(inp, class, b),
-        (false, HM_EPSD, false) => sweep::<false, HM_EPSD, false>(inp, class, b),
-        (false, HL, true) => sweep::<false, HL, true>(inp, class, b),
-        (false, HL, false) => sweep::<false, HL, false>(inp, class, b),
-        (false, HL_CT, true) => sweep::<false, HL_CT, true>(inp, class, b),
-        (false, HL_CT, false) => sweep::<false, HL_CT, false>(inp, class, b),
-        (false, HL_EPSD, true) => sweep::<false, HL_EPSD, true>(inp, class, b),
-        (false, HL_EPSD, false) => sweep::<false, HL_EPSD, false>(inp, class, b),
-        (false, _, _) => sweep::<false, DYNAMIC, false>(inp, class, b),
+    match (want, code) {
+        (true, _) => sweep::<true, DYNAMIC, false>(inp, class, b),
+        (false, HM) => sweep_mono::<HM>(mono, inp, class, b),
+        (false, HM_CT) => sweep_mono::<HM_CT>(mono, inp, class, b),
+        (false, HM_EPSD) => sweep_mono::<HM_EPSD>(mono, inp, class, b),
+        (false, HL) => sweep_mono::<HL>(mono, inp, class, b),
+        (false, HL_CT) => sweep_mono::<HL_CT>(mono, inp, class, b),
+        (false, HL_EPSD) => sweep_mono::<HL_EPSD>(mono, inp, class, b),
+        (false, _) => sweep::<false, DYNAMIC, false>(inp, class, b),
+    }
+}
+
+/// The sweep for the choice `CODE` (not the summary's), compiled for discs all alike or not.
+#[inline(always)]
+fn sweep_mono<const CODE: u8>(
+    mono: bool,
+    inp: &SweepInput,
+    class: Option<&PairClass>,
+    b: GeneralBlock,
+) {
+    if mono {
+        sweep::<false, CODE, true>(inp, class, b)
+    } else {
+        sweep::<false, CODE, false>(inp, class, b)
     }
 }
 
