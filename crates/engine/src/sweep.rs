@@ -11,12 +11,15 @@
 //! `((acc[i] + row sum) + wall sum) + m g`, each partial sum starting from zero.
 //!
 //! Threads: the discs are cut into blocks of whole chunks (a chunk is `DISC_CHUNK` discs).
-//! Pairs whose second disc lies in a later block ("cross pairs") are computed first, on one
-//! thread, in row order, and their forces added to `acc[j]`; their first disc lies in an earlier
-//! block, so in row order they come before every contribution from j's own block. The blocks
-//! then sweep in parallel, reading a cross pair's stored force instead of computing it. Every
-//! sum is thus made in the same order for any cut, one block being the serial sweep, and the
-//! results are bit-identical for any number of threads.
+//! Pairs whose second disc lies in a later block ("cross pairs") are computed first, in row
+//! order, and their forces added to `acc[j]`; their first disc lies in an earlier block, so in
+//! row order they come before every contribution from j's own block. When each block's cross
+//! pairs reach only the next block (the usual case: a block is far longer than a row's reach),
+//! the blocks' cross pairs write disjoint accumulators and are computed in parallel, one task
+//! per block boundary; otherwise block by block on one thread. The blocks then sweep in
+//! parallel, taken one at a time by the threads, reading a cross pair's stored force instead of
+//! computing it. Every sum is thus made in the same order for any cut, one block being the
+//! serial sweep, and the results are bit-identical for any number of threads.
 
 use std::ops::Range;
 
@@ -126,6 +129,10 @@ pub(crate) struct BlockPlan {
     pub discs: Range<usize>,
     /// First row of the block that has a pair reaching a later block (`discs.end` if none).
     pub cross_from: usize,
+    /// How many cross pairs the block's rows have.
+    pub cross_pairs: usize,
+    /// One past the last disc a cross pair of the block reaches (`discs.end` if none).
+    pub cross_reach: usize,
 }
 
 /// What every disc shares when all are alike (one radius, one mass, one material): the sweep
@@ -258,7 +265,21 @@ pub(crate) fn plan_blocks(
                     b > a && j[b - 1] as usize >= end
                 })
                 .unwrap_or(end);
-            BlockPlan { discs, cross_from }
+            let (mut cross_pairs, mut cross_reach) = (0, end);
+            for i in cross_from..end {
+                let js = &j[first[i] as usize..first[i + 1] as usize];
+                let n_in = js.partition_point(|&b| (b as usize) < end);
+                cross_pairs += js.len() - n_in;
+                cross_reach = js
+                    .last()
+                    .map_or(cross_reach, |&b| cross_reach.max(b as usize + 1));
+            }
+            BlockPlan {
+                discs,
+                cross_from,
+                cross_pairs,
+                cross_reach,
+            }
         })
         .collect()
 }
@@ -530,72 +551,140 @@ fn wall_law<const WANT: bool, const INC: bool>(
     Some((s.force, s.f_t))
 }
 
-/// The mutable arrays of the whole system, for the cross pairs.
-pub(crate) struct CrossMut<'a> {
+/// The discs as the cross pairs read them (the state at the start of the step).
+pub(crate) struct CrossRead<'a> {
     pub x: &'a [Vec2],
     pub v: &'a [Vec2],
     pub omega: &'a [f64],
-    pub pairs: &'a mut [ContactState],
-    /// Normal-force history (incremental mode), else empty.
-    pub pair_f_n: &'a mut [f64],
-    pub acc: &'a mut [Acc],
-    /// Out: the overlap of each cross pair (−1 when not touching), in row order, block by block.
-    pub overlap: &'a mut Vec<f64>,
 }
 
-/// Computes the cross pairs of the blocks in `plan` (every block but the last), in row order,
-/// storing their forces and adding them to their second disc's accumulator; `starts` receives
-/// where each block's overlaps begin in `m.overlap`.
-pub(crate) fn cross_pairs(
+/// What one block's cross pairs write: the states of its cross rows' pairs, the accumulators
+/// of the discs they reach, and their overlaps.
+pub(crate) struct CrossBlock<'a> {
+    pub plan: &'a BlockPlan,
+    /// Pair states from the first pair of row `plan.cross_from` on.
+    pub pairs: &'a mut [ContactState],
+    /// Normal-force history from the same pair on (incremental mode), else empty.
+    pub pair_f_n: &'a mut [f64],
+    /// Accumulators from disc `plan.discs.end` on, at least to `plan.cross_reach`.
+    pub acc: &'a mut [Acc],
+    /// Out: the overlap of each cross pair (−1 when not touching), in row order
+    /// (`plan.cross_pairs` of them).
+    pub overlap: &'a mut [f64],
+}
+
+/// Computes block `b`'s cross pairs in row order, storing their forces and adding them to their
+/// second disc's accumulator. The law is the sweep's own compilation for this world (shared
+/// coefficients, discs all alike, held discs), in the same instruction set (`kernels`): the
+/// same bits as the sweep would compute for these pairs, at its speed. Blocks whose cross
+/// pairs reach only the next block write disjoint accumulators and may run in parallel; a disc
+/// that two blocks reach must have them run in block order (its sum is made in row order).
+pub(crate) fn cross_pairs(inp: &SweepInput, d: &CrossRead, b: CrossBlock, kernels: Kernels) {
+    match kernels {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `cross_pairs_avx2` needs only that the CPU supports AVX2; a world sets
+        // `Kernels::Avx2` only after `Kernels::Avx2.available()` returned true on this machine
+        // (`World::new`, `World::set_kernels`).
+        Kernels::Avx2 => unsafe { cross_pairs_avx2(inp, d, b) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above, with `Kernels::Avx512.available()` (AVX-512 F and VL detected).
+        Kernels::Avx512 => unsafe { cross_pairs_avx512(inp, d, b) },
+        _ => cross_pairs_generic(inp, d, b),
+    }
+}
+
+/// [`cross_pairs_generic`] compiled with AVX-512 F and VL enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl")]
+fn cross_pairs_avx512(inp: &SweepInput, d: &CrossRead, b: CrossBlock) {
+    cross_pairs_generic(inp, d, b);
+}
+
+/// [`cross_pairs_generic`] compiled with AVX2 enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn cross_pairs_avx2(inp: &SweepInput, d: &CrossRead, b: CrossBlock) {
+    cross_pairs_generic(inp, d, b);
+}
+
+/// The cross pairs in the compilation the sweep uses (see [`sweep_block_generic`]).
+#[inline(always)]
+fn cross_pairs_generic(inp: &SweepInput, d: &CrossRead, b: CrossBlock) {
+    let inc = !b.pair_f_n.is_empty();
+    match (
+        inc,
+        inp.uniform.is_some(),
+        inp.mono.is_some(),
+        inp.held.is_some(),
+    ) {
+        (false, false, _, _) => cross_rows::<false, false, false, false>(inp, d, b),
+        (false, true, false, _) => cross_rows::<false, true, false, false>(inp, d, b),
+        (false, true, true, false) => cross_rows::<false, true, true, false>(inp, d, b),
+        (false, true, true, true) => cross_rows::<false, true, true, true>(inp, d, b),
+        (true, false, _, _) => cross_rows::<true, false, false, false>(inp, d, b),
+        (true, true, false, _) => cross_rows::<true, true, false, false>(inp, d, b),
+        (true, true, true, false) => cross_rows::<true, true, true, false>(inp, d, b),
+        (true, true, true, true) => cross_rows::<true, true, true, true>(inp, d, b),
+    }
+}
+
+/// The cross pairs of one block's rows, in row order (the `sweep`'s const parameters).
+#[inline(always)]
+fn cross_rows<const INC: bool, const UNI: bool, const MONO: bool, const HELD: bool>(
     inp: &SweepInput,
-    plan: &[BlockPlan],
-    m: CrossMut,
-    starts: &mut Vec<usize>,
+    d: &CrossRead,
+    b: CrossBlock,
 ) {
-    let incremental = !m.pair_f_n.is_empty();
-    m.overlap.clear();
-    starts.clear();
+    let plan = b.plan;
+    let end = plan.discs.end;
+    let p_base = inp.first[plan.cross_from] as usize;
+    let uni = inp.uniform.unwrap_or(NO_COEFFS);
+    let mono = inp.mono.unwrap_or(NO_MONO);
+    let (held_from, held_uni) = inp
+        .held
+        .map_or((usize::MAX, NO_COEFFS), |h| (h.from, h.coeffs));
     let mut dummy = 0.0;
-    for b in plan {
-        starts.push(m.overlap.len());
-        let end = b.discs.end;
-        for i in b.cross_from..end {
-            let row = inp.first[i] as usize..inp.first[i + 1] as usize;
-            let js = &inp.j[row.clone()];
-            let from = row.start + js.partition_point(|&j| (j as usize) < end);
-            if from == row.end {
-                continue;
-            }
-            let a = Body {
-                x: m.x[i],
-                v: m.v[i],
-                w_r: m.omega[i] * inp.radius[i],
-                r: inp.radius[i],
-                m: inp.mass[i],
-                inv_m: inp.inv_mass[i],
-                mat: inp.material[i],
+    let mut k = 0;
+    for i in plan.cross_from..end {
+        let row = inp.first[i] as usize..inp.first[i + 1] as usize;
+        let js = &inp.j[row.clone()];
+        let from = row.start + js.partition_point(|&j| (j as usize) < end);
+        if from == row.end {
+            continue;
+        }
+        let r = if MONO { mono.r } else { inp.radius[i] };
+        let a = Body {
+            x: d.x[i],
+            v: d.v[i],
+            w_r: d.omega[i] * r,
+            r,
+            m: if MONO { mono.m } else { inp.mass[i] },
+            inv_m: if UNI { 1.0 } else { inp.inv_mass[i] },
+            mat: if MONO { mono.mat } else { inp.material[i] },
+        };
+        for p in from..row.end {
+            let j = inp.j[p] as usize;
+            let f_n = if INC {
+                &mut b.pair_f_n[p - p_base]
+            } else {
+                &mut dummy
             };
-            for p in from..row.end {
-                let j = inp.j[p] as usize;
-                let f_n = if incremental {
-                    &mut m.pair_f_n[p]
-                } else {
-                    &mut dummy
-                };
-                let s = &mut m.pairs[p];
-                let (x_b, v_b, w_b, r_b) = (m.x[j], m.v[j], m.omega[j], inp.radius[j]);
-                let overlap = if incremental {
-                    pair_law::<true, false>(inp, &NO_COEFFS, &a, x_b, v_b, w_b, r_b, j, s, f_n)
-                } else {
-                    pair_law::<false, false>(inp, &NO_COEFFS, &a, x_b, v_b, w_b, r_b, j, s, f_n)
-                };
-                if overlap >= 0.0 {
-                    let acc = &mut m.acc[j];
-                    acc.f -= s.force;
-                    acc.t += s.f_t;
-                }
-                m.overlap.push(overlap);
+            let s = &mut b.pairs[p - p_base];
+            let r_b = if MONO { mono.r } else { inp.radius[j] };
+            let (x_b, v_b, w_b) = (d.x[j], d.v[j], d.omega[j]);
+            let c = if HELD && j >= held_from {
+                &held_uni
+            } else {
+                &uni
+            };
+            let overlap = pair_law::<INC, UNI>(inp, c, &a, x_b, v_b, w_b, r_b, j, s, f_n);
+            if overlap >= 0.0 {
+                let acc = &mut b.acc[j - end];
+                acc.f -= s.force;
+                acc.t += s.f_t;
             }
+            b.overlap[k] = overlap;
+            k += 1;
         }
     }
 }

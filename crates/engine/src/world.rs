@@ -32,8 +32,8 @@ use crate::state::WorldState;
 use crate::stats::ChunkStats;
 use crate::summary::StepSummary;
 use crate::sweep::{
-    chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossMut,
-    HeldLast, Kernels, Mono, SweepInput, SweepStats, DISC_CHUNK,
+    chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossBlock,
+    CrossRead, HeldLast, Kernels, Mono, SweepInput, SweepStats, DISC_CHUNK,
 };
 use crate::sweep_general::{
     alike_bodies, cross_pairs_general, sweep_general_block, GeneralBlock, GeneralCross, PairClass,
@@ -55,11 +55,21 @@ pub use part::{Kinematics, CHUNK_DISCS};
 /// results are the same either way (see [`crate::sweep`]).
 const MIN_PARALLEL_CHUNKS: usize = 4;
 
-/// Blocks of the sweep per thread. More would let the threads balance uneven blocks, but each
-/// cut adds pairs computed on one thread before the blocks run: measured with
-/// `--example scaling`, 4 blocks per thread scaled worse (settling 1e5: 1.33–1.38 against
-/// 1.39–1.44 on 2 threads; dense 1e5: 1.54–1.61 against 1.67–1.70).
-const BLOCKS_PER_THREAD: usize = 1;
+/// Blocks of the fast sweep per thread. The threads take the blocks one at a time, so a thread
+/// that a virtual machine's host slows down in some step (on this project's 2-core test machine
+/// the two halves of a step's sweep differ by 11–25 % on average, at random from step to step:
+/// lag-1 correlation 0.05) takes fewer; each cut adds the cross pairs of one block boundary,
+/// computed before the blocks in parallel with the sweep's own compiled law. Measured
+/// (2026-12-15, dense 1e5, 2 threads, under `chrt -f`): the threads' busy fraction 0.93–0.94
+/// with 4 blocks per thread against 0.86–0.88 with 1, the step 5–11 % shorter in three paired
+/// runs, 2t/1t median 1.70 against 1.65 over eight paired runs of `--example scaling`
+/// (1.45–2.17 and 1.54–1.98: the host's scatter). 8 per thread gained no more (busy 0.94–0.96,
+/// but the cross pairs cost twice as much).
+const BLOCKS_PER_THREAD: usize = 4;
+
+/// Blocks of the general sweep per thread: its cross pairs still run on one thread, before the
+/// blocks, with the law read per contact, so each cut costs more than it balances.
+const BLOCKS_PER_THREAD_GENERAL: usize = 1;
 
 /// Takes the first `n` elements off the front of a mutable slice.
 /// The positions the skin test measures displacements from (in a sheared cell those of the
@@ -1189,7 +1199,14 @@ impl World {
     fn update_plan(&mut self, n: usize) -> usize {
         let n_chunks = n.div_ceil(DISC_CHUNK);
         let blocks = match &self.pool {
-            Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => BLOCKS_PER_THREAD * pool.count(),
+            Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => {
+                let per_thread = if self.general {
+                    BLOCKS_PER_THREAD_GENERAL
+                } else {
+                    BLOCKS_PER_THREAD
+                };
+                per_thread * pool.count()
+            }
             _ => 1,
         };
         let key = (self.builds, n, blocks);
@@ -1313,20 +1330,78 @@ impl World {
                 &mut image_stats,
             );
         }
-        cross_pairs(
-            &inp,
-            &self.plan[..self.plan.len() - 1],
-            CrossMut {
-                x: &p.position,
-                v: &p.velocity,
-                omega: &p.omega,
-                pairs: &mut self.pairs.state,
-                pair_f_n: &mut self.pairs.f_n,
-                acc: &mut self.acc,
-                overlap: &mut self.cross_overlap,
-            },
-            &mut self.cross_starts,
-        );
+        // The cross pairs of every block but the last; in parallel when each block's pairs reach
+        // only the next block (their accumulators are then disjoint), else in block order.
+        let cross_plan = &self.plan[..self.plan.len() - 1];
+        self.cross_starts.clear();
+        let mut n_cross = 0;
+        for b in cross_plan {
+            self.cross_starts.push(n_cross);
+            n_cross += b.cross_pairs;
+        }
+        self.cross_overlap.clear();
+        self.cross_overlap.resize(n_cross, 0.0);
+        let read = CrossRead {
+            x: &p.position,
+            v: &p.velocity,
+            omega: &p.omega,
+        };
+        let first = &self.pairs.first;
+        let pair_range = |b: &BlockPlan| first[b.cross_from] as usize..first[b.discs.end] as usize;
+        let disjoint = self
+            .plan
+            .windows(2)
+            .all(|w| w[0].cross_reach <= w[1].discs.end);
+        match &self.pool {
+            Some(pool) if cross_plan.len() > 1 && disjoint => {
+                let (mut pairs, mut f_n) = (&mut self.pairs.state[..], &mut self.pairs.f_n[..]);
+                let (mut acc, mut overlap) = (&mut self.acc[..], &mut self.cross_overlap[..]);
+                let (mut pair_at, mut acc_at) = (0, 0);
+                let mut slots = Vec::with_capacity(cross_plan.len());
+                for b in cross_plan {
+                    let r = pair_range(b);
+                    let (skip, len) = (r.start - pair_at, r.len());
+                    pair_at = r.end;
+                    take_front(&mut pairs, skip);
+                    let f_n_skip = if incremental { (skip, len) } else { (0, 0) };
+                    take_front(&mut f_n, f_n_skip.0);
+                    take_front(&mut acc, b.discs.end - acc_at);
+                    acc_at = b.cross_reach;
+                    slots.push(Mutex::new(Some(CrossBlock {
+                        plan: b,
+                        pairs: take_front(&mut pairs, len),
+                        pair_f_n: take_front(&mut f_n, f_n_skip.1),
+                        acc: take_front(&mut acc, b.cross_reach - b.discs.end),
+                        overlap: take_front(&mut overlap, b.cross_pairs),
+                    })));
+                }
+                // Each block is taken once, so its slot is full and its lock free.
+                pool.run(slots.len(), |k| {
+                    let block = slots[k].lock().ok().and_then(|mut b| b.take());
+                    if let Some(b) = block {
+                        cross_pairs(&inp, &read, b, kernels);
+                    }
+                });
+            }
+            _ => {
+                for (b, &at) in cross_plan.iter().zip(&self.cross_starts) {
+                    let r = pair_range(b);
+                    let f_n = if incremental {
+                        &mut self.pairs.f_n[r.clone()]
+                    } else {
+                        &mut []
+                    };
+                    let block = CrossBlock {
+                        plan: b,
+                        pairs: &mut self.pairs.state[r],
+                        pair_f_n: f_n,
+                        acc: &mut self.acc[b.discs.end..],
+                        overlap: &mut self.cross_overlap[at..at + b.cross_pairs],
+                    };
+                    cross_pairs(&inp, &read, block, kernels);
+                }
+            }
+        }
         self.stats.clear();
         self.stats.resize(n_chunks, SweepStats::default());
         let (mut x, mut v) = (&mut p.position[..], &mut p.velocity[..]);

@@ -6,7 +6,7 @@
 //!    addresses, hash-map order, uninitialised or stale scratch memory, or an unseeded generator
 //!    breaks it.
 //! 2. The same run with 1, 2 and 3 threads is bit-identical too: the sweep cuts the discs into
-//!    blocks, one per thread, computes the pairs that cross a cut first and sums every disc's
+//!    blocks, several per thread, computes the pairs that cross a cut first and sums every disc's
 //!    forces in the same order whatever the cut (see the engine's `sweep` module), so the thread
 //!    count cannot change any rounding. The test uses 12 000 discs (12 chunks of 1024, the
 //!    parallel neighbour build and the reordering of discs along the cells) for 200 steps; a
@@ -101,7 +101,16 @@ fn big_run(
     kernels: Kernels,
     alike: Option<bool>,
 ) -> (StateBits, Vec<StepSummary>) {
-    big_run_lanes(threads, nx, ny, kernels, alike, Lanes::Auto).0
+    big_run_lanes(
+        threads,
+        nx,
+        ny,
+        kernels,
+        alike,
+        Lanes::Auto,
+        NormalForceMode::Overlap,
+    )
+    .0
 }
 
 /// [`big_run`] with the law in AVX-512 lanes as `lanes` says; also returns the sweeps that
@@ -113,6 +122,7 @@ fn big_run_lanes(
     kernels: Kernels,
     alike: Option<bool>,
     lanes: Lanes,
+    normal_force: NormalForceMode,
 ) -> ((StateBits, Vec<StepSummary>), u64) {
     let (r_min, r_max) = (if alike.is_some() { R } else { 0.92 * R }, R);
     let dt = 0.1 * critical_time_step(disc_mass(r_min), K_N);
@@ -123,6 +133,7 @@ fn big_run_lanes(
         broad_phase: BroadPhase::VerletCells { skin: None },
         threads,
         reorder_interval: 2,
+        normal_force,
         ..Params::default()
     };
     let mut world = World::new(params, table(0.3, 0.45, 0.0)).unwrap();
@@ -197,6 +208,32 @@ fn one_two_and_three_threads_are_bit_identical() {
 }
 
 #[test]
+fn incremental_normal_force_is_bit_identical_on_three_threads() {
+    // The normal-force history of the cross pairs is written by the parallel cross-pair tasks
+    // (12 chunks, 12 blocks on 3 threads): a task writing another block's history, or none,
+    // changes the bits.
+    let run = |threads| {
+        big_run_lanes(
+            threads,
+            120,
+            100,
+            Kernels::best(),
+            None,
+            Lanes::Auto,
+            NormalForceMode::Incremental,
+        )
+        .0
+    };
+    let (serial, parallel) = (run(1), run(3));
+    assert!(
+        serial.1.last().unwrap().contacts > 2000,
+        "the discs should touch"
+    );
+    assert!(serial.1 == parallel.1, "summaries differ");
+    assert!(serial.0 == parallel.0, "states differ");
+}
+
+#[test]
 fn pairs_reaching_past_the_next_block_keep_results_bit_identical() {
     // Rows of 3000 discs: blocks of one or two chunks (1024 discs) are thinner than the reach
     // of a disc's pairs along the disc order.
@@ -259,7 +296,15 @@ fn law_in_avx512_lanes_gives_the_pairwise_bits() {
         Kernels::Avx512.available(),
         "this CPU lacks AVX-512, but the test was built for one that has it"
     );
-    let pairs = big_run_lanes(1, 120, 100, Kernels::Portable, Some(true), Lanes::Never);
+    let pairs = big_run_lanes(
+        1,
+        120,
+        100,
+        Kernels::Portable,
+        Some(true),
+        Lanes::Never,
+        NormalForceMode::Overlap,
+    );
     assert_eq!(pairs.1, 0);
     for threads in [1, 2] {
         let (lanes, ran) = big_run_lanes(
@@ -269,6 +314,7 @@ fn law_in_avx512_lanes_gives_the_pairwise_bits() {
             Kernels::Avx512,
             Some(true),
             Lanes::Always,
+            NormalForceMode::Overlap,
         );
         println!("{threads} threads: {ran} sweeps in lanes");
         assert!(ran >= 150, "{ran} sweeps in lanes");
