@@ -740,6 +740,8 @@ fn write_pairs(w: &mut Writer, p: &PairList) {
         // Written after the version-3 fields (see write_state); `general` follows from them.
         model: _,
         general: _,
+        // A cache of the sweep's, made anew from the records.
+        live: _,
     } = p;
     w.seq(first, |w, &x| w.u32(x));
     w.seq(j, |w, &x| w.u32(x));
@@ -1444,6 +1446,7 @@ fn read_pairs(r: &mut Reader) -> DecodeResult<PairList> {
         incremental: r.bool("pairs.incremental")?,
         model: Vec::new(),
         general: false,
+        live: Default::default(),
     })
 }
 

@@ -65,6 +65,8 @@ pub(crate) struct GeneralBlock<'a> {
     pub acc_torque: &'a mut [f64],
     pub pairs: &'a mut [ContactState],
     pub pair_model: &'a mut [ModelState],
+    /// The pairs' [`crate::contact::store::LiveFlags`].
+    pub pair_live: &'a mut [u8],
     pub walls: &'a mut [ContactState],
     pub wall_model: &'a mut [ModelState],
     /// The block's cross pairs' results, in row order: overlap (m) and elastic energy (J)
@@ -83,6 +85,8 @@ pub(crate) struct GeneralCross<'a> {
     pub acc_torque: &'a mut [f64],
     pub pairs: &'a mut [ContactState],
     pub pair_model: &'a mut [ModelState],
+    /// The pairs' [`crate::contact::store::LiveFlags`].
+    pub pair_live: &'a mut [u8],
     /// The results, in block and then row order.
     pub out: &'a mut Vec<Option<(f64, f64)>>,
 }
@@ -110,13 +114,18 @@ pub(crate) fn pair_law_model(
     s: &mut ContactState,
     h: &mut ModelState,
 ) -> Option<(f64, f64)> {
-    pair_law_energy::<DYNAMIC>(inp, None, a, inv_i_a, x_b, v_b, w_b, r_b, b, s, h)
+    // No flags for the pairs across a seam: a set flag makes the law test the records.
+    let mut live = 1;
+    pair_law_energy::<DYNAMIC>(
+        inp, None, a, inv_i_a, x_b, v_b, w_b, r_b, b, s, h, &mut live,
+    )
 }
 
 /// [`pair_law_model`], returning also the energy stored in the contact's springs (J), with
 /// the choice of sub-models `CODE` ([`choice_code`], or [`DYNAMIC`]); with a `class` its
 /// coefficients and bodies are used instead of the table's (`CODE` must then be its choice's
-/// code or [`DYNAMIC`]).
+/// code or [`DYNAMIC`]). `live`: the candidate's flag ([`crate::contact::store::LiveFlags`]):
+/// with the discs out of range and the flag clear the records are left unread.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn pair_law_energy<const CODE: u8>(
@@ -131,6 +140,7 @@ fn pair_law_energy<const CODE: u8>(
     b: usize,
     s: &mut ContactState,
     h: &mut ModelState,
+    live: &mut u8,
 ) -> Option<(f64, f64)> {
     let (pc, pm) = match class {
         Some(c) => (&c.pc, &c.pm),
@@ -172,9 +182,15 @@ fn pair_law_energy<const CODE: u8>(
     };
     // Straight-line code, no closure: the law inlines into the sweep's compilation.
     let Some(k) = disc_disc(&da, &db, Vec2::ZERO, Vec2::ZERO, reach) else {
-        clear(s, h);
+        if *live != 0 {
+            clear(s, h);
+            *live = 0;
+        } else {
+            debug_assert!(s.is_clear() && h.is_clear(), "a clear flag on a set record");
+        }
         return None;
     };
+    *live = 1;
     let bodies = match alike {
         Some((b, _)) => b,
         None => {
@@ -191,6 +207,7 @@ fn pair_law_energy<const CODE: u8>(
     let Some(f) = model_law_for::<CODE>(pc, pm, &k, &bodies, no_tension, inp.dt, &mut s.f_s, h)
     else {
         clear(s, h);
+        *live = 0;
         return None;
     };
     s.force = -f.normal * k.e - f.tangential * k.t; // (P15)
@@ -287,10 +304,8 @@ pub(crate) fn wall_law_model(
 /// whose bits are all zero is the default one (+0.0 everywhere).
 #[inline(always)]
 fn clear(s: &mut ContactState, h: &mut ModelState) {
-    let bits = |x: f64| x.to_bits();
-    let set = (bits(s.f_s) | bits(s.force.x) | bits(s.force.y) | bits(s.f_t))
-        | h.slots.iter().fold(bits(h.torque), |a, &x| a | bits(x));
-    if set != 0 {
+    // Both tested (no short cut): one branch.
+    if !s.is_clear() | !h.is_clear() {
         *s = ContactState::default();
         *h = ModelState::default();
     }
@@ -332,9 +347,11 @@ pub(crate) fn cross_pairs_general(
             for p in from..row.end {
                 let j = inp.j[p] as usize;
                 let (s, h) = (&mut m.pairs[p], &mut m.pair_model[p]);
+                let live = &mut m.pair_live[p];
                 let (x_b, v_b, w_b, r_b) = (m.x[j], m.v[j], m.omega[j], inp.radius[j]);
-                let hit =
-                    pair_law_energy::<DYNAMIC>(inp, class, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h);
+                let hit = pair_law_energy::<DYNAMIC>(
+                    inp, class, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h, live,
+                );
                 if hit.is_some() {
                     let acc = &mut m.acc[j];
                     acc.f -= s.force;
@@ -464,6 +481,13 @@ fn sweep<const WANT: bool, const CODE: u8, const MONO: bool>(
     b: GeneralBlock,
 ) {
     let mono = inp.mono.unwrap_or(NO_MONO);
+    // Without rolling resistance the law leaves the pure torque +0.0 after every contact, and
+    // x − (+0.0) and x + (+0.0) are x: its sums can be left out (the same bits).
+    let rolls = CODE == DYNAMIC
+        || !matches!(
+            crate::contact::model::law::choice_of_code(CODE).rolling,
+            RollingModel::None
+        );
     let Range { start: i0, end: i1 } = b.plan.discs.clone();
     let nd = i1 - i0;
     let (x, v) = (&mut b.x[..nd], &mut b.v[..nd]);
@@ -499,6 +523,7 @@ fn sweep<const WANT: bool, const CODE: u8, const MONO: bool>(
             let js = &inp.j[p0..p1];
             let states = &mut b.pairs[p0 - p_base..p1 - p_base];
             let models = &mut b.pair_model[p0 - p_base..p1 - p_base];
+            let lives = &mut b.pair_live[p0 - p_base..p1 - p_base];
             // The row's pairs within the block, then (j sorted) those computed before.
             let n_in = if li >= cross_from {
                 js.partition_point(|&j| (j as usize) < i1)
@@ -512,13 +537,17 @@ fn sweep<const WANT: bool, const CODE: u8, const MONO: bool>(
                 let hit = if k < n_in {
                     let lj = j - i0;
                     let (x_b, v_b, w_b) = (x[lj], v[lj], omega[lj]);
-                    let hit =
-                        pair_law_energy::<CODE>(inp, class, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h);
+                    let live = &mut lives[k];
+                    let hit = pair_law_energy::<CODE>(
+                        inp, class, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h, live,
+                    );
                     if hit.is_some() {
                         let acc = &mut acc[lj];
                         acc.f -= s.force;
                         acc.t += s.f_t;
-                        acc_torque[lj] -= h.torque;
+                        if rolls {
+                            acc_torque[lj] -= h.torque;
+                        }
                     }
                     hit
                 } else {
@@ -528,7 +557,9 @@ fn sweep<const WANT: bool, const CODE: u8, const MONO: bool>(
                 if let Some((overlap, elastic)) = hit {
                     f_row += s.force;
                     t_row += s.f_t;
-                    m_row += h.torque;
+                    if rolls || k >= n_in {
+                        m_row += h.torque;
+                    }
                     if overlap > 0.0 {
                         let ratio = overlap / r.min(r_b);
                         if ratio > st.pairs.max_overlap_ratio {

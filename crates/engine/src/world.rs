@@ -1412,6 +1412,9 @@ impl World {
         }
         let (keep, kick) = integrate::factors(self.params.global_damping, self.params.dt);
         let offset = self.image_offset();
+        // Which candidates may hold records (kept by the last general step, else made anew).
+        let pl = &mut self.pairs;
+        pl.live.refresh(&pl.state, &pl.model, self.step);
         let (x_build, wall_p, wall_q) = sweep_frame(
             self.boundary.as_ref(),
             &self.x_build,
@@ -1477,6 +1480,7 @@ impl World {
                 acc_torque: &mut self.acc_torque,
                 pairs: &mut self.pairs.state,
                 pair_model: &mut self.pairs.model,
+                pair_live: self.pairs.live.flags_mut(),
                 out: &mut self.cross_general,
             },
             &mut self.cross_starts,
@@ -1487,6 +1491,7 @@ impl World {
         let (mut theta, mut omega) = (&mut p.theta[..], &mut p.omega[..]);
         let (mut acc, mut acc_torque) = (&mut self.acc[..], &mut self.acc_torque[..]);
         let (mut pairs, mut pair_model) = (&mut self.pairs.state[..], &mut self.pairs.model[..]);
+        let mut pair_live = self.pairs.live.flags_mut();
         let (mut walls, mut wall_model) = (&mut wc.state[..], &mut wc.model[..]);
         let mut stats = &mut self.stats[..];
         let mut work = Vec::with_capacity(self.plan.len());
@@ -1508,6 +1513,7 @@ impl World {
                 acc_torque: take_front(&mut acc_torque, d.len()),
                 pairs: take_front(&mut pairs, n_pairs),
                 pair_model: take_front(&mut pair_model, n_pairs),
+                pair_live: take_front(&mut pair_live, n_pairs),
                 walls: take_front(&mut walls, n_walls),
                 wall_model: take_front(&mut wall_model, n_walls),
                 cross: &self.cross_general[cross..cross_end],
@@ -1540,6 +1546,9 @@ impl World {
             total.discs = total.discs.merge(&s.discs);
         }
         self.max_disp2 = total.discs.max_disp2;
+        // The flags are kept for the records as this sweep left them: valid for the next step
+        // if it comes through here too.
+        self.pairs.live.stamp(self.step + 1);
         (total.pairs, total.walls, total.discs)
     }
 

@@ -103,18 +103,23 @@ fn every_history_slot_is_bit_identical_across_a_forced_rebuild() {
     assert_eq!(state_bits(&a), state_bits(&b));
 }
 
+/// An empty world of the paper's linear law, Δt = 1e-5 s.
+fn linear_world() -> World {
+    let params = Params {
+        dt: 1e-5,
+        ..Params::default()
+    };
+    World::new(
+        params,
+        MaterialTable::new(vec![material(0.3, 0.5, 0.01)]).unwrap(),
+    )
+    .unwrap()
+}
+
 #[test]
 fn the_general_sweep_gives_the_fast_sweeps_bits_for_the_linear_law() {
     let make = |general: bool, mono: bool| {
-        let params = Params {
-            dt: 1e-5,
-            ..Params::default()
-        };
-        let mut w = World::new(
-            params,
-            MaterialTable::new(vec![material(0.3, 0.5, 0.01)]).unwrap(),
-        )
-        .unwrap();
+        let mut w = linear_world();
         if mono {
             add_box(&mut w, 0.1, 0.2);
             for k in 0..60 {
@@ -142,4 +147,37 @@ fn the_general_sweep_gives_the_fast_sweeps_bits_for_the_linear_law() {
         assert_eq!(state_bits(&fast), state_bits(&general), "mono {mono}");
         assert_eq!(fast.state_hash(), general.state_hash());
     }
+}
+
+/// The general sweep skips the records of candidates whose flag says they are clear
+/// (`LiveFlags`); steps through the fast sweep write the records without the flags. A run that
+/// switches between the two sweeps every 100 steps, while contacts form and break, must give
+/// the bits of the general sweep throughout (a stale flag would leave the tangential spring of
+/// a pair that separated in place, and the debug build asserts on the first such skip).
+#[test]
+fn switching_between_the_sweeps_keeps_the_general_sweeps_bits() {
+    let make = || {
+        let mut w = linear_world();
+        pack(&mut w);
+        w.set_general_path(true).unwrap();
+        w
+    };
+    let (mut general, mut switched) = (make(), make());
+    let mut partings = 0usize;
+    // Ends with 50 steps of the general sweep.
+    for k in 0..20_050 {
+        if k % 100 == 0 {
+            switched.set_general_path(k % 200 == 0).unwrap();
+        }
+        let touching = |w: &World| w.pairs().state.iter().filter(|s| s.f_s != 0.0).count();
+        let before = touching(&general);
+        general.step().unwrap();
+        switched.step().unwrap();
+        partings += before.saturating_sub(touching(&general));
+    }
+    // Contacts did part while the sweeps took turns.
+    assert!(partings > 100, "{partings} partings");
+    assert!(switched.general_path());
+    assert_eq!(state_bits(&general), state_bits(&switched));
+    assert_eq!(general.state_hash(), switched.state_hash());
 }

@@ -55,6 +55,73 @@ pub struct PairList {
     pub model: Vec<ModelState>,
     /// Whether the list keeps the general models' history slots.
     pub general: bool,
+    /// Which candidates may hold a state or history, for the general sweep to skip the
+    /// others' records (a cache, rebuilt from `state` and `model` when it does not match;
+    /// leave it at its default).
+    pub live: LiveFlags,
+}
+
+/// One byte per candidate pair of a [`PairList`]: 0 where the pair's [`ContactState`] and
+/// [`ModelState`] are known to be all zero bits (the discs apart since the flag was cleared),
+/// 1 where they may not be. The general sweep (`crate::sweep_general`) reads a candidate's
+/// records only when its discs are within range or its flag is set, so that candidates that
+/// stay apart cost their distance test and one byte instead of 72 bytes of records.
+///
+/// Valid only for the list and step it was made for: every method of [`PairList`] that
+/// changes the candidates empties it, a rebuilt list starts empty, and the general sweep
+/// stamps it with the step count it leaves it valid for, so that a step through any other
+/// sweep (which writes the records without the flags) makes it stale.
+#[derive(Debug, Clone, Default)]
+pub struct LiveFlags {
+    flags: Vec<u8>,
+    step: u64,
+}
+
+impl LiveFlags {
+    /// The flags for `pairs` at step `step`: these if they were left valid for it, else made
+    /// anew from the records (1 where any bit of a candidate's state or history is set).
+    pub(crate) fn refresh(&mut self, state: &[ContactState], model: &[ModelState], step: u64) {
+        if self.flags.len() == state.len() && self.step == step && model.len() == state.len() {
+            return;
+        }
+        self.flags.clear();
+        self.flags.extend(
+            state
+                .iter()
+                .zip(
+                    model
+                        .iter()
+                        .chain(std::iter::repeat(&ModelState::default())),
+                )
+                .map(|(s, h)| u8::from(!(s.is_clear() && h.is_clear()))),
+        );
+        self.step = step;
+    }
+
+    /// The flags, one per candidate (after [`LiveFlags::refresh`]).
+    pub(crate) fn flags_mut(&mut self) -> &mut [u8] {
+        &mut self.flags
+    }
+
+    /// Declares the flags valid for the step `step` (the general sweep, after it has kept
+    /// them for the records it wrote).
+    pub(crate) fn stamp(&mut self, step: u64) {
+        self.step = step;
+    }
+
+    /// Forgets the flags (the candidates changed).
+    pub(crate) fn clear(&mut self) {
+        self.flags.clear();
+    }
+}
+
+impl ContactState {
+    /// Whether every bit is zero (the state of a candidate apart).
+    #[inline(always)]
+    pub(crate) fn is_clear(&self) -> bool {
+        let bits = |x: f64| x.to_bits();
+        (bits(self.f_s) | bits(self.force.x) | bits(self.force.y) | bits(self.f_t)) == 0
+    }
 }
 
 impl PairList {
@@ -100,6 +167,7 @@ impl PairList {
             }
         }
         entries.sort_unstable_by_key(|e| (e.0, e.1));
+        self.live.clear();
         self.first.clear();
         self.first.resize(n_new + 1, 0);
         self.j.clear();
@@ -126,6 +194,7 @@ impl PairList {
 impl PairList {
     /// Drops the candidates (i, j) with `drop(i, j)`, keeping the order and history of the rest.
     pub(crate) fn drop_pairs(&mut self, drop: impl Fn(usize, usize) -> bool) {
+        self.live.clear();
         let mut k = 0;
         let mut start = 0;
         for i in 0..self.discs() {
@@ -341,5 +410,48 @@ mod tests {
         p.drop_pairs(|i, _| i == 0);
         assert_eq!((p.j.len(), p.model.len()), (1, 1));
         assert_eq!(p.model[0].slots[SLOT_ROLLING], -2e-3);
+    }
+
+    #[test]
+    fn live_flags_follow_the_records_and_go_stale_with_the_step_or_the_list() {
+        let set = ContactState {
+            force: Vec2::new(0.0, -0.0), // a sign bit is a bit
+            ..ContactState::default()
+        };
+        let slot = ModelState {
+            slots: [0.0, 0.0, 1.0, 0.0],
+            torque: 0.0,
+        };
+        let mut state = vec![ContactState::default(), set, ContactState::default()];
+        let model = vec![ModelState::default(), ModelState::default(), slot];
+        let mut live = LiveFlags::default();
+        live.refresh(&state, &model, 7);
+        assert_eq!(live.flags_mut(), &[0, 1, 1]);
+        // Kept for the step they were stamped for, even if the records changed meanwhile...
+        live.flags_mut()[0] = 1;
+        live.stamp(8);
+        state[1] = ContactState::default();
+        live.refresh(&state, &model, 8);
+        assert_eq!(live.flags_mut(), &[1, 1, 1]);
+        // ...made anew at any other step, or for a list of another length.
+        live.refresh(&state, &model, 10);
+        assert_eq!(live.flags_mut(), &[0, 0, 1]);
+        live.refresh(&state[..2], &model[..2], 10);
+        assert_eq!(live.flags_mut(), &[0, 0]);
+        // The list's own changes forget them.
+        let mut p = PairList {
+            first: vec![0, 1, 1],
+            j: vec![1],
+            state: vec![set],
+            general: true,
+            model: vec![slot],
+            ..PairList::default()
+        };
+        p.live.refresh(&p.state, &p.model, 3);
+        p.remap(&[0, 1], 2);
+        assert!(p.live.flags_mut().is_empty());
+        p.live.refresh(&p.state, &p.model, 3);
+        p.drop_pairs(|_, _| false);
+        assert!(p.live.flags_mut().is_empty());
     }
 }

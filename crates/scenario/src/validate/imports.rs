@@ -602,6 +602,7 @@ fn remap_pairs(pairs: &PairList, map: &[u32], n: usize) -> Option<PairList> {
         // the pairs keeps them if it has such models, `World::from_state`).
         model: Vec::new(),
         general: pairs.general && pairs.model.len() == pairs.j.len(),
+        live: Default::default(),
     };
     for i in 0..pairs.discs() {
         if map[i] == u32::MAX {

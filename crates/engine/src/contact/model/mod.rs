@@ -62,6 +62,16 @@ impl ModelState {
         }
     }
 
+    /// Whether every bit is zero (the history of a candidate apart).
+    #[inline(always)]
+    pub fn is_clear(&self) -> bool {
+        let bits = |x: f64| x.to_bits();
+        self.slots
+            .iter()
+            .fold(bits(self.torque), |a, &x| a | bits(x))
+            == 0
+    }
+
     /// The same contact's state seen with its two bodies in the other order (a renumbering
     /// that puts the second disc first): the rolling spring's torque on the first body
     /// changes sign (as ω_a − ω_b does); the contact radius and the bond are symmetric; the
