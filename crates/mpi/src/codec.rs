@@ -106,6 +106,21 @@ pub struct PairRec {
     pub f_n: f64,
     /// History slots of the general models.
     pub model: ModelState,
+    /// The last step's forces (zero unless written with every candidate).
+    pub last: Last,
+}
+
+/// A candidate's force on its first body during the last step (N), its F_s + D_s (N) and
+/// whether they were sent (with every candidate, for a gathered or split world: outputs and
+/// checkpoints read them; a rebuild recomputes them before anyone does).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Last {
+    /// Whether the record carries them (else they are zero, and so is the pure torque).
+    pub sent: bool,
+    /// Force (N).
+    pub force: Vec2,
+    /// F_s + D_s (N).
+    pub f_t: f64,
 }
 
 /// A disc–wall candidate by disc gid, with its history.
@@ -123,6 +138,8 @@ pub struct WallRec {
     pub side: i8,
     /// History slots of the general models.
     pub model: ModelState,
+    /// The last step's forces (zero unless written with every candidate).
+    pub last: Last,
 }
 
 /// Discs with their candidates, as read from one or more messages.
@@ -221,8 +238,9 @@ impl Held<'_> {
         self.0[q].f_s != 0.0 || f_n != 0.0 || slots
     }
 
-    /// Writes the candidates `rows` (all, or those with history): their count, then for each
-    /// `key(q)` and its history.
+    /// Writes the candidates `rows` (all, or those with history): their count (its top bit
+    /// set when all, which also carries the last step's forces), then for each `key(q)` and
+    /// its history.
     fn write(
         &self,
         w: &mut Writer,
@@ -231,21 +249,42 @@ impl Held<'_> {
         key: impl Fn(usize) -> u64,
     ) {
         let chosen = || rows.clone().filter(|&q| all || self.has_history(q));
-        w.u64(chosen().count() as u64);
+        w.u64(chosen().count() as u64 | u64::from(all) << 63);
         for q in chosen() {
             w.u64(key(q));
             w.f64(self.0[q].f_s);
             w.f64(self.1.get(q).copied().unwrap_or(0.0));
             model_slots(w, &self.2.get(q).copied().unwrap_or_default());
+            if all {
+                w.vec2(self.0[q].force);
+                w.f64(self.0[q].f_t);
+            }
         }
     }
 }
 
-/// One candidate as [`Held::write`] wrote it: key, F_s, F_n, slots.
-fn read_entry(r: &mut Reader) -> (u64, f64, f64, ModelState) {
+/// One candidate as [`Held::write`] wrote it: key, F_s, F_n, slots, and the last step's
+/// forces if `sent`.
+fn read_entry(r: &mut Reader, sent: bool) -> (u64, f64, f64, ModelState, Last) {
     let key = r.u64();
     let (f_s, f_n) = (r.f64(), r.f64());
-    (key, f_s, f_n, read_model(r))
+    let model = read_model(r);
+    let last = if sent {
+        Last {
+            sent,
+            force: r.vec2(),
+            f_t: r.f64(),
+        }
+    } else {
+        Last::default()
+    };
+    (key, f_s, f_n, model, last)
+}
+
+/// The count word of [`Held::write`]: the count and whether the last forces follow.
+fn read_count(r: &mut Reader) -> (u64, bool) {
+    let c = r.u64();
+    (c & !(1 << 63), c >> 63 == 1)
 }
 
 /// Reads every disc record of `bytes` into `into`.
@@ -289,8 +328,9 @@ pub fn read_discs(bytes: &[u8], into: &mut Records) {
             kind,
             x_build,
         });
-        for _ in 0..r.u64() {
-            let (b, f_s, f_n, model) = read_entry(&mut r);
+        let (count, sent) = read_count(&mut r);
+        for _ in 0..count {
+            let (b, f_s, f_n, model, last) = read_entry(&mut r, sent);
             let (a, model) = (gid, model);
             into.pairs.push(PairRec {
                 a,
@@ -298,10 +338,12 @@ pub fn read_discs(bytes: &[u8], into: &mut Records) {
                 f_s,
                 f_n,
                 model,
+                last,
             });
         }
-        for _ in 0..r.u64() {
-            let (ws, f_s, f_n, model) = read_entry(&mut r);
+        let (count, sent) = read_count(&mut r);
+        for _ in 0..count {
+            let (ws, f_s, f_n, model, last) = read_entry(&mut r, sent);
             let (wall, side) = (ws as u16, (ws >> 16) as u8 as i8);
             let disc = gid;
             into.walls.push(WallRec {
@@ -311,6 +353,7 @@ pub fn read_discs(bytes: &[u8], into: &mut Records) {
                 f_s,
                 f_n,
                 model,
+                last,
             });
         }
     }
@@ -325,20 +368,25 @@ struct History<'a>(
 
 impl History<'_> {
     /// Appends one candidate's history (F_s, F_n, slots), F_n only if `incremental` and the
-    /// slots only if `general`.
-    fn push(self, (f_s, f_n, model): (f64, f64, ModelState), incremental: bool, general: bool) {
+    /// slots only if `general`, with the last step's forces (and pure torque) if they were
+    /// sent.
+    fn push(
+        self,
+        (f_s, f_n, model, last): (f64, f64, ModelState, Last),
+        incremental: bool,
+        general: bool,
+    ) {
         self.0.push(ContactState {
             f_s,
-            ..ContactState::default()
+            force: last.force,
+            f_t: last.f_t,
         });
         if incremental {
             self.1.push(f_n);
         }
         if general {
-            self.2.push(ModelState {
-                torque: 0.0,
-                ..model
-            });
+            let torque = if last.sent { model.torque } else { 0.0 };
+            self.2.push(ModelState { torque, ..model });
         }
     }
 }
@@ -410,7 +458,7 @@ pub fn assemble(
         list.first[a as usize + 1] += 1;
         list.j.push(b);
         let h = History(&mut list.state, &mut list.f_n, &mut list.model);
-        h.push((e.f_s, e.f_n, e.model), incremental, general);
+        h.push((e.f_s, e.f_n, e.model, e.last), incremental, general);
     }
     running_sum(&mut list.first);
     let mut walls: Vec<(u32, WallRec)> = recs
@@ -431,7 +479,7 @@ pub fn assemble(
         wl.disc.push(i);
         wl.side.push(e.side);
         let h = History(&mut wl.state, &mut wl.f_n, &mut wl.model);
-        h.push((e.f_s, e.f_n, e.model), incremental, general);
+        h.push((e.f_s, e.f_n, e.model, e.last), incremental, general);
     }
     running_sum(&mut wl.first);
     (p, list, wl, x_build, gid, owned)
