@@ -694,44 +694,8 @@ fn overlap_blow_up_keeps_the_last_good_checkpoint() {
     assert_eq!(stop(&String::from_utf8_lossy(&o2.stderr)), stop(&e));
 }
 
-const RISING: &str = r#"
-# A column of 20 discs on a floor with Δt at the stability limit of the column's fastest mode
-# and no damping: the energy grows with nothing to supply it.
-[time]
-end = 1.0
-safety_factor = 0.5
-
-[[materials]]
-name = "m"
-density = 2500.0
-k_n = 1e5
-friction = 0.3
-damping_ratio = 0.0
-
-[contact]
-gravity = [0.0, -9.8]
-max_overlap_ratio = 1e9
-
-[[walls]]
-name = "floor"
-p = [-1.0, 0.0]
-q = [1.0, 0.0]
-material = "m"
-
-[[lattices]]
-kind = "square"
-origin = [0.0, 0.005]
-nx = 1
-ny = 20
-radius = 0.005
-spacing = 0.01
-material = "m"
-
-[output]
-interval = 1e-4
-plots = false
-checkpoint_interval = 0.02
-"#;
+/// A column of 20 discs whose energy grows with nothing to supply it (the file says how).
+const RISING: &str = include_str!("data/rising.toml");
 
 #[test]
 fn rising_energy_is_diagnosed() {

@@ -24,11 +24,13 @@ pub mod progress;
 pub mod run;
 mod schedule;
 pub mod setup;
+pub mod stepper;
 
 pub use failure::{ExitCode, Failure};
 pub use guard::run_folder_contents;
 pub use progress::Progress;
 pub use run::{Run, RunOptions, Stop, CHECKPOINTS, ENERGY_TOLERANCE};
+pub use stepper::Stepper;
 
 /// Loads and validates a scenario file with `--set` overrides; any refusal is an input
 /// error (exit 2).

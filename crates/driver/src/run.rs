@@ -8,10 +8,15 @@
 //! naming the file). A run may also have no output folder (the Python module's
 //! `Simulation(out=None)`): it then steps and watches the energy exactly as with one, so that
 //! both end in the same state.
+//!
+//! `Run` is generic over its [`Stepper`]: the whole [`World`] in this process (the default),
+//! or one rank's part of a distributed world (`dem2d-mpi`), every rank running the same loop
+//! and the writing rank seeing the whole world when an output is due.
 
 use crate::fields::RunFields;
 use crate::progress::Progress;
 use crate::schedule::first_due;
+use crate::stepper::Stepper;
 use crate::{ExitCode, Failure};
 use anyhow::anyhow;
 use dem2d_checkpoint::CheckpointError;
@@ -54,17 +59,23 @@ struct Files {
     fields: RunFields,
 }
 
-/// A run ready to step: the scenario, the world, its open outputs and their schedule.
-pub struct Run {
+/// A run ready to step: the scenario, the world (through its [`Stepper`]), its open outputs
+/// and their schedule.
+pub struct Run<S: Stepper = World> {
     scenario: Scenario,
-    world: World,
+    stepper: S,
+    /// The open files, where this process writes them.
     files: Option<Files>,
+    /// The output folder (known on every rank of a distributed run; written by one).
+    dir: Option<PathBuf>,
     /// The newest checkpoint written, or the one resumed from.
     checkpoint: Option<PathBuf>,
     /// The next record is due at `k_next × output.interval`.
     k_next: u64,
     /// The checkpoint interval (s) and the next k due.
     ckpt_next: Option<(f64, u64)>,
+    /// The `[fields]` sampling interval (s) and the next k due (as [`RunFields`] samples).
+    fields_next: Option<(f64, u64)>,
     /// Time of the last record (s).
     last_record: f64,
     watch: EnergyWatch,
@@ -78,21 +89,94 @@ impl Run {
         dir: Option<&Path>,
         opts: &RunOptions,
     ) -> Result<Self, Failure> {
-        let world =
-            dem2d_scenario::build_world(&scenario).map_err(|e| Failure::new(ExitCode::Input, e))?;
-        let files = match dir {
-            None => None,
-            Some(dir) => Some(create_files(&scenario, &world, dir, opts)?),
-        };
-        let mut run = Self::assemble(scenario, world, files, None);
-        run.feed_past_rows();
-        Ok(run)
+        Self::create_with(scenario, dir, opts, Ok)
     }
 
     /// `--resume DIR`: the scenario of DIR/run.toml (with `--set time.end=…` only), the world
     /// of the newest readable checkpoint in DIR/checkpoints, the outputs cut back to it. A
     /// `time.end` before that checkpoint is refused with the checkpoint's time.
     pub fn resume(dir: &Path, set: &[String], opts: &RunOptions) -> Result<Self, Failure> {
+        Self::resume_with(dir, set, opts, true, Ok)
+    }
+
+    /// A run of `scenario` continuing from `world` (restored from a checkpoint file), without
+    /// an output folder. Refuses a world whose Δt is not the scenario's.
+    pub fn from_world(scenario: Scenario, world: World, origin: &Path) -> Result<Self, Failure> {
+        check_dt(&scenario, &world, Path::new(scenario.file()), origin)?;
+        Ok(Self::assemble(
+            scenario,
+            world,
+            None,
+            None,
+            Some(origin.to_path_buf()),
+            false,
+            EnergyWatch::new(ENERGY_TOLERANCE),
+        ))
+    }
+
+    /// The world.
+    pub fn world(&self) -> &World {
+        &self.stepper
+    }
+
+    /// The world, to change it between steps (velocities, discs, external forces). The energy
+    /// watch starts afresh, since such a change may add energy.
+    pub fn world_mut(&mut self) -> &mut World {
+        self.watch = EnergyWatch::new(ENERGY_TOLERANCE);
+        &mut self.stepper
+    }
+
+    /// Writes a checkpoint into DIR/checkpoints (created if needed), keeping the newest
+    /// `output.checkpoint_keep`; returns its path. Fails (exit 3) if it cannot be written, and
+    /// (exit 2) for a run without an output folder.
+    pub fn write_checkpoint(&mut self) -> Result<PathBuf, Failure> {
+        self.checkpoint_now()?
+            .ok_or_else(|| Failure::input("no checkpoint was written"))
+    }
+}
+
+impl<S: Stepper> Run<S> {
+    /// [`Run::create`] over any stepper: the world built from `scenario` is handed to `split`
+    /// (one rank's part of it, on a distributed run; a refusal there stops the run before any
+    /// file is written), then the output files are opened where the whole world is seen (one
+    /// process; a refusal there is returned on every rank).
+    pub fn create_with(
+        scenario: Scenario,
+        dir: Option<&Path>,
+        opts: &RunOptions,
+        split: impl FnOnce(World) -> Result<S, Failure>,
+    ) -> Result<Self, Failure> {
+        let world =
+            dem2d_scenario::build_world(&scenario).map_err(|e| Failure::new(ExitCode::Input, e))?;
+        let mut stepper = split(world)?;
+        let opened = match dir {
+            Some(dir) => (stepper.whole()?).map(|w| create_files(&scenario, w, dir, opts)),
+            None => None,
+        };
+        let (files, refused) = match opened {
+            Some(Ok(f)) => (Some(f), None),
+            Some(Err(e)) => (None, Some(e)),
+            None => (None, None),
+        };
+        stepper.agree(false, refused)?;
+        let fields = scenario.fields.is_some() && dir.is_some();
+        let dir = dir.map(Path::to_path_buf);
+        let watch = EnergyWatch::new(ENERGY_TOLERANCE);
+        Ok(Self::assemble(
+            scenario, stepper, files, dir, None, fields, watch,
+        ))
+    }
+
+    /// [`Run::resume`] over any stepper: every process reads the scenario and the checkpoint;
+    /// the outputs are cut back where `writes` (the process that will see the whole world:
+    /// known here, before the split); the world is then handed to `split`.
+    pub fn resume_with(
+        dir: &Path,
+        set: &[String],
+        opts: &RunOptions,
+        writes: bool,
+        split: impl FnOnce(World) -> Result<S, Failure>,
+    ) -> Result<Self, Failure> {
         let run_toml = dir.join(names::RUN_TOML);
         if let Some(bad) = set
             .iter()
@@ -138,7 +222,9 @@ impl Run {
                     break;
                 }
                 Err(e) => {
-                    eprintln!("dem2d: warning: {e}; trying an older checkpoint");
+                    if writes {
+                        eprintln!("dem2d: warning: {e}; trying an older checkpoint");
+                    }
                     last_error = Some(e);
                 }
             }
@@ -162,31 +248,12 @@ impl Run {
                 world.time()
             )));
         }
-        // The checkpoint of step S follows the row of step S − 1 at the latest: keep up to it.
-        let cut = if s == 0 {
-            f64::NEG_INFINITY
+        let opened = if writes {
+            Some(reopen_files(dir, set, &scenario, &world, opts))
         } else {
-            (s - 1) as f64 * world.params().dt
+            None
         };
-        let out = RunOutput::resume(dir, &world, cut).map_err(output_failure)?;
-        if !set.is_empty() {
-            out.rewrite_run_toml(&dem2d_scenario::resolved_toml(&scenario))
-                .map_err(output_failure)?;
-        }
-        // The fields recorder would start DIR/fields afresh, losing the part already run.
-        let fields = if scenario.fields.is_some() {
-            eprintln!(
-                "dem2d: warning: [fields] is not recorded by a resumed run; compute the fields \
-                 afterwards with `dem2d fields {}`",
-                dir.display()
-            );
-            let mut without = scenario.clone();
-            without.fields = None;
-            RunFields::new(&without, dir, opts.quiet)?
-        } else {
-            RunFields::new(&scenario, dir, opts.quiet)?
-        };
-        if !opts.quiet {
+        if writes && !opts.quiet {
             eprintln!(
                 "dem2d run --resume {}: from {} (step {s}, t = {:.6e} s), {} discs, to t = {} s \
                  ({} steps)",
@@ -198,57 +265,68 @@ impl Run {
                 scenario.steps().saturating_sub(s)
             );
         }
-        let files = Files {
-            out,
-            dir: dir.to_path_buf(),
-            fields,
+        let (files, refused) = match opened {
+            Some(Ok(f)) => (Some(f), None),
+            Some(Err(e)) => (None, Some(e)),
+            None => (None, None),
         };
-        let mut run = Self::assemble(scenario, world, Some(files), Some(path));
-        run.feed_past_rows();
-        Ok(run)
-    }
-
-    /// A run of `scenario` continuing from `world` (restored from a checkpoint file), without
-    /// an output folder. Refuses a world whose Δt is not the scenario's.
-    pub fn from_world(scenario: Scenario, world: World, origin: &Path) -> Result<Self, Failure> {
-        check_dt(&scenario, &world, Path::new(scenario.file()), origin)?;
+        let watch = watch_of(files.as_ref(), &world);
+        let mut stepper = split(world)?;
+        stepper.agree(false, refused)?;
+        let dir = Some(dir.to_path_buf());
         Ok(Self::assemble(
             scenario,
-            world,
-            None,
-            Some(origin.to_path_buf()),
+            stepper,
+            files,
+            dir,
+            Some(path),
+            false,
+            watch,
         ))
     }
 
+    /// `fields`: whether `[fields]` is sampled (a fresh run with an output folder); `watch`
+    /// the energy watch, fed with the rows of a resumed run.
     fn assemble(
         scenario: Scenario,
-        world: World,
+        mut stepper: S,
         files: Option<Files>,
+        dir: Option<PathBuf>,
         checkpoint: Option<PathBuf>,
+        fields: bool,
+        watch: EnergyWatch,
     ) -> Self {
-        let start = world.step_count();
-        let dt = world.params().dt;
+        let start = stepper.step_count();
+        let dt = stepper.dt();
         let o = &scenario.output;
         // Records at the first step at or after each k × interval (k = 0, 1, …), within Δt/2;
         // checkpoints likewise at k × checkpoint_interval (k = 1, 2, …), right after that step.
         let k_next = first_due(start, dt, o.interval, 0);
         let ckpt_next = o
             .checkpoint_interval
-            .filter(|_| files.is_some())
+            .filter(|_| dir.is_some())
             .map(|c| (c, first_due(start, dt, c, 1)));
-        let last_record = files
-            .as_ref()
-            .and_then(|f| f.out.last_time())
-            .unwrap_or(f64::NEG_INFINITY);
+        let fields_next = (scenario.fields.as_ref())
+            .filter(|_| fields)
+            .map(|f| (f.interval, 0));
+        // Every rank follows the writer's record of the run so far (the outputs resumed).
+        let last_record = stepper.broadcast(
+            files
+                .as_ref()
+                .and_then(|f| f.out.last_time())
+                .unwrap_or(f64::NEG_INFINITY),
+        );
         Self {
             scenario,
-            world,
+            stepper,
             files,
+            dir,
             checkpoint,
             k_next,
             ckpt_next,
+            fields_next,
             last_record,
-            watch: EnergyWatch::new(ENERGY_TOLERANCE),
+            watch,
         }
     }
 
@@ -257,21 +335,20 @@ impl Run {
         &self.scenario
     }
 
-    /// The world.
-    pub fn world(&self) -> &World {
-        &self.world
+    /// How the world advances (the world itself, on a serial run).
+    pub fn stepper(&self) -> &S {
+        &self.stepper
     }
 
-    /// The world, to change it between steps (velocities, discs, external forces). The energy
-    /// watch starts afresh, since such a change may add energy.
-    pub fn world_mut(&mut self) -> &mut World {
-        self.watch = EnergyWatch::new(ENERGY_TOLERANCE);
-        &mut self.world
+    /// The whole world as it is now where the outputs are written, `None` on the other ranks
+    /// of a distributed run (a collective call there: every rank must make it).
+    pub fn whole(&mut self) -> Result<Option<&World>, Failure> {
+        self.stepper.whole()
     }
 
-    /// The output folder, if the run writes one.
+    /// The output folder, if the run writes one (on every rank of a distributed run).
     pub fn dir(&self) -> Option<&Path> {
-        self.files.as_ref().map(|f| f.dir.as_path())
+        self.dir.as_deref()
     }
 
     /// The newest checkpoint written or resumed from.
@@ -285,35 +362,54 @@ impl Run {
     }
 
     /// Steps until the world has taken `target` steps, recording, checkpointing and sampling
-    /// fields as due. `stop` is asked after every step (a `true` ends the stepping with
-    /// [`Stop::Interrupted`]); `progress` is updated every 256 steps.
+    /// fields as due. `stop` is asked after every step (a `true` on any rank ends the stepping
+    /// on every rank with [`Stop::Interrupted`]); `progress` is updated every 256 steps.
     pub fn advance(
         &mut self,
         target: u64,
         stop: &mut dyn FnMut() -> bool,
         progress: &mut Progress,
     ) -> Result<Stop, Failure> {
-        let dt = self.world.params().dt;
+        let dt = self.stepper.dt();
         let half = 0.5 * dt;
         let interval = self.scenario.output.interval;
-        while self.world.step_count() < target {
-            let n = self.world.step_count();
-            let t = self.world.time();
+        while self.stepper.step_count() < target {
+            let n = self.stepper.step_count();
+            let t = self.stepper.time();
+            // A failure of this process alone (outputs, energy watch), told to every rank at
+            // the end of the step; what is due after it is skipped here, but every collective
+            // call is still made.
+            let mut local = None;
             if t + half >= self.k_next as f64 * interval {
-                self.record()?;
+                local = self.record()?;
                 self.last_record = t;
                 while self.k_next as f64 * interval <= t + half {
                     self.k_next += 1;
                 }
             } else {
-                self.world.step().map_err(engine_failure)?;
+                self.stepper.step()?;
             }
-            if let Some(f) = &mut self.files {
-                f.fields.after_step(&self.world)?;
+            if let Some((every, k)) = self.fields_next {
+                // As RunFields::after_step decides, so that the whole world is gathered only
+                // when a sample is due.
+                let t1 = self.stepper.time();
+                if t1 + half >= k as f64 * every {
+                    let w = self.stepper.whole()?;
+                    if let (None, Some(f), Some(w)) = (&local, &mut self.files, w) {
+                        local = f.fields.after_step(w).err();
+                    }
+                    let mut k = k;
+                    while k as f64 * every <= t1 + half {
+                        k += 1;
+                    }
+                    self.fields_next = Some((every, k));
+                }
             }
             if let Some((c, k)) = self.ckpt_next {
                 if t + half >= k as f64 * c {
-                    self.write_checkpoint()?;
+                    if let Err(e) = self.save(local.is_none())? {
+                        local = Some(e);
+                    }
                     let mut k = k;
                     while k as f64 * c <= t + half {
                         k += 1;
@@ -322,9 +418,9 @@ impl Run {
                 }
             }
             if n.is_multiple_of(PROGRESS_EVERY) {
-                progress.update(n, self.world.time(), self.world.particles().len());
+                progress.update(n, self.stepper.time(), self.stepper.particles());
             }
-            if stop() {
+            if self.stepper.agree(stop(), local)? {
                 return Ok(Stop::Interrupted);
             }
         }
@@ -344,67 +440,99 @@ impl Run {
         if self.advance(steps, stop, progress)? == Stop::Interrupted {
             return Ok(Stop::Interrupted);
         }
-        let half = 0.5 * self.world.params().dt;
-        if self.last_record + half < self.scenario.end_time && self.world.step_count() <= steps {
-            let t = self.world.time();
-            self.record()?;
+        let half = 0.5 * self.stepper.dt();
+        let mut local = None;
+        if self.last_record + half < self.scenario.end_time && self.stepper.step_count() <= steps {
+            let t = self.stepper.time();
+            local = self.record()?;
             self.last_record = t;
         }
         if self.ckpt_next.is_some() {
-            self.write_checkpoint()?;
+            if let Err(e) = self.save(local.is_none())? {
+                local = Some(e);
+            }
         }
+        self.stepper.agree(false, local)?;
         Ok(Stop::Done)
     }
 
     /// One step that also returns the summary at its start, recorded as a row (and a
     /// snapshot) when the run has files, and checked by the energy watch (not while external
-    /// forces are set: they may supply energy).
-    fn record(&mut self) -> Result<(), Failure> {
-        let summary = self.world.step_with_summary().map_err(engine_failure)?;
+    /// forces are set: they may supply energy). The outer error is every rank's; the inner
+    /// one this process's alone.
+    fn record(&mut self) -> Result<Option<Failure>, Failure> {
+        let summary = self.stepper.step_with_summary()?;
+        let (Some(summary), Some(world)) = (summary, self.stepper.whole()?) else {
+            return Ok(None);
+        };
         if let Some(f) = &mut self.files {
             let res = if self.scenario.output.vtu {
-                f.out.record(&self.world, &summary)
+                f.out.record(world, &summary)
             } else {
-                f.out.record_row(&self.world, &summary)
+                f.out.record_row(world, &summary)
             };
-            res.map_err(output_failure)?;
+            if let Err(e) = res {
+                return Ok(Some(output_failure(e)));
+            }
         }
-        if self.world.has_external_forces() {
+        if world.has_external_forces() {
             self.watch = EnergyWatch::new(ENERGY_TOLERANCE);
-            return Ok(());
+            return Ok(None);
         }
-        self.watch
-            .check(&self.world, &summary)
-            .map_err(|d| engine_failure(EngineError::BlowUp(d)))
+        Ok(self
+            .watch
+            .check(world, &summary)
+            .err()
+            .map(|d| engine_failure(EngineError::BlowUp(d))))
     }
 
-    /// Writes a checkpoint into DIR/checkpoints (created if needed), keeping the newest
-    /// `output.checkpoint_keep`; returns its path. Fails (exit 3) if it cannot be written, and
-    /// (exit 2) for a run without an output folder.
-    pub fn write_checkpoint(&mut self) -> Result<PathBuf, Failure> {
-        let Some(f) = &self.files else {
+    /// Writes a checkpoint into DIR/checkpoints (created if needed) where the outputs are
+    /// written, keeping the newest `output.checkpoint_keep`; returns its path there (`None` on
+    /// the other ranks; a collective call). Fails on every rank (exit 3) if it cannot be
+    /// written, and (exit 2) for a run without an output folder.
+    pub fn checkpoint_now(&mut self) -> Result<Option<PathBuf>, Failure> {
+        let (path, local) = match self.save(true)? {
+            Ok(p) => (p, None),
+            Err(e) => (None, Some(e)),
+        };
+        self.stepper.agree(false, local)?;
+        Ok(path)
+    }
+
+    /// The whole world gathered (collective) and, where the outputs are written and `write`,
+    /// its checkpoint written; the inner error is this process's alone.
+    fn save(&mut self, write: bool) -> Result<Result<Option<PathBuf>, Failure>, Failure> {
+        let Some(dir) = &self.dir else {
             return Err(Failure::input(
                 "this run has no output folder to write checkpoints into",
             ));
         };
-        let dir = f.dir.join(CHECKPOINTS);
+        let dir = dir.join(CHECKPOINTS);
         let keep = self.scenario.output.checkpoint_keep;
-        let path = std::fs::create_dir_all(&dir)
+        let Some(world) = self.stepper.whole()? else {
+            return Ok(Ok(None));
+        };
+        if !write {
+            return Ok(Ok(None));
+        }
+        let written = std::fs::create_dir_all(&dir)
             .map_err(|source| CheckpointError::Io {
                 action: "cannot create checkpoint folder",
                 path: dir.clone(),
                 source,
             })
-            .and_then(|()| dem2d_checkpoint::write_checkpoint(&dir, &self.world, keep))
+            .and_then(|()| dem2d_checkpoint::write_checkpoint(&dir, world, keep))
             .map_err(|e| {
                 // The message holds its cause already: no source chain repeated by `{:#}`.
                 Failure::new(
                     ExitCode::Runtime,
                     anyhow!("the checkpoint could not be written; the run stopped: {e}"),
                 )
-            })?;
-        self.checkpoint = Some(path.clone());
-        Ok(path)
+            });
+        if let Ok(path) = &written {
+            self.checkpoint = Some(path.clone());
+        }
+        Ok(written.map(Some))
     }
 
     /// Closes the outputs: the last fields frame, the plots (if `output.plots`), the CSV
@@ -443,44 +571,87 @@ impl Run {
         };
         Failure::new(f.code, anyhow!("{:#}{more}", f.error))
     }
+}
 
-    /// Feeds the rows kept in DIR/timeseries.csv to the energy watch, so that a resumed run
-    /// judges the energy against the same history as one that never stopped.
-    fn feed_past_rows(&mut self) {
-        let Some(f) = &self.files else { return };
-        if self.world.step_count() == 0 {
-            return;
-        }
-        let Ok((header, rows)) = dem2d_output::read_timeseries(&f.dir.join(names::TIMESERIES))
-        else {
-            return;
-        };
-        let col = |name: &str| header.iter().position(|h| h == name);
-        let cols = [
-            "time",
-            "step",
-            "kinetic_energy",
-            "rotational_energy",
-            "elastic_energy",
-            "potential_energy",
-        ]
-        .map(col);
-        let [Some(t), Some(st), Some(k), Some(r), Some(e), Some(p)] = cols else {
-            return;
-        };
-        for row in rows {
-            let s = StepSummary {
-                time: row[t],
-                step: row[st] as u64,
-                kinetic_energy: row[k],
-                rotational_energy: row[r],
-                elastic_energy: row[e],
-                potential_energy: row[p],
-                ..StepSummary::default()
-            };
-            let _ = self.watch.check(&self.world, &s);
-        }
+/// The outputs of `dir` cut back to the checkpoint of `world` (`--resume`), run.toml rewritten
+/// when `set` changes the end, and the `[fields]` recorder (off for a resumed run).
+fn reopen_files(
+    dir: &Path,
+    set: &[String],
+    scenario: &Scenario,
+    world: &World,
+    opts: &RunOptions,
+) -> Result<Files, Failure> {
+    let s = world.step_count();
+    // The checkpoint of step S follows the row of step S − 1 at the latest: keep up to it.
+    let cut = if s == 0 {
+        f64::NEG_INFINITY
+    } else {
+        (s - 1) as f64 * world.params().dt
+    };
+    let out = RunOutput::resume(dir, world, cut).map_err(output_failure)?;
+    if !set.is_empty() {
+        out.rewrite_run_toml(&dem2d_scenario::resolved_toml(scenario))
+            .map_err(output_failure)?;
     }
+    // The fields recorder would start DIR/fields afresh, losing the part already run.
+    let fields = if scenario.fields.is_some() {
+        eprintln!(
+            "dem2d: warning: [fields] is not recorded by a resumed run; compute the fields \
+             afterwards with `dem2d fields {}`",
+            dir.display()
+        );
+        let mut without = scenario.clone();
+        without.fields = None;
+        RunFields::new(&without, dir, opts.quiet)?
+    } else {
+        RunFields::new(scenario, dir, opts.quiet)?
+    };
+    Ok(Files {
+        out,
+        dir: dir.to_path_buf(),
+        fields,
+    })
+}
+
+/// An energy watch fed with the rows kept in DIR/timeseries.csv of `files` (none for a fresh
+/// run), so that a resumed run judges the energy against the same history as one that never
+/// stopped. `world`: the whole world resumed.
+fn watch_of(files: Option<&Files>, world: &World) -> EnergyWatch {
+    let mut watch = EnergyWatch::new(ENERGY_TOLERANCE);
+    let Some(f) = files else { return watch };
+    if world.step_count() == 0 {
+        return watch;
+    }
+    let Ok((header, rows)) = dem2d_output::read_timeseries(&f.dir.join(names::TIMESERIES)) else {
+        return watch;
+    };
+    let col = |name: &str| header.iter().position(|h| h == name);
+    let cols = [
+        "time",
+        "step",
+        "kinetic_energy",
+        "rotational_energy",
+        "elastic_energy",
+        "potential_energy",
+    ]
+    .map(col);
+    let [Some(t), Some(st), Some(k), Some(r), Some(e), Some(p)] = cols else {
+        return watch;
+    };
+    for row in rows {
+        let s = StepSummary {
+            time: row[t],
+            step: row[st] as u64,
+            kinetic_energy: row[k],
+            rotational_energy: row[r],
+            elastic_energy: row[e],
+            potential_energy: row[p],
+            ..StepSummary::default()
+        };
+        let _ = watch.check(world, &s);
+    }
+    watch
 }
 
 /// Opens the files of a new run in `dir`.

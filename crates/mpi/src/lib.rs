@@ -30,6 +30,7 @@ pub mod codec;
 pub mod comm;
 #[cfg(feature = "mpi")]
 pub mod mpi_comm;
+pub mod stepper;
 
 use codec::{assemble, read_discs, write_disc, Reader, Records, Writer};
 use comm::Comm;
@@ -354,6 +355,11 @@ impl<C: Comm> Part<C> {
     /// Number of discs this rank owns.
     pub fn owned_count(&self) -> usize {
         self.owned.iter().filter(|&&o| o).count()
+    }
+
+    /// Number of discs in the whole world (every rank's owned discs).
+    pub fn global_count(&self) -> usize {
+        self.n_global
     }
 
     /// The serial index of each local disc and whether it is owned here.
