@@ -3,13 +3,17 @@
 # oversubscribed on a 2-core machine) must print the state hash of the same steps run serially
 # (`--serial`), bit for bit, on the paper's collapse cut to 1 s, the settling bed of 1e5 discs
 # and the cascade (an inlet inserting discs: sources) cut to 2 s; and the collapse checkpointed
-# on 3 ranks and resumed on 2 must end as the straight run.
+# on 3 ranks and resumed on 2 must end as the straight run. With DEM2D (`dem2d` built with
+# --features mpi): `mpirun -np 2` and `-np 3 dem2d run … --out DIR` write the serial run's
+# folder byte for byte, and a SIGTERM to one rank stops every rank at one step with a
+# checkpoint that resumes on 3 ranks to the same folder.
 #
-#   bash scripts/mpi_test.sh [BIN]     (BIN: a dem2d-mpi built with --features mpi;
-#                                       default target/release/dem2d-mpi)
+#   bash scripts/mpi_test.sh [BIN [DEM2D]]   (BIN: a dem2d-mpi built with --features mpi;
+#                                             default target/release/dem2d-mpi)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-target/release/dem2d-mpi}
+dem2d=${2:-}
 [ -x "$bin" ] || { echo "$bin not found: cargo build --release -p dem2d-mpi --features mpi" >&2; exit 1; }
 command -v mpirun >/dev/null || { echo "mpirun not found: apt-get install openmpi-bin libopenmpi-dev" >&2; exit 1; }
 mpirun=(mpirun --oversubscribe)
@@ -45,5 +49,41 @@ if [ "$got" = "$ref" ]; then
 else
     echo "checkpoint on 3 ranks, resumed on 2: '${got:-no hash}', straight '$ref'" >&2
     failed=1
+fi
+# `dem2d run` with outputs under mpirun: the folders of -np 2 and 3 against the serial one.
+if [ -n "$dem2d" ]; then
+    out=$(mktemp -d)
+    run=(run scenarios/collapse.toml --set time.end=0.3 --quiet)
+    "$dem2d" "${run[@]}" --out "$out/serial" >/dev/null
+    files=$(find "$out/serial" -type f | wc -l)
+    for np in 2 3; do
+        "${mpirun[@]}" -np "$np" "$dem2d" "${run[@]}" --out "$out/np$np" >/dev/null
+        if diff -r "$out/serial" "$out/np$np" >/dev/null; then
+            echo "dem2d run --out: -np $np wrote the serial run's $files files, byte for byte"
+        else
+            echo "dem2d run --out: -np $np differs from the serial run: $(diff -rq "$out/serial" "$out/np$np" | head -n 3)" >&2
+            failed=1
+        fi
+    done
+    # SIGTERM to the last rank once the snapshot of t = 0.1 s exists: every rank stops at one
+    # step, rank 0 writes the checkpoint and exits 130; resumed on 3 ranks, the folder is the
+    # serial run's (plus the checkpoint).
+    "${mpirun[@]}" -np 2 "$dem2d" "${run[@]}" --out "$out/stopped" >/dev/null 2>"$out/stopped.err" &
+    pid=$!
+    while [ ! -e "$out/stopped/particles_000001.vtu" ] && kill -0 "$pid" 2>/dev/null; do
+        sleep 0.1
+    done
+    kill -TERM "$(pgrep -P "$pid" | tail -n 1)" 2>/dev/null || true
+    rc=0
+    wait "$pid" || rc=$?
+    "${mpirun[@]}" -np 3 "$dem2d" run --resume "$out/stopped" --quiet >/dev/null || rc=$?
+    rm -rf "$out/stopped/checkpoints"
+    if [ "$rc" = 130 ] && diff -r "$out/serial" "$out/stopped" >/dev/null; then
+        echo "dem2d run stopped by SIGTERM on 2 ranks ($(grep -o 'stopped at step [0-9]*' "$out/stopped.err")), resumed on 3: the serial run's files"
+    else
+        echo "dem2d run stopped by SIGTERM on 2 ranks (exit $rc, 130 expected), resumed on 3: $(diff -rq "$out/serial" "$out/stopped" | head -n 3)" >&2
+        failed=1
+    fi
+    rm -rf "$out"
 fi
 exit $failed

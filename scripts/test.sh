@@ -6,9 +6,9 @@
 #      compile), linted (clippy -D warnings), and its tests (pytest crates/python/tests) run
 #      against the `dem2d` binary of step 1;
 #   4. where Open MPI is installed (`mpirun` on the PATH; Debian: openmpi-bin libopenmpi-dev
-#      libclang-dev, which .ci/run installs), `dem2d-mpi` built with `--features mpi` and
-#      scripts/mpi_test.sh run under mpirun on 1–4 ranks (docs/mpi.md); skipped with a note
-#      otherwise, or with DEM2D_MPI_TESTS=0.
+#      libclang-dev, which .ci/run installs), `dem2d-mpi` and `dem2d` built with `--features
+#      mpi` and scripts/mpi_test.sh run under mpirun on 1–4 ranks (docs/mpi.md); skipped with a
+#      note otherwise, or with DEM2D_MPI_TESTS=0.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -37,10 +37,11 @@ DEM2D_BIN=$root/target/debug/dem2d "$venv/bin/python" -m pytest -q crates/python
 if [ "${DEM2D_MPI_TESTS:-1}" = 0 ]; then
     echo "== MPI tests skipped (DEM2D_MPI_TESTS=0)"
 elif command -v mpirun >/dev/null; then
-    echo "== MPI tests: dem2d-mpi under mpirun on 1-4 ranks (docs/mpi.md)"
-    # The test profile (optimised): its dependencies were built by step 1.
-    cargo build --profile test -p dem2d-mpi --features mpi
-    bash scripts/mpi_test.sh target/debug/dem2d-mpi
+    echo "== MPI tests: dem2d-mpi and dem2d run under mpirun on 1-4 ranks (docs/mpi.md)"
+    # The test profile (optimised): its dependencies were built by step 1. (This replaces
+    # target/debug/dem2d, which the steps above used, by its build with the feature.)
+    cargo build --profile test -p dem2d-mpi -p dem2d-cli --features dem2d-mpi/mpi,dem2d-cli/mpi
+    bash scripts/mpi_test.sh target/debug/dem2d-mpi target/debug/dem2d
 else
     echo "== MPI tests skipped: mpirun not found (apt-get install openmpi-bin libopenmpi-dev libclang-dev)"
 fi

@@ -11,8 +11,9 @@
 //! reference the ranks must match.
 //!
 //! `run` takes the steps `dem2d run` takes (to `time.end`, plus the step that records the state
-//! at `time.end`) and prints `state-hash: …` as `dem2d run` does; it writes no outputs yet
-//! (`--checkpoint DIR` writes the final state, gathered on rank 0, as a serial checkpoint into
+//! at `time.end`) and prints `state-hash: …` as `dem2d run` does; it writes no outputs — the
+//! run with outputs, checkpoints, energy watch and signals is `mpirun -np K dem2d run SCENARIO
+//! --out DIR` with `dem2d` built with `--features mpi` (`--checkpoint DIR` writes the final state, gathered on rank 0, as a serial checkpoint into
 //! DIR; `--from FILE` starts from such a checkpoint, written on any number of ranks or by
 //! `dem2d run`, and steps on to the scenario's end).
 //! `bench` prints the rate and the hash of the whole world's state. Exit codes: 0 done,
@@ -79,11 +80,14 @@ fn parse() -> Result<Args, String> {
             }
             "--checkpoint" => a.checkpoint = Some(PathBuf::from(value("a folder")?)),
             "--from" => a.from = Some(PathBuf::from(value("a checkpoint file")?)),
-            // Accepted for the command line of `dem2d run`; outputs are not written yet.
             "--serial" => a.serial = true,
             "--quiet" | "--force" => {}
-            "--out" => {
-                value("a folder")?;
+            "--out" | "--resume" => {
+                return Err(format!(
+                    "{x}: dem2d-mpi writes no outputs; for a run with outputs, checkpoints and \
+                     --resume use `mpirun -np K dem2d run …` with dem2d built by `cargo build \
+                     --release -p dem2d-cli --features mpi` (docs/mpi.md)"
+                ))
             }
             s if !s.starts_with('-') && a.scenario.is_none() => a.scenario = Some(s.into()),
             s => return Err(format!("unknown argument '{s}'")),
@@ -92,17 +96,8 @@ fn parse() -> Result<Args, String> {
     Ok(a)
 }
 
-/// Whether a process manager (mpirun, srun) started this process: Open MPI, PMI and PMIx
-/// set one of these. Without one the binary runs as a single rank and does not initialise MPI
-/// (a singleton MPI_Init starts a daemon, which fails in some containers).
-fn under_mpirun() -> bool {
-    ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK"]
-        .iter()
-        .any(|v| std::env::var_os(v).is_some())
-}
-
 fn main() {
-    if !under_mpirun() {
+    if !dem2d_mpi::stepper::under_mpirun() {
         let comm = ThreadComm::group(1).pop().expect("one rank");
         return main_with(comm);
     }

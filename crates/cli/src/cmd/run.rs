@@ -7,54 +7,109 @@
 //! end, on a blow-up (exit 1, the diagnosis printed, the last good checkpoint kept), when an
 //! output cannot be written (exit 3, naming the file) and on SIGINT/SIGTERM/SIGHUP (exit 130,
 //! after writing a checkpoint; a second signal exits at once).
+//!
+//! Built with the feature `mpi` and started by `mpirun -np K`, the same command runs the same
+//! [`Run`] loop on every rank over the domain decomposition of `dem2d-mpi`
+//! (`dem2d_mpi::stepper::Distributed`): rank 0 writes the serial run's files, prints and
+//! exits with the run's code; the other ranks step their parts in silence (docs/mpi.md).
 
 use crate::args::RunArgs;
 use crate::{ExitCode, Failure};
 use anyhow::anyhow;
-use dem2d_driver::{interrupt, Progress, Run, RunOptions, Stop};
+use dem2d_driver::{interrupt, Progress, Run, RunOptions, Stepper, Stop};
+use dem2d_engine::World;
 use std::path::PathBuf;
 
-/// Runs the scenario, or resumes a run with `--resume`.
+/// Runs the scenario, or resumes a run with `--resume` (under `mpirun`, on every rank, when
+/// built with the feature `mpi`).
 pub fn run(a: &RunArgs) -> Result<(), Failure> {
+    #[cfg(feature = "mpi")]
+    if dem2d_mpi::stepper::under_mpirun() {
+        return distributed(a);
+    }
+    drive(a, true, Ok)
+}
+
+/// `dem2d run` on one rank of `mpirun`. Every failure is every rank's (the driver's loop
+/// agrees on it), so rank 0 alone reports it and exits with its code; the other ranks exit
+/// with 0 after MPI is finalised (when the run is dropped), so that mpirun, which aborts the
+/// job when a rank exits with another code, lets rank 0 finish its report.
+#[cfg(feature = "mpi")]
+fn distributed(a: &RunArgs) -> Result<(), Failure> {
+    use dem2d_mpi::comm::Comm;
+    let Some(comm) = dem2d_mpi::mpi_comm::MpiComm::init() else {
+        return Err(Failure::new(
+            ExitCode::Runtime,
+            anyhow!("MPI could not be initialised"),
+        ));
+    };
+    let writes = comm.rank() == 0;
+    let result = drive(a, writes, move |w| {
+        dem2d_mpi::stepper::Distributed::new(comm, w)
+    });
+    match result {
+        Err(_) if !writes => std::process::exit(0),
+        r => r,
+    }
+}
+
+/// The run on this process: the whole world (`split` = `Ok`), or this rank's part of it.
+/// `writes`: whether this process writes the outputs and prints.
+fn drive<S: Stepper>(
+    a: &RunArgs,
+    writes: bool,
+    split: impl FnOnce(World) -> Result<S, Failure>,
+) -> Result<(), Failure> {
+    let mut walls = 0;
+    // A refusal of rank 0 alone (the room on its disk) stops every rank before any file is
+    // written: it is told to every rank once the parts are made.
+    let refusal = std::cell::Cell::new(None);
+    let split = |w: World| {
+        walls = w.walls().len();
+        let mut s = split(w)?;
+        s.agree(false, refusal.take())?;
+        Ok(s)
+    };
     let opts = RunOptions {
         quiet: a.quiet,
         force: a.force,
     };
     let mut r = match (&a.resume, &a.scenario) {
-        (Some(dir), _) => Run::resume(dir, &a.set, &opts)?,
+        (Some(dir), _) => Run::resume_with(dir, &a.set, &opts, writes, split)?,
         (None, Some(path)) => {
-            let scenario = dem2d_driver::load_reporting(path, &a.set, a.quiet)?;
+            let scenario = dem2d_driver::load_reporting(path, &a.set, a.quiet || !writes)?;
             let dir: PathBuf = a
                 .out
                 .clone()
                 .unwrap_or_else(|| PathBuf::from(&scenario.output.dir));
             // Sizes before they are spent: refuse what the machine has no room for.
             let est = dem2d_output::estimate::run_size(scenario.most_discs(), scenario.snapshots());
-            if let Some(why) = dem2d_output::estimate::Room::of(&dir).shortfall(&est) {
-                if !a.force {
-                    return Err(Failure::new(
-                        ExitCode::Input,
-                        anyhow!(
-                            "{}: the run {why} (estimated {}: at most {} discs, {} snapshots); \
-                             raise output.interval, set output.vtu = false, write elsewhere with \
-                             --out, or --force to go ahead anyway",
-                            path.display(),
-                            est.describe(),
-                            scenario.most_discs(),
-                            scenario.snapshots()
-                        ),
-                    ));
-                }
+            let room = (writes && !a.force)
+                .then(|| dem2d_output::estimate::Room::of(&dir).shortfall(&est))
+                .flatten();
+            if let Some(why) = room {
+                refusal.set(Some(Failure::new(
+                    ExitCode::Input,
+                    anyhow!(
+                        "{}: the run {why} (estimated {}: at most {} discs, {} snapshots); raise \
+                         output.interval, set output.vtu = false, write elsewhere with --out, \
+                         or --force to go ahead anyway",
+                        path.display(),
+                        est.describe(),
+                        scenario.most_discs(),
+                        scenario.snapshots()
+                    ),
+                )));
             }
-            let r = Run::create(scenario, Some(&dir), &opts)?;
-            if !a.quiet {
-                let (w, s) = (r.world(), r.scenario());
+            let r = Run::create_with(scenario, Some(&dir), &opts, split)?;
+            if writes && !a.quiet {
+                let (w, s) = (r.stepper(), r.scenario());
                 eprintln!(
                     "dem2d run {}: {} discs, {} walls, Δt = {:.4e} s, {} steps to t = {} s, \
                      output to {} (estimated {})",
                     path.display(),
-                    w.particles().len(),
-                    w.walls().len(),
+                    w.particles(),
+                    walls,
                     s.params.dt,
                     s.steps(),
                     s.end_time,
@@ -75,27 +130,33 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let steps = r.end_step();
     let end_time = r.scenario().end_time;
     let dir = r.dir().map(PathBuf::from).unwrap_or_default();
-    let mut progress = Progress::new(steps, end_time, a.quiet);
+    let mut progress = Progress::new(steps, end_time, a.quiet || !writes);
     let result = r.complete(&mut interrupt::requested, &mut progress);
-    let hash = r.world().state_hash();
+    // The whole world's (gathered on rank 0 of a distributed run).
+    let hash = r.whole().ok().flatten().map(|w| w.state_hash());
+    let print_hash = || {
+        if let Some(hash) = hash {
+            println!("state-hash: {hash:016x}");
+        }
+    };
     match result {
         Ok(Stop::Done) => {
-            progress.finish(steps, end_time, r.world().particles().len());
+            progress.finish(steps, end_time, r.stepper().particles());
             let closed = r.close();
-            println!("state-hash: {hash:016x}");
+            print_hash();
             closed?;
-            if !a.quiet {
+            if writes && !a.quiet {
                 eprintln!("outputs in {}", dir.display());
             }
             Ok(())
         }
         Ok(Stop::Interrupted) => {
             progress.abandon();
-            let saved = r.write_checkpoint();
-            let (step, time) = (r.world().step_count(), r.world().time());
+            let saved = r.checkpoint_now();
+            let (step, time) = (r.stepper().step_count(), r.stepper().time());
             let closed = r.close();
-            println!("state-hash: {hash:016x}");
-            let saved = saved?;
+            print_hash();
+            let saved = saved?.unwrap_or_default();
             closed?;
             Err(Failure::new(
                 ExitCode::Interrupted,
@@ -112,7 +173,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
             // Keep what was written valid (csv flushed, pvd closed, plots of the part run).
             let f = r.explain(f);
             let _ = r.close();
-            println!("state-hash: {hash:016x}");
+            print_hash();
             Err(f)
         }
     }
