@@ -2,8 +2,10 @@
 # The MPI tests (docs/mpi.md): `dem2d-mpi` under mpirun on 1, 2, 3 and 4 ranks (3 and 4
 # oversubscribed on a 2-core machine) must print the state hash of the same steps run serially
 # (`--serial`), bit for bit, on the paper's collapse cut to 1 s, the settling bed of 1e5 discs
-# and the cascade (an inlet inserting discs: sources) cut to 2 s; and the collapse checkpointed
-# on 3 ranks and resumed on 2 must end as the straight run.
+# and the cascade (an inlet inserting discs: sources) cut to 2 s, the chute (periodic along x)
+# cut to 0.05 s, the Lees–Edwards shear benchmark of 1e4 discs for 3000 steps (81 builds) and
+# the bed pressed by a servo lid cut to 0.2 s; and the collapse checkpointed on 3 ranks and
+# resumed on 2 must end as the straight run.
 #
 #   bash scripts/mpi_test.sh [BIN]     (BIN: a dem2d-mpi built with --features mpi;
 #                                       default target/release/dem2d-mpi)
@@ -33,6 +35,9 @@ check() {
 check "collapse to 1 s" run scenarios/collapse.toml --set time.end=1
 check "settling bed 1e5" bench --case settling --particles 100000
 check "cascade to 2 s" run scenarios/cascade.toml --set time.end=2
+check "chute (periodic x) to 0.05 s" run scenarios/chute.toml --set time.end=0.05
+check "Lees-Edwards shear 1e4, 3000 steps" bench --case shear --particles 10000 --steps 3000
+check "servo lid to 0.2 s" run scenarios/press.toml --set time.end=0.2
 # Checkpointed on 3 ranks at 0.5 s, resumed from the file on 2 ranks to 1 s: the straight run.
 ckpt=$(mktemp -d)
 "${mpirun[@]}" -np 3 "$bin" run scenarios/collapse.toml --set time.end=0.5 --checkpoint "$ckpt" >/dev/null

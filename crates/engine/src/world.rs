@@ -686,12 +686,17 @@ impl World {
         };
         let (pair_stats, wall_stats, disc_stats) = self.sweep(law, want);
         self.sum_wall_forces();
-        // A servo wall senses the force on the discs it drives as well as its own.
+        // A servo wall senses the force on the discs it drives as well as its own. On a part
+        // of a distributed world its force is summed over every part by the driver, which
+        // then moves it (`World::servo_step_with`).
+        let servo_elsewhere = self.part_edits && self.walls.any_servo();
         if self.driven > 0 {
             self.sum_driven_forces();
-            self.walls.servo_step(dt, &self.driven_force);
+            if !servo_elsewhere {
+                self.walls.servo_step(dt, &self.driven_force);
+            }
             self.place_driven(t + dt);
-        } else {
+        } else if !servo_elsewhere {
             self.walls.servo_step(dt, &[]);
         }
         let summary = StepSummary {

@@ -2,10 +2,11 @@
 //!
 //! A disc record is its serial index (`gid`), its whole state, its position at the last build,
 //! and its rows of the candidate lists: the disc–disc pairs it heads (partners by gid) and its
-//! disc–wall candidates, each with its history. Little-endian throughout.
+//! disc–wall candidates, each with its history, and on a periodic cell the pairs across a
+//! seam it heads (partner by gid, with the image of the partner). Little-endian throughout.
 
 use dem2d_engine::contact::store::{ContactState, PairList, WallContactList};
-use dem2d_engine::{DiscKind, ModelState, Particles, Vec2, World};
+use dem2d_engine::{DiscKind, Image, ImagePairs, ModelState, Particles, Vec2, World};
 
 /// Writes little-endian values into a byte buffer.
 pub struct Writer<'a>(pub &'a mut Vec<u8>);
@@ -125,6 +126,24 @@ pub struct WallRec {
     pub model: ModelState,
 }
 
+/// A disc–disc candidate across a periodic seam: the two discs by gid (a < b), the image of
+/// b seen by a, and the history. Keyed by the pair of gids and the image.
+#[derive(Debug, Clone, Copy)]
+pub struct ImageRec {
+    /// The disc heading the pair (gid).
+    pub a: u64,
+    /// The second disc (gid, > a).
+    pub b: u64,
+    /// The image of b seen by a (cells along x, y).
+    pub image: Image,
+    /// Tangential spring (N).
+    pub f_s: f64,
+    /// Normal spring (N), incremental mode.
+    pub f_n: f64,
+    /// History slots of the general models.
+    pub model: ModelState,
+}
+
 /// Discs with their candidates, as read from one or more messages.
 #[derive(Debug, Default)]
 pub struct Records {
@@ -134,6 +153,13 @@ pub struct Records {
     pub pairs: Vec<PairRec>,
     /// Disc–wall candidates.
     pub walls: Vec<WallRec>,
+    /// Disc–disc candidates across a periodic seam.
+    pub images: Vec<ImageRec>,
+}
+
+/// An image pair's key: the partner's gid (below 2^48) with the image in the top two bytes.
+fn image_key(gid: u64, img: Image) -> u64 {
+    gid | (img[0] as u8 as u64) << 48 | (img[1] as u8 as u64) << 56
 }
 
 fn model_slots(w: &mut Writer, m: &ModelState) {
@@ -204,6 +230,14 @@ pub fn write_disc(out: &mut Vec<u8>, world: &World, gid: &[u64], i: usize, owned
     let h = Held(&wc.state, &wc.f_n, &wc.model);
     h.write(&mut w, rows, all, |q| {
         wc.wall[q] as u64 | ((wc.side[q] as u8 as u64) << 16)
+    });
+    // The pairs across a seam that disc i heads (the list is sorted by i).
+    let im = world.images();
+    let from = im.i.partition_point(|&a| (a as usize) < i);
+    let to = from + im.i[from..].partition_point(|&a| a as usize == i);
+    let h = Held(&im.state, &im.f_n, &im.model);
+    h.write(&mut w, from..to, all, |k| {
+        image_key(gid[im.j[k] as usize], im.image[k])
     });
 }
 
@@ -313,7 +347,50 @@ pub fn read_discs(bytes: &[u8], into: &mut Records) {
                 model,
             });
         }
+        for _ in 0..r.u64() {
+            let (key, f_s, f_n, model) = read_entry(&mut r);
+            let image = [(key >> 48) as u8 as i8, (key >> 56) as u8 as i8];
+            into.images.push(ImageRec {
+                a: gid,
+                b: key & ((1 << 48) - 1),
+                image,
+                f_s,
+                f_n,
+                model,
+            });
+        }
     }
+}
+
+/// The pairs across a seam of `images` between discs of `gid` (ascending: the local order of
+/// [`assemble`]) as the engine's list, sorted by (i, j); `incremental` and `general` say which
+/// history it keeps.
+pub fn assemble_images(
+    mut images: Vec<ImageRec>,
+    gid: &[u64],
+    incremental: bool,
+    general: bool,
+) -> ImagePairs {
+    let index = |g: u64| gid.binary_search(&g).ok().map(|k| k as u32);
+    images.sort_unstable_by_key(|e| (e.a, e.b));
+    images.dedup_by_key(|e| (e.a, e.b));
+    let mut out = ImagePairs::default();
+    for e in &images {
+        let (Some(i), Some(j)) = (index(e.a), index(e.b)) else {
+            continue;
+        };
+        let state = ContactState {
+            f_s: e.f_s,
+            ..ContactState::default()
+        };
+        let model = ModelState {
+            torque: 0.0,
+            ..e.model
+        };
+        let (f_n, model) = (incremental.then_some(e.f_n), general.then_some(model));
+        out.push(i, j, e.image, state, f_n, model);
+    }
+    out
 }
 
 /// The history arrays of a candidate list: springs, normal springs, model slots.

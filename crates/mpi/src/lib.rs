@@ -31,11 +31,11 @@ pub mod comm;
 #[cfg(feature = "mpi")]
 pub mod mpi_comm;
 
-use codec::{assemble, read_discs, write_disc, Reader, Records, Writer};
+use codec::{assemble, assemble_images, read_discs, write_disc, Reader, Records, Writer};
 use comm::Comm;
 use dem2d_engine::broad_phase::CellLayout;
 use dem2d_engine::world::CHUNK_DISCS;
-use dem2d_engine::{BroadPhase, EngineError, Params, Vec2, World};
+use dem2d_engine::{Boundary, BroadPhase, DiscKind, EngineError, Params, Vec2, WallMotion, World};
 
 /// One rank's part of a distributed world.
 pub struct Part<C: Comm> {
@@ -60,6 +60,12 @@ pub struct Part<C: Comm> {
     r_max: f64,
     n_global: usize,
     held_global: usize,
+    /// The periodic cell, if any, and with y periodic the ghost rows of each rank
+    /// ([`Seams`]).
+    boundary: Option<Boundary>,
+    seams: Seams,
+    /// Per wall: whether it is a servo wall (its force is summed over the ranks).
+    servo: Vec<bool>,
     /// Per rank: the local indices of owned discs it holds as ghosts, and of the ghosts it
     /// owns here, both in gid order.
     send: Vec<Vec<u32>>,
@@ -133,17 +139,14 @@ pub fn run_steps(s: &dem2d_scenario::Scenario) -> u64 {
 /// Why a world cannot be distributed yet, if it cannot.
 pub fn unsupported(w: &World) -> Option<String> {
     let p = w.params();
-    let why = if w.boundary().is_some() {
-        "periodic boundaries"
-    } else if w.particles().held() > 0 && (w.sources().next().is_some() || !w.sinks().is_empty()) {
-        "sources or sinks together with held discs (a changed disc set renumbers held discs last)"
-    } else if w
-        .walls()
-        .walls
-        .iter()
-        .any(|x| matches!(x.motion, dem2d_engine::WallMotion::Servo(_)))
+    let servo = |k: usize| matches!(w.walls().walls[k].motion, WallMotion::Servo(_));
+    let why = if w.particles().held() > 0 && (w.sources().next().is_some() || !w.sinks().is_empty())
     {
-        "servo walls (their force must be summed in the serial order)"
+        "sources or sinks together with held discs (a changed disc set renumbers held discs last)"
+    } else if (w.particles().kind.iter())
+        .any(|k| matches!(k, DiscKind::Driven { wall, .. } if servo(*wall as usize)))
+    {
+        "servo walls that drive discs (the force on those discs must be summed over the ranks too)"
     } else if w.particles().held() > 0
         && (p.reorder_interval == 0 || matches!(p.broad_phase, BroadPhase::LinkedList))
     {
@@ -157,6 +160,23 @@ pub fn unsupported(w: &World) -> Option<String> {
         "the domain decomposition does not support {why} yet (docs/mpi.md, \"What is missing\"); \
          run it without mpirun"
     ))
+}
+
+/// With y periodic, which ranks hold a disc: the cell's height is cut into `n` rows of side
+/// `h` ≥ 2 R_max + skin, a disc placed in them by its position brought back into the cell as
+/// the next build brings it ([`Boundary::wrap`] with that build's offset `s`), and a rank holds
+/// every disc within two rows, counted around the cell, of a row in which it owns a disc (one
+/// row to spare for rounding). A rank at the seam so receives the discs across it as ghosts;
+/// its world, periodic as the serial one, finds their images by the serial displacement rule.
+/// `n` = 0 without y periodic (the slabs' rows decide, [`Part::holders`]).
+#[derive(Debug, Clone, Default)]
+struct Seams {
+    n: usize,
+    h: f64,
+    lo: f64,
+    s: f64,
+    /// Per rank, per row (`rank * n + row`): whether the rank holds the row's discs.
+    needed: Vec<bool>,
 }
 
 /// The rank owning row `row`: the last r with cuts[r] ≤ row.
@@ -213,8 +233,15 @@ impl<C: Comm> Part<C> {
         }
         let cuts = choose_cuts(&counts, comm.size());
         let size = comm.size();
+        let boundary = full.boundary().copied();
+        let servo = (full.walls().walls.iter())
+            .map(|w| matches!(w.motion, WallMotion::Servo(_)))
+            .collect();
         let mut part = Part {
             comm,
+            boundary,
+            seams: Seams::default(),
+            servo,
             world: full,
             params,
             gid,
@@ -234,12 +261,15 @@ impl<C: Comm> Part<C> {
             timing: Timing::default(),
         };
         part.band = part.band_rows();
+        // Every rank holds every disc: the ghost rows need no reduction.
+        part.set_seams(xb.iter().copied(), false);
         // Keep this rank's discs: the records it would receive from itself.
         let me = part.comm.rank();
         let mut bytes = Vec::new();
+        let mut hold = Vec::new();
         for (i, &x) in xb.iter().enumerate() {
-            let (owner, lo_r, hi_r) = part.holders(x);
-            if (lo_r..=hi_r).contains(&me) {
+            let owner = part.holders(x, &mut hold);
+            if hold.contains(&me) {
                 write_disc(&mut bytes, &part.world, &part.gid, i, owner == me, true);
             }
         }
@@ -269,11 +299,18 @@ impl<C: Comm> Part<C> {
         (reach / self.layout.cell).floor() as usize + 1
     }
 
-    /// The owner of a disc at `x`, and the range of ranks that hold it (owner or ghost).
-    fn holders(&self, x: Vec2) -> (usize, usize, usize) {
+    /// The owner of a disc at `x`; `out` is set to the ranks that hold it (owner and ghosts),
+    /// ascending.
+    fn holders(&self, x: Vec2, out: &mut Vec<usize>) -> usize {
+        out.clear();
         let row = self.layout.coords(x).1;
         let owner = owner_of(&self.cuts, row);
         let size = self.cuts.len() - 1;
+        if self.seams.n > 0 {
+            let (g, n) = (self.seam_row(x), self.seams.n);
+            out.extend((0..size).filter(|&r| r == owner || self.seams.needed[r * n + g]));
+            return owner;
+        }
         let (mut lo, mut hi) = (owner, owner);
         while lo > 0 && row < self.cuts[lo] + self.band {
             lo -= 1;
@@ -281,7 +318,54 @@ impl<C: Comm> Part<C> {
         while hi + 1 < size && row + self.band >= self.cuts[hi + 1] {
             hi += 1;
         }
-        (owner, lo, hi)
+        out.extend(lo..=hi);
+        owner
+    }
+
+    /// The row of [`Seams`] of a disc at `x` (m), brought back into the cell first.
+    fn seam_row(&self, x: Vec2) -> usize {
+        let (mut x, mut v) = (x, Vec2::ZERO);
+        if let Some(b) = &self.boundary {
+            b.wrap(self.seams.s, &mut x, &mut v);
+        }
+        let k = ((x.y - self.seams.lo) / self.seams.h).floor();
+        (k.max(0.0) as usize).min(self.seams.n - 1)
+    }
+
+    /// With y periodic, the ghost rows of every rank ([`Seams`]) for the present slabs, from
+    /// `owned`, the positions (m) of the discs owned here (of every disc, without `reduce`;
+    /// with it, a collective call that joins every rank's rows).
+    fn set_seams(&mut self, owned: impl Iterator<Item = Vec2>, reduce: bool) {
+        let Some(b) = self.boundary.filter(|b| b.py) else {
+            return;
+        };
+        let reach = (2.0 * self.r_max + self.skin).max(f64::MIN_POSITIVE);
+        let n = ((b.l.y / reach).floor() as usize).clamp(1, 4 * self.n_global + 64);
+        let size = self.comm.size();
+        self.seams = Seams {
+            n,
+            h: b.l.y / n as f64,
+            lo: b.lo.y,
+            s: b.offset_at(self.world.time()),
+            needed: Vec::new(),
+        };
+        let mut occupied = vec![0.0; size * n];
+        for x in owned {
+            let owner = owner_of(&self.cuts, self.layout.coords(x).1);
+            occupied[owner * n + self.seam_row(x)] = 1.0;
+        }
+        if reduce {
+            self.comm.all_max(&mut occupied);
+        }
+        let mut needed = vec![false; size * n];
+        for r in 0..size {
+            for g in (0..n).filter(|&g| occupied[r * n + g] > 0.0) {
+                for d in 0..=4.min(n - 1) {
+                    needed[r * n + (g + n - 2.min(n - 1) + d) % n] = true;
+                }
+            }
+        }
+        self.seams.needed = needed;
     }
 
     /// Makes the local world from `recs` (this rank's discs, owned and ghosts), renumbered
@@ -309,9 +393,20 @@ impl<C: Comm> Part<C> {
             for e in &mut recs.walls {
                 e.disc = new(e.disc);
             }
+            for e in &mut recs.images {
+                (e.a, e.b) = (new(e.a), new(e.b));
+                if e.a > e.b {
+                    // Seen from the other disc: the opposite image (the linear law's history
+                    // is the tangential spring alone; the reordering keeps that order anyway).
+                    (e.a, e.b, e.image) = (e.b, e.a, [-e.image[0], -e.image[1]]);
+                    e.model = e.model.swapped();
+                }
+            }
         }
         let (inc, gen) = (self.world.pairs().incremental, self.world.pairs().general);
+        let image_recs = std::mem::take(&mut recs.images);
         let (p, pairs, walls, x_build, gid, owned) = assemble(recs, inc, gen);
+        let images = assemble_images(image_recs, &gid, inc, gen);
         if gid.last() == Some(&u64::MAX) {
             return Err(PartError::Unsupported(
                 "a ghost disc got no new number at a reordering (internal error)".into(),
@@ -325,10 +420,11 @@ impl<C: Comm> Part<C> {
         }
         let me = self.comm.rank();
         let at = if split { &x_build } else { &p.position };
+        let mut hold = Vec::new();
         for (i, &x) in at.iter().enumerate() {
-            let (owner, lo, hi) = self.holders(x);
+            let owner = self.holders(x, &mut hold);
             if owned[i] {
-                for d in (lo..=hi).filter(|&d| d != me) {
+                for &d in hold.iter().filter(|&&d| d != me) {
                     self.send[d].push(i as u32);
                 }
             } else {
@@ -336,6 +432,7 @@ impl<C: Comm> Part<C> {
             }
         }
         self.world.replace_discs(p, pairs, walls, x_build, !split)?;
+        self.world.set_image_pairs(images)?;
         self.gid = gid;
         self.owned = owned;
         Ok(())
@@ -375,10 +472,35 @@ impl<C: Comm> Part<C> {
             .count()
     }
 
+    /// Disc–disc contacts across a periodic seam (overlapping their partner's image now):
+    /// (between two discs owned here, between a disc owned here and a ghost).
+    pub fn seam_contacts(&self) -> (usize, usize) {
+        let (im, p) = (self.world.images(), self.world.particles());
+        let Some(b) = &self.boundary else {
+            return (0, 0);
+        };
+        let s = self.world.lees_edwards_offset();
+        let mut out = (0, 0);
+        for k in 0..im.len() {
+            let (i, j) = (im.i[k] as usize, im.j[k] as usize);
+            let reach = p.radius[i] + p.radius[j];
+            let d = p.position[j] + b.shift(im.image[k], s) - p.position[i];
+            if d.length_squared() < reach * reach && (self.owned[i] || self.owned[j]) {
+                if self.owned[i] && self.owned[j] {
+                    out.0 += 1;
+                } else {
+                    out.1 += 1;
+                }
+            }
+        }
+        out
+    }
+
     /// Advances one step on every rank (a collective call). An error on any rank is reported
     /// on every rank (there as [`PartError::Elsewhere`]).
     pub fn step(&mut self) -> Result<(), PartError> {
-        if self.world.rebuild_due() {
+        let rebuilds = self.world.rebuild_due();
+        if rebuilds {
             let interval = self.params.reorder_interval as u64;
             let linked = matches!(self.params.broad_phase, BroadPhase::LinkedList);
             let reorder = !linked
@@ -391,6 +513,11 @@ impl<C: Comm> Part<C> {
             self.timing.rebuilds += 1;
         }
         let result = self.world.step();
+        if rebuilds {
+            // The Lees–Edwards skin test bounds the drift of two discs within reach by the
+            // whole world's 2 R_max + skin.
+            self.world.pin_build_reach(self.r_max);
+        }
         let t0 = std::time::Instant::now();
         // The serial skin test compares the largest displacement of any disc with skin/2. The
         // step's own maximum here covers the ghosts too, whose state is not yet their owners':
@@ -399,9 +526,12 @@ impl<C: Comm> Part<C> {
         // skin/2 as the serial maximum is, and the next step rebuilds on every rank exactly
         // when the serial run does (the value itself is recomputed by every step; `gather`
         // sets the exact one for checkpoints).
+        // A Lees–Edwards cell compares another function of it with the skin: there the
+        // exact maximum always.
         let half2 = 0.25 * self.skin * self.skin;
+        let sheared = self.boundary.is_some_and(|b| b.sheared());
         let d2 = match self.world.max_displacement2() {
-            d2 if d2 > half2 => self.owned_max_displacement2(),
+            d2 if d2 > half2 || sheared => self.owned_max_displacement2(),
             d2 => d2,
         };
         // Whether a sink takes an owned disc: every rank learns it from the same reduction.
@@ -411,6 +541,9 @@ impl<C: Comm> Part<C> {
         result?;
         if m[1] > 0.0 {
             return Err(PartError::Elsewhere);
+        }
+        if self.servo.iter().any(|&s| s) {
+            self.servo_step()?;
         }
         self.refresh_ghosts();
         self.world.set_max_displacement2(m[0]);
@@ -422,6 +555,49 @@ impl<C: Comm> Part<C> {
             self.apply_sources()?;
         }
         self.timing.exchange += t0.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Moves the servo walls by the force on them summed over every rank in the serial order
+    /// (by disc gid, then the disc's own order of wall candidates, as `World::step` sums it):
+    /// every rank sends every other one the touching contacts of its owned discs with a servo
+    /// wall, and every rank sums them alike. A contact without force is left out: subtracting
+    /// ±0 from the running sum changes no bit of it.
+    fn servo_step(&mut self) -> Result<(), PartError> {
+        let mut mine = Vec::new();
+        {
+            let mut w = Writer(&mut mine);
+            let wc = self.world.wall_contacts();
+            for i in (0..self.gid.len()).filter(|&i| self.owned[i]) {
+                let row = wc.first[i] as usize..wc.first[i + 1] as usize;
+                for q in row.clone() {
+                    let (k, f) = (wc.wall[q] as usize, wc.state[q].force);
+                    if self.servo[k] && f != Vec2::ZERO {
+                        w.u64(self.gid[i]);
+                        w.u64((q - row.start) as u64 | (k as u64) << 32);
+                        w.vec2(f);
+                    }
+                }
+            }
+        }
+        for b in &mut self.sbuf {
+            b.clone_from(&mine);
+        }
+        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
+        let mut all: Vec<(u64, u64, Vec2)> = Vec::new();
+        for b in &self.rbuf {
+            let mut r = Reader::new(b);
+            while !r.done() {
+                let (g, at) = (r.u64(), r.u64());
+                all.push((g, at, r.vec2()));
+            }
+        }
+        all.sort_unstable_by_key(|e| (e.0, e.1 & 0xffff_ffff));
+        let mut force = vec![Vec2::ZERO; self.servo.len()];
+        for &(_, at, f) in &all {
+            force[(at >> 32) as usize] -= f;
+        }
+        self.world.servo_step_with(&force)?;
         Ok(())
     }
 
@@ -516,7 +692,7 @@ impl<C: Comm> Part<C> {
     fn owned_max_displacement2(&self) -> f64 {
         let (x, xb) = (
             &self.world.particles().position,
-            self.world.build_positions(),
+            self.world.displacement_origins(),
         );
         (x.iter().zip(xb).zip(&self.owned)).fold(0.0f64, |m, ((&x, &b), &own)| {
             m.max(if own { (x - b).length_squared() } else { 0.0 })
@@ -597,15 +773,23 @@ impl<C: Comm> Part<C> {
             self.cuts = choose_cuts(&counts, size);
             self.band = self.band_rows();
         }
+        let owned_x = (positions.iter().zip(&self.owned)).filter_map(|(&x, &o)| o.then_some(x));
+        let owned_x: Vec<Vec2> = if self.boundary.is_some_and(|b| b.py) {
+            owned_x.collect()
+        } else {
+            Vec::new()
+        };
+        self.set_seams(owned_x.into_iter(), true);
         for b in &mut self.sbuf {
             b.clear();
         }
+        let mut hold = Vec::new();
         for (i, &x) in positions.iter().enumerate() {
             if !self.owned[i] {
                 continue;
             }
-            let (owner, lo, hi) = self.holders(x);
-            for d in lo..=hi {
+            let owner = self.holders(x, &mut hold);
+            for &d in &hold {
                 write_disc(
                     &mut self.sbuf[d],
                     &self.world,
@@ -662,11 +846,11 @@ impl<C: Comm> Part<C> {
             .map(|d| (d.gid, d.x))
             .collect();
         for &(g, x) in &owned_recs {
-            let (_, lo, hi) = self.holders(x);
+            self.holders(x, &mut hold);
             let ng = map
                 .binary_search_by_key(&g, |e| e.0)
                 .map_or(u64::MAX, |k| map[k].1);
-            for d in (lo..=hi).filter(|&d| d != me) {
+            for &d in hold.iter().filter(|&&d| d != me) {
                 let mut w = Writer(&mut self.sbuf[d]);
                 w.u64(g);
                 w.u64(ng);
@@ -704,8 +888,11 @@ impl<C: Comm> Part<C> {
             read_discs(b, &mut recs);
         }
         let (inc, gen) = (self.world.pairs().incremental, self.world.pairs().general);
-        let (p, pairs, walls, x_build, _, _) = assemble(recs, inc, gen);
+        let image_recs = std::mem::take(&mut recs.images);
+        let (p, pairs, walls, x_build, gid, _) = assemble(recs, inc, gen);
+        let images = assemble_images(image_recs, &gid, inc, gen);
         let mut state = self.world.to_state();
+        state.images = images;
         state.params = self.params.clone();
         state.particles = p;
         state.pairs = pairs;

@@ -363,3 +363,118 @@ fn crowded_sources_over_every_slab_match_serial() {
         assert_same_edits(&whole, &reference, ranks);
     }
 }
+
+/// `scenarios/NAME` with the overrides `set` (`KEY=VALUE`, as `dem2d run --set`), as a world.
+fn scenario_world(name: &str, set: &[&str]) -> World {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(name);
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let s = dem2d_driver::load(&path, &set).expect(name);
+    dem2d_scenario::build_world(&s).expect(name)
+}
+
+/// Runs `make()` serially and on each of `ranks` for `steps` steps and asserts the serial
+/// state hash, builds and count of pairs across a seam on each, at least `min_builds` builds,
+/// and on each rank count at least `min_seam` contacts across a periodic seam between a disc
+/// owned by one rank and its ghost on another (the most any rank had, every 50 steps).
+fn periodic_matches_serial(
+    ranks: &[usize],
+    (steps, min_builds, min_seam): (u64, u64, usize),
+    make: impl Fn() -> World + Sync,
+) {
+    let reference = serial(steps, &make);
+    assert!(
+        reference.builds() >= min_builds,
+        "{} builds: too few",
+        reference.builds()
+    );
+    let mut seams = Vec::new();
+    for &k in ranks {
+        let across = AtomicUsize::new(0);
+        let whole = split_run(k, steps, &make, |n, part| {
+            if n % 50 == 49 {
+                across.fetch_max(part.seam_contacts().1, Relaxed);
+            }
+        });
+        assert_eq!(
+            format!("{:016x}", whole.state_hash()),
+            format!("{:016x}", reference.state_hash()),
+            "{k} ranks"
+        );
+        assert_eq!(whole.builds(), reference.builds(), "{k} ranks: builds");
+        assert_eq!(whole.images().len(), reference.images().len(), "{k} ranks");
+        seams.push(across.into_inner());
+    }
+    assert!(
+        seams.iter().all(|&s| s >= min_seam),
+        "seam contacts with ghosts: {seams:?}"
+    );
+}
+
+/// The chute (`scenarios/chute.toml`: periodic along x, a floor of 50 glued grains, 968
+/// polydisperse discs flowing down the 20° slope) for 0.05 s: the same hash on 2 and 3 ranks
+/// as serially. The slabs are cut along y, so every slab holds its own contacts across the
+/// x seam (the floor's grains touch across it from the start).
+#[test]
+fn periodic_chute_matches_serial() {
+    let make = || scenario_world("chute.toml", &[]);
+    periodic_matches_serial(&[2, 3], (20_000, 10, 0), make);
+}
+
+/// A doubly periodic cell: the homogeneous cooling gas (`scenarios/cooling.toml`: 2000 discs
+/// at φ = 0.1 with T₀ ≈ 1 m²/s², above one chunk, so reordered by cell every 20 builds) for
+/// 0.015 s, ~1.5 cm of flight: discs cross the y seam, and the ranks at the seam hold the
+/// discs beyond it as ghosts. The same hash on 2–4 ranks as serially, and on 2 or more ranks
+/// some contact across a seam joins a disc owned by one rank to one owned by another.
+#[test]
+fn doubly_periodic_gas_matches_serial() {
+    let make = || scenario_world("cooling.toml", &[]);
+    periodic_matches_serial(&[2, 3, 4], (10_000, 40, 1), make);
+}
+
+/// Lees–Edwards: the shear cell (`scenarios/shear.toml`: 1840 polydisperse discs at φ = 0.70
+/// in a doubly periodic cell) sheared at 100 1/s for 10 000 steps (a strain of 2): the image
+/// above moves at 9 m/s, the lists are rebuilt every few hundred steps by the affine skin test
+/// with the whole world's R_max, and discs near the top and bottom move at up to ±4.5 m/s
+/// along the seam between them. The
+/// same hash on 2–4 ranks as serially, with tens of contacts across the seams between discs
+/// of two ranks (23 at the most on each rank count, 2026-12-15).
+#[test]
+fn lees_edwards_shear_matches_serial() {
+    let make = || scenario_world("shear.toml", &["domain.shear_rate=100"]);
+    periodic_matches_serial(&[2, 3, 4], (10_000, 15, 10), make);
+}
+
+/// The shear benchmark's cell (`dem2d bench --case shear`, 4900 monodisperse discs touching
+/// in a Lees–Edwards cell at 1 1/s) for 1500 steps: the same hash on 3 ranks as serially.
+#[test]
+fn shear_bench_matches_serial() {
+    let make = || dem2d_bench::build(dem2d_bench::Case::Shear, 5000, 1, 1).expect("shear");
+    periodic_matches_serial(&[3], (1500, 2, 0), make);
+}
+
+/// A servo wall: the lid of `scenarios/press.toml` (wall 0, 0.3 m long, holding 1000 N/m)
+/// comes down on a falling bed of 690 discs and presses it from 0.16 s on; its speed follows
+/// from the force of every disc under it, summed over the ranks in the serial order. Over
+/// 0.2 s, the same hash (which includes the servo's displacement and speed) and the same
+/// servo state on 2 and 3 ranks as serially, the lid then pushed with most of the 300 N its
+/// pressure asks for (297 N, 2026-12-15).
+#[test]
+fn servo_lid_matches_serial() {
+    let make = || scenario_world("press.toml", &[]);
+    let steps = 25_000;
+    let reference = serial(steps, make);
+    let lid = reference.walls();
+    assert!(
+        lid.force[0].y > 200.0,
+        "the lid should press the bed: {:?}",
+        lid.force[0]
+    );
+    for ranks in [2, 3] {
+        let whole = split_run(ranks, steps, make, |_, _| {});
+        assert_eq!(whole.state_hash(), reference.state_hash(), "{ranks} ranks");
+        let (a, b) = (&whole.walls().walls[0].motion, &lid.walls[0].motion);
+        assert_eq!(a, b, "{ranks} ranks: the servo's state");
+    }
+}

@@ -12,11 +12,13 @@
 
 use super::World;
 use crate::broad_phase::BroadPhase;
+use crate::contact::image_pairs::ImagePairs;
 use crate::contact::store::{PairList, WallContactList};
 use crate::error::EngineError;
 use crate::math::Vec2;
 use crate::particles::{DiscKind, Particles};
 use crate::sources::source_attempt;
+use crate::walls::WallMotion;
 
 /// Above this many discs a world reorders its discs by cell and numbers held discs last
 /// (`World::step`, broad phase): a distributed driver, which renumbers the discs itself,
@@ -246,6 +248,72 @@ impl World {
         if self.materials.is_general() {
             self.reach = self.materials.reach(self.particles.max_radius());
         }
+        Ok(())
+    }
+
+    /// Replaces the pairs across a periodic seam with `images` (discs by index in the present
+    /// disc order, i < j, sorted by (i, j); normal springs only in incremental mode, history
+    /// slots only on the general path, as the ordinary lists keep them): after
+    /// [`World::replace_discs`] on a periodic cell, whose next build carries their history
+    /// over by the pair of discs as the serial build does. Fails, changing nothing, if they do
+    /// not fit the discs.
+    pub fn set_image_pairs(&mut self, images: ImagePairs) -> Result<(), EngineError> {
+        let (n, m) = (self.particles.len(), images.len());
+        let sorted =
+            (1..m).all(|k| (images.i[k - 1], images.j[k - 1]) < (images.i[k], images.j[k]));
+        let fits = images.j.len() == m
+            && images.image.len() == m
+            && images.state.len() == m
+            && images.f_n.len() == if self.pairs.incremental { m } else { 0 }
+            && images.model.len() == if self.pairs.general { m } else { 0 }
+            && (images.i.iter().zip(&images.j)).all(|(&i, &j)| i < j && (j as usize) < n)
+            && (self.boundary.is_some() || m == 0);
+        if !(fits && sorted) {
+            return Err(EngineError::InvalidInput(
+                "set_image_pairs: the image pairs do not fit the discs or the cell".into(),
+            ));
+        }
+        self.images = images;
+        Ok(())
+    }
+
+    /// The positions the skin test measures displacements from (m), in disc order: those of
+    /// the last build, in a Lees–Edwards cell carried along the affine flow to the present
+    /// step (as the last step computed them; the build positions before any step).
+    pub fn displacement_origins(&self) -> &[Vec2] {
+        let sheared = self.boundary.is_some_and(|b| b.sheared());
+        if sheared && self.x_affine.len() == self.x_build.len() {
+            &self.x_affine
+        } else {
+            &self.x_build
+        }
+    }
+
+    /// Sets the reach of a candidate pair at the last build, 2 R_max + skin (+ the adhesive
+    /// reach), from the whole world's largest radius `r_max` (m): the skin test of a
+    /// Lees–Edwards cell bounds the drift of two discs within reach by it, so a part holding
+    /// smaller discs than the whole world must test with the whole world's value. Call it
+    /// after every step that built the lists.
+    pub fn pin_build_reach(&mut self, r_max: f64) {
+        self.build_reach = 2.0 * r_max + (self.build_skin + self.reach);
+    }
+
+    /// On a part whose world has servo walls, moves them at the end of the step just taken
+    /// (which left them where they were: [`World::make_part`]) from `force[k]`, the force (N)
+    /// on wall `k` summed over every part in the serial order; the entries of other walls are
+    /// ignored. Fails, moving nothing, if `force` has not one entry per wall.
+    pub fn servo_step_with(&mut self, force: &[Vec2]) -> Result<(), EngineError> {
+        if force.len() != self.walls.len() {
+            return Err(EngineError::InvalidInput(
+                "servo_step_with: one force per wall is needed".into(),
+            ));
+        }
+        for (k, w) in self.walls.walls.iter().enumerate() {
+            if matches!(w.motion, WallMotion::Servo(_)) {
+                self.walls.force[k] = force[k];
+            }
+        }
+        self.walls.servo_step(self.params.dt, &[]);
         Ok(())
     }
 }
