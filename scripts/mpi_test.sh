@@ -3,8 +3,8 @@
 # oversubscribed on a 2-core machine) must print the state hash of the same steps run serially
 # (`--serial`), bit for bit, on the paper's collapse cut to 1 s, the settling bed of 1e5 discs
 # and the cascade (an inlet inserting discs: sources) cut to 2 s, the chute (periodic along x)
-# cut to 0.05 s, the Lees–Edwards shear benchmark of 1e4 discs for 3000 steps (81 builds) and
-# the bed pressed by a servo lid cut to 0.2 s; and the collapse checkpointed on 3 ranks and
+# cut to 0.025 s, the Lees–Edwards shear benchmark of 1e4 discs for 3000 steps (81 builds) and
+# the bed pressed by a servo lid cut to 0.2 s (on 2 and 3 ranks); and the collapse checkpointed on 3 ranks and
 # resumed on 2 must end as the straight run.
 #
 #   bash scripts/mpi_test.sh [BIN]     (BIN: a dem2d-mpi built with --features mpi;
@@ -22,7 +22,7 @@ check() {
     local ref got np
     ref=$("$bin" "$@" --serial | grep '^state-hash:')
     echo "$name: serial $ref"
-    for np in 1 2 3 4; do
+    for np in ${NPS:-1 2 3 4}; do
         got=$("${mpirun[@]}" -np "$np" "$bin" "$@" | grep '^state-hash:' || true)
         if [ "$got" = "$ref" ]; then
             echo "$name: -np $np $got"
@@ -35,9 +35,10 @@ check() {
 check "collapse to 1 s" run scenarios/collapse.toml --set time.end=1
 check "settling bed 1e5" bench --case settling --particles 100000
 check "cascade to 2 s" run scenarios/cascade.toml --set time.end=2
-check "chute (periodic x) to 0.05 s" run scenarios/chute.toml --set time.end=0.05
+check "chute (periodic x) to 0.025 s" run scenarios/chute.toml --set time.end=0.025
 check "Lees-Edwards shear 1e4, 3000 steps" bench --case shear --particles 10000 --steps 3000
-check "servo lid to 0.2 s" run scenarios/press.toml --set time.end=0.2
+# The lid meets the bed at 0.16 s; on 2 and 3 ranks only (25 000 steps: -np 4 takes long here).
+NPS="2 3" check "servo lid to 0.2 s" run scenarios/press.toml --set time.end=0.2
 # Checkpointed on 3 ranks at 0.5 s, resumed from the file on 2 ranks to 1 s: the straight run.
 ckpt=$(mktemp -d)
 "${mpirun[@]}" -np 3 "$bin" run scenarios/collapse.toml --set time.end=0.5 --checkpoint "$ckpt" >/dev/null

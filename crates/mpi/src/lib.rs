@@ -25,6 +25,11 @@
 //!   makes each spot's test the whole world's; the rank owning the spot keeps the disc (the
 //!   next gid). Sinks' removals are told to every rank, counted in gid order, and the gids
 //!   renumbered as the serial arrays close up.
+//! - Periodic and Lees–Edwards cells: each rank's world is periodic as the serial one, and with
+//!   y periodic the ghost rows are counted around the cell (`Seams`), so a rank at the seam
+//!   holds the discs across it and finds their images by the serial displacement rule; the
+//!   pairs across a seam migrate with their image and history. Servo walls move by their
+//!   force summed over the ranks in the serial order (`Part::servo_step`).
 
 pub mod codec;
 pub mod comm;
@@ -162,13 +167,14 @@ pub fn unsupported(w: &World) -> Option<String> {
     ))
 }
 
-/// With y periodic, which ranks hold a disc: the cell's height is cut into `n` rows of side
-/// `h` ≥ 2 R_max + skin, a disc placed in them by its position brought back into the cell as
-/// the next build brings it ([`Boundary::wrap`] with that build's offset `s`), and a rank holds
-/// every disc within two rows, counted around the cell, of a row in which it owns a disc (one
-/// row to spare for rounding). A rank at the seam so receives the discs across it as ghosts;
-/// its world, periodic as the serial one, finds their images by the serial displacement rule.
-/// `n` = 0 without y periodic (the slabs' rows decide, [`Part::holders`]).
+/// With y periodic, which ranks hold a disc: the cell's height is cut into `n` rows of side `h`
+/// ≥ 2 R_max + skin (+ the adhesive reach, [`Part::reach`]), a disc placed in them by its
+/// position brought back into the cell as the next build brings it ([`Boundary::wrap`] with
+/// that build's offset `s`), and a rank holds every disc within two rows, counted around the
+/// cell, of a row in which it owns a disc (one row to spare for rounding). A rank at the seam
+/// so receives the discs across it as ghosts; its world, periodic as the serial one, finds
+/// their images by the serial displacement rule. `n` = 0 without y periodic (the slabs' rows
+/// decide, [`Part::holders`]).
 #[derive(Debug, Clone, Default)]
 struct Seams {
     n: usize,
@@ -291,12 +297,17 @@ impl<C: Comm> Part<C> {
             .ok_or_else(|| PartError::Unsupported("a disc position is not finite".into()))
     }
 
+    /// How far a candidate partner of a disc can be at a build (m): 2 R_max + skin, plus the
+    /// reach of adhesion beyond touching (0 without), as the serial build's cut-off.
+    fn reach(&self) -> f64 {
+        2.0 * self.r_max + self.skin + self.world.materials().reach(self.r_max)
+    }
+
     /// Ghost rows on each side of a slab: every candidate partner of an owned disc (within
-    /// 2 R_max + skin of it at the build) lies within this many rows, with one row to spare
+    /// [`Part::reach`] of it at the build) lies within this many rows, with one row to spare
     /// for rounding at row boundaries.
     fn band_rows(&self) -> usize {
-        let reach = 2.0 * self.r_max + self.skin;
-        (reach / self.layout.cell).floor() as usize + 1
+        (self.reach() / self.layout.cell).floor() as usize + 1
     }
 
     /// The owner of a disc at `x`; `out` is set to the ranks that hold it (owner and ghosts),
@@ -339,7 +350,7 @@ impl<C: Comm> Part<C> {
         let Some(b) = self.boundary.filter(|b| b.py) else {
             return;
         };
-        let reach = (2.0 * self.r_max + self.skin).max(f64::MIN_POSITIVE);
+        let reach = self.reach().max(f64::MIN_POSITIVE);
         let n = ((b.l.y / reach).floor() as usize).clamp(1, 4 * self.n_global + 64);
         let size = self.comm.size();
         self.seams = Seams {

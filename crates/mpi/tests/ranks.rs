@@ -229,10 +229,16 @@ fn hot_gas_loses_and_duplicates_nothing() {
 /// checkpoint's lists rather than a rebuild.
 #[test]
 fn checkpoint_on_3_ranks_resumes_on_2() {
-    let (first, second) = (3001, 2999);
-    let reference = serial(first + second, collapse);
-    let mid = split_run(3, first, collapse, |_, _| {});
-    let dir = std::env::temp_dir().join(format!("dem2d-mpi-ckpt-{}", std::process::id()));
+    checkpoint_resume(3001, 2999, collapse);
+}
+
+/// Runs `make()` on 3 ranks for `first` steps, writes the gathered state as a checkpoint
+/// (which must fall between two builds), resumes it from the file on 2 ranks for `second`
+/// steps and asserts the straight serial run's state hash.
+fn checkpoint_resume(first: u64, second: u64, make: impl Fn() -> World + Sync) {
+    let reference = serial(first + second, &make);
+    let mid = split_run(3, first, &make, |_, _| {});
+    let dir = std::env::temp_dir().join(format!("dem2d-mpi-ckpt-{}-{first}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let file = dem2d_checkpoint::write_checkpoint(&dir, &mid, 1).expect("write");
     let mut resumed = dem2d_checkpoint::load_world(&file, 1).expect("read");
@@ -444,6 +450,16 @@ fn doubly_periodic_gas_matches_serial() {
 fn lees_edwards_shear_matches_serial() {
     let make = || scenario_world("shear.toml", &["domain.shear_rate=100"]);
     periodic_matches_serial(&[2, 3, 4], (10_000, 15, 10), make);
+}
+
+/// The Lees–Edwards cell of the test above checkpointed on 3 ranks after 4001 steps, between
+/// two builds (so the parts start from the checkpoint's lists, the pairs across the seams
+/// with their images and history among them), and resumed on 2 to 6000 steps: the straight
+/// serial run's hash.
+#[test]
+fn lees_edwards_checkpoint_on_3_ranks_resumes_on_2() {
+    let make = || scenario_world("shear.toml", &["domain.shear_rate=100"]);
+    checkpoint_resume(4001, 1999, make);
 }
 
 /// The shear benchmark's cell (`dem2d bench --case shear`, 4900 monodisperse discs touching
