@@ -466,13 +466,23 @@ pub fn assemble(
         owned.push(d.owned);
     }
     let n = gid.len();
-    // Disc–disc candidates by local index, (lower, higher), sorted.
+    // Disc–disc candidates by local index, (lower, higher), sorted; a pair whose order a
+    // renumbering flipped has its history slots seen from the other disc, as
+    // `PairList::remap` turns them in a serial run (the rolling spring changes sign).
     let mut pairs: Vec<(u32, u32, PairRec)> = recs
         .pairs
         .iter()
         .filter_map(|e| {
             let (a, b) = (index(e.a)?, index(e.b)?);
-            Some((a.min(b) as u32, a.max(b) as u32, *e))
+            let e = if a < b {
+                *e
+            } else {
+                PairRec {
+                    model: e.model.swapped(),
+                    ..*e
+                }
+            };
+            Some((a.min(b) as u32, a.max(b) as u32, e))
         })
         .collect();
     pairs.sort_unstable_by_key(|e| (e.0, e.1));

@@ -470,6 +470,26 @@ fn shear_bench_matches_serial() {
     periodic_matches_serial(&[3], (1500, 2, 0), make);
 }
 
+/// The Lees–Edwards cell of `scenarios/shear.toml` at 100 1/s with Hertz–Mindlin contacts and
+/// EPSD rolling resistance (E = 50 MPa, ν = 0.25, μ_r = 0.1): the general sweep, whose pairs
+/// across a seam carry history slots (the rolling spring) from rank to rank. 6000 steps on 3
+/// ranks: the serial hash and builds.
+#[test]
+fn lees_edwards_hertz_mindlin_rolling_matches_serial() {
+    let set = [
+        "domain.shear_rate=100",
+        "contact.normal=hertz",
+        "contact.tangential=mindlin",
+        "contact.rolling=epsd",
+        "materials[0].youngs_modulus=5e7",
+        "materials[0].poisson_ratio=0.25",
+        "materials[0].rolling_friction=0.1",
+    ];
+    let make = || scenario_world("shear.toml", &set);
+    assert!(make().general_path(), "the general sweep should run");
+    periodic_matches_serial(&[3], (6000, 8, 1), make);
+}
+
 /// A servo wall: the lid of `scenarios/press.toml` (wall 0, 0.3 m long, holding 1000 N/m)
 /// comes down on a falling bed of 690 discs and presses it from 0.16 s on; its speed follows
 /// from the force of every disc under it, summed over the ranks in the serial order. Over
@@ -493,4 +513,16 @@ fn servo_lid_matches_serial() {
         let (a, b) = (&whole.walls().walls[0].motion, &lid.walls[0].motion);
         assert_eq!(a, b, "{ranks} ranks: the servo's state");
     }
+}
+
+/// A settling bed of 2500 discs with Hertz–Mindlin contacts and EPSD rolling resistance
+/// (`dem2d_bench::hertz_materials`) for 8000 steps on 3 ranks: reordered by cell at every 20th
+/// build, so that pairs with a loaded rolling spring change order; each then has its spring
+/// seen from the other disc, as the serial renumbering turns it. The serial hash (without the
+/// turn the hash differs from 3000 steps on, checked by hand on 2026-12-15).
+#[test]
+fn rolling_springs_turn_with_the_serial_renumbering() {
+    use dem2d_bench::{build_with, hertz_materials, Case};
+    let make = || build_with(Case::Settling, 2500, 1, 1, hertz_materials(true)).expect("bed");
+    periodic_matches_serial(&[3], (8000, 21, 0), make);
 }
