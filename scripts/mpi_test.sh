@@ -7,8 +7,9 @@
 # the bed pressed by a servo lid cut to 0.2 s (on 2 and 3 ranks); and the collapse checkpointed
 # on 3 ranks and resumed on 2 must end as the straight run. With DEM2D (`dem2d` built with
 # --features mpi): `mpirun -np 2` and `-np 3 dem2d run … --out DIR` write the serial run's
-# folder byte for byte, and a SIGTERM to one rank stops every rank at one step with a
-# checkpoint that resumes on 3 ranks to the same folder.
+# folder byte for byte (the collapse; the chute and a Lees–Edwards shear, pairs across seams),
+# and a SIGTERM to one rank stops every rank at one step with a checkpoint that resumes on 3
+# ranks to the same folder.
 #
 #   bash scripts/mpi_test.sh [BIN [DEM2D]]   (BIN: a dem2d-mpi built with --features mpi;
 #                                             default target/release/dem2d-mpi)
@@ -61,16 +62,27 @@ if [ -n "$dem2d" ]; then
     out=$(mktemp -d)
     run=(run scenarios/collapse.toml --set time.end=0.3 --quiet)
     "$dem2d" "${run[@]}" --out "$out/serial" >/dev/null
-    files=$(find "$out/serial" -type f | wc -l)
-    for np in 2 3; do
-        "${mpirun[@]}" -np "$np" "$dem2d" "${run[@]}" --out "$out/np$np" >/dev/null
-        if diff -r "$out/serial" "$out/np$np" >/dev/null; then
-            echo "dem2d run --out: -np $np wrote the serial run's $files files, byte for byte"
+    # same_folder NAME NP ARGS…: `dem2d ARGS --out` on NP ranks against the serial folder.
+    same_folder() {
+        local name=$1 np=$2 ref
+        shift 2
+        ref=$(mktemp -d)
+        "$dem2d" "$@" --out "$ref/serial" >/dev/null
+        "${mpirun[@]}" -np "$np" "$dem2d" "$@" --out "$ref/np$np" >/dev/null
+        if diff -r "$ref/serial" "$ref/np$np" >/dev/null; then
+            echo "dem2d run --out, $name: -np $np wrote the serial run's $(find "$ref/serial" -type f | wc -l) files, byte for byte"
         else
-            echo "dem2d run --out: -np $np differs from the serial run: $(diff -rq "$out/serial" "$out/np$np" | head -n 3)" >&2
+            echo "dem2d run --out, $name: -np $np differs from the serial run: $(diff -rq "$ref/serial" "$ref/np$np" | head -n 3)" >&2
             failed=1
         fi
+        rm -rf "$ref"
+    }
+    for np in 2 3; do
+        same_folder "collapse to 0.3 s" "$np" "${run[@]}"
     done
+    # Pairs across a periodic seam (their last forces gathered for the outputs).
+    same_folder "chute (periodic x) to 0.05 s" 2 run scenarios/chute.toml --set time.end=0.05 --quiet
+    same_folder "Lees-Edwards shear to 0.02 s" 3 run scenarios/shear.toml --set time.end=0.02 --quiet
     # SIGTERM to the last rank once the snapshot of t = 0.1 s exists: every rank stops at one
     # step, rank 0 writes the checkpoint and exits 130; resumed on 3 ranks, the folder is the
     # serial run's (plus the checkpoint).

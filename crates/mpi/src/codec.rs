@@ -159,6 +159,8 @@ pub struct ImageRec {
     pub f_n: f64,
     /// History slots of the general models.
     pub model: ModelState,
+    /// The last step's forces (zero unless written with every candidate).
+    pub last: Last,
 }
 
 /// Discs with their candidates, as read from one or more messages.
@@ -390,8 +392,9 @@ pub fn read_discs(bytes: &[u8], into: &mut Records) {
                 last,
             });
         }
-        for _ in 0..r.u64() {
-            let (key, f_s, f_n, model) = read_entry(&mut r);
+        let (count, sent) = read_count(&mut r);
+        for _ in 0..count {
+            let (key, f_s, f_n, model, last) = read_entry(&mut r, sent);
             let image = [(key >> 48) as u8 as i8, (key >> 56) as u8 as i8];
             into.images.push(ImageRec {
                 a: gid,
@@ -400,6 +403,7 @@ pub fn read_discs(bytes: &[u8], into: &mut Records) {
                 f_s,
                 f_n,
                 model,
+                last,
             });
         }
     }
@@ -422,14 +426,15 @@ pub fn assemble_images(
         let (Some(i), Some(j)) = (index(e.a), index(e.b)) else {
             continue;
         };
+        // The last step's forces and pure torque when they were sent (a gathered world's
+        // outputs read them), else zero: the next step recomputes them before anyone reads.
         let state = ContactState {
             f_s: e.f_s,
-            ..ContactState::default()
+            force: e.last.force,
+            f_t: e.last.f_t,
         };
-        let model = ModelState {
-            torque: 0.0,
-            ..e.model
-        };
+        let torque = if e.last.sent { e.model.torque } else { 0.0 };
+        let model = ModelState { torque, ..e.model };
         let (f_n, model) = (incremental.then_some(e.f_n), general.then_some(model));
         out.push(i, j, e.image, state, f_n, model);
     }
