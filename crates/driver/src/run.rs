@@ -89,14 +89,14 @@ impl Run {
         dir: Option<&Path>,
         opts: &RunOptions,
     ) -> Result<Self, Failure> {
-        Self::create_with(scenario, dir, opts, Ok)
+        Self::create_with(scenario, dir, opts, |w, _| Ok(w))
     }
 
     /// `--resume DIR`: the scenario of DIR/run.toml (with `--set time.end=…` only), the world
     /// of the newest readable checkpoint in DIR/checkpoints, the outputs cut back to it. A
     /// `time.end` before that checkpoint is refused with the checkpoint's time.
     pub fn resume(dir: &Path, set: &[String], opts: &RunOptions) -> Result<Self, Failure> {
-        Self::resume_with(dir, set, opts, true, Ok)
+        Self::resume_with(dir, set, opts, true, |w, _| Ok(w))
     }
 
     /// A run of `scenario` continuing from `world` (restored from a checkpoint file), without
@@ -137,18 +137,18 @@ impl Run {
 
 impl<S: Stepper> Run<S> {
     /// [`Run::create`] over any stepper: the world built from `scenario` is handed to `split`
-    /// (one rank's part of it, on a distributed run; a refusal there stops the run before any
+    /// with the scenario (one rank's part of it, on a distributed run; a refusal there stops the run before any
     /// file is written), then the output files are opened where the whole world is seen (one
     /// process; a refusal there is returned on every rank).
     pub fn create_with(
         scenario: Scenario,
         dir: Option<&Path>,
         opts: &RunOptions,
-        split: impl FnOnce(World) -> Result<S, Failure>,
+        split: impl FnOnce(World, &Scenario) -> Result<S, Failure>,
     ) -> Result<Self, Failure> {
         let world =
             dem2d_scenario::build_world(&scenario).map_err(|e| Failure::new(ExitCode::Input, e))?;
-        let mut stepper = split(world)?;
+        let mut stepper = split(world, &scenario)?;
         let opened = match dir {
             Some(dir) => (stepper.whole()?).map(|w| create_files(&scenario, w, dir, opts)),
             None => None,
@@ -175,7 +175,7 @@ impl<S: Stepper> Run<S> {
         set: &[String],
         opts: &RunOptions,
         writes: bool,
-        split: impl FnOnce(World) -> Result<S, Failure>,
+        split: impl FnOnce(World, &Scenario) -> Result<S, Failure>,
     ) -> Result<Self, Failure> {
         let run_toml = dir.join(names::RUN_TOML);
         if let Some(bad) = set
@@ -271,7 +271,7 @@ impl<S: Stepper> Run<S> {
             None => (None, None),
         };
         let watch = watch_of(files.as_ref(), &world);
-        let mut stepper = split(world)?;
+        let mut stepper = split(world, &scenario)?;
         stepper.agree(false, refused)?;
         let dir = Some(dir.to_path_buf());
         Ok(Self::assemble(

@@ -2233,7 +2233,8 @@ impl World {
         }
         // The discs are those of the last build (any change since sets `needs_rebuild`).
         world.build_skin = world.skin();
-        world.build_reach = 2.0 * world.particles.max_radius() + world.build_skin + world.reach;
+        // Rounded as the build rounds it: 2 R_max + (skin + reach).
+        world.build_reach = 2.0 * world.particles.max_radius() + (world.build_skin + world.reach);
         Ok(world)
     }
 

@@ -12,7 +12,8 @@
 //!   exactly the serial sum and ends the step with the serial bits. Ghosts are stepped too but
 //!   their (incomplete) result is overwritten from their owners after every step.
 //! - Ownership: slabs of whole cell rows of the serial run's cell layout, the boundaries chosen
-//!   for equal disc counts at every reordering (every `reorder_interval` builds). Rows are
+//!   for equal disc counts (or equal modelled work, [`Balance`]) at every reordering (every
+//!   `reorder_interval` builds). Rows are
 //!   numbered in the serial cell order, so the discs a rank owns are a contiguous range of the
 //!   serial reordering and their new gids are an offset (the counts of the ranks before it)
 //!   plus their order on the rank.
@@ -80,7 +81,32 @@ pub struct Part<C: Comm> {
     rbuf: Vec<Vec<u8>>,
     /// Wall time spent redistributing at rebuilds and exchanging ghosts (s), for reports.
     pub timing: Timing,
+    /// How the slabs are cut at each reordering.
+    balance: Balance,
 }
+
+/// How the slabs are cut at each reordering by cell (every `reorder_interval` builds), the
+/// scenario's `[mpi] balance`. The results are the serial run's bits either way: only which
+/// rank computes what changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Balance {
+    /// Equal disc counts.
+    #[default]
+    Count,
+    /// Equal work by the sweep's own cost model, the weights that cut the threads' blocks
+    /// (`dem2d_engine`'s `chunk_work`, calibrated by timing the two blocks of the dense case):
+    /// a disc costs [`WORK_DISC`], each candidate pair 1 and each touching pair
+    /// [`WORK_TOUCHING`] more, so that a rank holding a resting bed gets fewer discs than one
+    /// holding falling ones. A model rather than timings: on a shared host the two halves of a
+    /// step differ by 10–25 % at random from step to step (docs/perf.md), and cuts from a
+    /// model are the same in every run.
+    Work,
+}
+
+/// The cost of a disc in [`Balance::Work`] (units of a candidate pair that does not touch).
+pub const WORK_DISC: f64 = 5.0;
+/// The extra cost of a touching pair in [`Balance::Work`].
+pub const WORK_TOUCHING: f64 = 2.0;
 
 /// Where a part's time went outside the engine's step (wall seconds).
 #[derive(Debug, Clone, Copy, Default)]
@@ -266,6 +292,7 @@ impl<C: Comm> Part<C> {
             sbuf: vec![Vec::new(); size],
             rbuf: vec![Vec::new(); size],
             timing: Timing::default(),
+            balance: Balance::Count,
         };
         part.band = part.band_rows();
         // Every rank holds every disc: the ghost rows need no reduction.
@@ -460,6 +487,11 @@ impl<C: Comm> Part<C> {
         &self.comm
     }
 
+    /// This rank's number (0 for the first).
+    pub fn rank(&self) -> usize {
+        self.comm.rank()
+    }
+
     /// Number of discs this rank owns.
     pub fn owned_count(&self) -> usize {
         self.owned.iter().filter(|&&o| o).count()
@@ -468,6 +500,33 @@ impl<C: Comm> Part<C> {
     /// Number of discs in the whole world (every rank's owned discs).
     pub fn global_count(&self) -> usize {
         self.n_global
+    }
+
+    /// Sets how the slabs are cut from the next reordering on (the first cut, made before any
+    /// contact is known, is by disc count).
+    pub fn set_balance(&mut self, balance: Balance) {
+        self.balance = balance;
+    }
+
+    /// The slabs: the first cell row of each rank's slab, and one past the last row.
+    pub fn cuts(&self) -> &[usize] {
+        &self.cuts
+    }
+
+    /// Local disc `i`'s weight in the cut of the slabs.
+    fn weight(&self, i: usize) -> f64 {
+        let pairs = self.world.pairs();
+        match self.balance {
+            Balance::Count => 1.0,
+            Balance::Work if i < pairs.discs() => {
+                let row = pairs.row(i);
+                let touching = (pairs.state[row.clone()].iter())
+                    .filter(|s| s.force != Vec2::ZERO)
+                    .count();
+                WORK_DISC + row.len() as f64 + WORK_TOUCHING * touching as f64
+            }
+            Balance::Work => WORK_DISC,
+        }
     }
 
     /// The serial index of each local disc and whether it is owned here.
@@ -783,7 +842,7 @@ impl<C: Comm> Part<C> {
             let mut counts = vec![0.0; self.layout.ny];
             for (i, x) in positions.iter().enumerate() {
                 if self.owned[i] {
-                    counts[self.layout.coords(*x).1] += 1.0;
+                    counts[self.layout.coords(*x).1] += self.weight(i);
                 }
             }
             self.comm.all_sum(&mut counts);

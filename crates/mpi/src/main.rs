@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! dem2d-mpi run SCENARIO [--set KEY=VALUE]… [--threads N] [--checkpoint DIR] [--from FILE]
-//! dem2d-mpi bench --case dense|settling|flowing --particles N [--steps S] [--threads N]
+//! dem2d-mpi bench --case dense|settling|flowing|shear --particles N [--steps S] [--threads N]
 //! (either with --serial)
 //! ```
 //!
@@ -65,7 +65,7 @@ fn parse() -> Result<Args, String> {
                     .parse()
                     .map_err(|e| format!("--threads: {e}; give a whole number ≥ 1"))?
             }
-            "--case" => a.case = value("dense, settling or flowing")?,
+            "--case" => a.case = value("dense, settling, flowing or shear")?,
             "--particles" => {
                 a.particles = value("a disc count")?
                     .parse()

@@ -74,6 +74,20 @@ impl<C: Comm> Distributed<C> {
         })
     }
 
+    /// [`Distributed::new`] with the scenario's choices for the decomposition (`[mpi]`).
+    pub fn for_scenario(
+        comm: C,
+        world: World,
+        scenario: &dem2d_scenario::Scenario,
+    ) -> Result<Self, Failure> {
+        let mut d = Self::new(comm, world)?;
+        d.part.set_balance(match scenario.mpi_balance {
+            dem2d_scenario::MpiBalanceFile::Count => crate::Balance::Count,
+            dem2d_scenario::MpiBalanceFile::Work => crate::Balance::Work,
+        });
+        Ok(d)
+    }
+
     /// This rank's part.
     pub fn part(&self) -> &Part<C> {
         &self.part

@@ -64,7 +64,7 @@ fn finish<S: dem2d_driver::Stepper>(mut run: Run<S>, stop: &mut dyn FnMut() -> b
     }
 }
 
-type Split = Box<dyn FnOnce(World) -> Result<Distributed<ThreadComm>, Failure>>;
+type Split = Box<dyn FnOnce(World, &Scenario) -> Result<Distributed<ThreadComm>, Failure>>;
 
 /// `open(writes, split)` on `ranks` threads, each completed by [`finish`] (`stop_at`: rank 0
 /// alone asks to stop once that many steps are taken); every rank's end, rank 0's first.
@@ -79,7 +79,8 @@ where
                 let open = &open;
                 s.spawn(move || {
                     let rank = comm.rank();
-                    let split: Split = Box::new(move |w| Distributed::new(comm, w));
+                    let split: Split =
+                        Box::new(move |w, sc| Distributed::for_scenario(comm, w, sc));
                     let run = open(rank == 0, split).unwrap_or_else(|f| panic!("rank {rank}: {f}"));
                     finish(run, &mut stopper(stop_at.filter(|_| rank == 0)))
                 })

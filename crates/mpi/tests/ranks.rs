@@ -5,7 +5,7 @@
 
 use dem2d_engine::{DiscInit, MassModel, Params, Rng, Vec2, Wall, World};
 use dem2d_mpi::comm::{Comm, ThreadComm};
-use dem2d_mpi::Part;
+use dem2d_mpi::{Balance, Part};
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
@@ -17,6 +17,17 @@ fn split_run(
     make: impl Fn() -> World + Sync,
     check: impl Fn(u64, &Part<ThreadComm>) + Sync,
 ) -> World {
+    split_run_balanced(ranks, steps, Balance::Count, make, check)
+}
+
+/// [`split_run`] with the slabs cut by `balance`.
+fn split_run_balanced(
+    ranks: usize,
+    steps: u64,
+    balance: Balance,
+    make: impl Fn() -> World + Sync,
+    check: impl Fn(u64, &Part<ThreadComm>) + Sync,
+) -> World {
     std::thread::scope(|s| {
         let handles: Vec<_> = ThreadComm::group(ranks)
             .into_iter()
@@ -24,6 +35,7 @@ fn split_run(
                 let (make, check) = (&make, &check);
                 s.spawn(move || {
                     let mut part = Part::new(comm, make()).expect("split");
+                    part.set_balance(balance);
                     for n in 0..steps {
                         part.step().unwrap_or_else(|e| panic!("step {n}: {e}"));
                         check(n, &part);
@@ -111,6 +123,36 @@ fn settling_bed_matches_serial() {
         // The most a rank had (a bed 50 discs wide has ~100 contacts across a boundary).
         assert!(across >= 40, "{ranks} ranks: {across} across slabs");
     }
+}
+
+/// The settling bed on 2 ranks with the slabs cut by work: the serial state hash, and while
+/// the bed builds up (resting discs below, falling ones above) the lower rank owns fewer discs
+/// than with equal counts.
+#[test]
+fn work_balanced_slabs_keep_the_serial_bits_and_move_the_cut() {
+    let make = || dem2d_bench::build(dem2d_bench::Case::Settling, 2500, 1, 1).expect("bed");
+    let steps = 6000;
+    let reference = serial(steps, make);
+    let owned = |balance| {
+        let low = std::sync::Mutex::new(Vec::new());
+        let whole = split_run_balanced(2, steps, balance, make, |n, part| {
+            if part.rank() == 0 && n % 500 == 499 {
+                low.lock().unwrap().push(part.owned_count());
+            }
+        });
+        assert_eq!(whole.state_hash(), reference.state_hash(), "{balance:?}");
+        low.into_inner().unwrap()
+    };
+    let (count, work) = (owned(Balance::Count), owned(Balance::Work));
+    println!("rank 0 owns, by count: {count:?}; by work: {work:?}");
+    let fewer = count
+        .iter()
+        .zip(&work)
+        .filter(|(c, w)| (**w as f64) < 0.95 * **c as f64);
+    assert!(
+        fewer.count() >= 3,
+        "the work cut should give the bed's rank fewer discs: {count:?} against {work:?}"
+    );
 }
 
 const GAS_DISCS: usize = 3000;

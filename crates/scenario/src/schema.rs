@@ -88,6 +88,8 @@ pub struct ScenarioFile {
     pub output: Option<OutputFile>,
     /// Coarse-grained continuum fields computed during the run.
     pub fields: Option<FieldsFile>,
+    /// How a run under `mpirun` splits the domain among the ranks.
+    pub mpi: Option<MpiFile>,
     /// Materials, referred to by name.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub materials: Vec<MaterialFile>,
@@ -408,6 +410,26 @@ pub struct OutputFile {
     /// Checkpoints kept (the newest ones). Default 3.
     #[serde(default, deserialize_with = "whole::opt_u64")]
     pub checkpoint_keep: Option<u64>,
+}
+
+/// `[mpi]`: the domain decomposition of a run under `mpirun` (ignored by a serial run).
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MpiFile {
+    /// How the slabs are cut at each reordering by cell: `"count"` (equal disc counts,
+    /// default) or `"work"` (equal work by the sweep's cost model).
+    pub balance: Option<MpiBalanceFile>,
+}
+
+/// `[mpi] balance`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MpiBalanceFile {
+    /// Equal disc counts.
+    #[default]
+    Count,
+    /// Equal work: a disc, its candidate pairs and its touching pairs weighted by their cost.
+    Work,
 }
 
 /// Coarse-graining kernel of `[fields]`.

@@ -126,6 +126,8 @@ pub struct Scenario {
     pub output: OutputSettings,
     /// Continuum fields sampled during the run (`[fields]`); `None` when absent or disabled.
     pub fields: Option<FieldsSettings>,
+    /// How a run under `mpirun` cuts the domain (`[mpi] balance`).
+    pub mpi_balance: MpiBalanceFile,
     /// The file with every default filled in (what `run.toml` holds).
     pub resolved: ScenarioFile,
     pub(crate) ctx: Context,
@@ -1617,6 +1619,10 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         .validate()
         .map_err(|e| v.err("contact", e, "see docs/scenario.md"))?;
     drop(v);
+    let mpi_balance = raw.mpi.as_ref().and_then(|m| m.balance).unwrap_or_default();
+    res.mpi = Some(MpiFile {
+        balance: Some(mpi_balance),
+    });
     Ok(Scenario {
         params,
         materials,
@@ -1635,6 +1641,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         safety_factor: factor,
         output,
         fields,
+        mpi_balance,
         resolved: res,
         ctx,
     })

@@ -18,6 +18,7 @@ use crate::{ExitCode, Failure};
 use anyhow::anyhow;
 use dem2d_driver::{interrupt, Progress, Run, RunOptions, Stepper, Stop};
 use dem2d_engine::World;
+use dem2d_scenario::Scenario;
 use std::path::PathBuf;
 
 /// Runs the scenario, or resumes a run with `--resume` (under `mpirun`, on every rank, when
@@ -27,7 +28,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     if dem2d_mpi::stepper::under_mpirun() {
         return distributed(a);
     }
-    drive(a, true, Ok)
+    drive(a, true, |w, _| Ok(w))
 }
 
 /// `dem2d run` on one rank of `mpirun`. Every failure is every rank's (the driver's loop
@@ -44,8 +45,8 @@ fn distributed(a: &RunArgs) -> Result<(), Failure> {
         ));
     };
     let writes = comm.rank() == 0;
-    let result = drive(a, writes, move |w| {
-        dem2d_mpi::stepper::Distributed::new(comm, w)
+    let result = drive(a, writes, move |w, sc| {
+        dem2d_mpi::stepper::Distributed::for_scenario(comm, w, sc)
     });
     match result {
         Err(_) if !writes => std::process::exit(0),
@@ -58,15 +59,15 @@ fn distributed(a: &RunArgs) -> Result<(), Failure> {
 fn drive<S: Stepper>(
     a: &RunArgs,
     writes: bool,
-    split: impl FnOnce(World) -> Result<S, Failure>,
+    split: impl FnOnce(World, &Scenario) -> Result<S, Failure>,
 ) -> Result<(), Failure> {
     let mut walls = 0;
     // A refusal of rank 0 alone (the room on its disk) stops every rank before any file is
     // written: it is told to every rank once the parts are made.
     let refusal = std::cell::Cell::new(None);
-    let split = |w: World| {
+    let split = |w: World, sc: &Scenario| {
         walls = w.walls().len();
-        let mut s = split(w)?;
+        let mut s = split(w, sc)?;
         s.agree(false, refusal.take())?;
         Ok(s)
     };
