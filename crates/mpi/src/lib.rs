@@ -103,6 +103,15 @@ pub enum Balance {
     Work,
 }
 
+impl From<dem2d_scenario::MpiBalanceFile> for Balance {
+    fn from(b: dem2d_scenario::MpiBalanceFile) -> Self {
+        match b {
+            dem2d_scenario::MpiBalanceFile::Count => Balance::Count,
+            dem2d_scenario::MpiBalanceFile::Work => Balance::Work,
+        }
+    }
+}
+
 /// The cost of a disc in [`Balance::Work`] (units of a candidate pair that does not touch).
 pub const WORK_DISC: f64 = 5.0;
 /// The extra cost of a touching pair in [`Balance::Work`].

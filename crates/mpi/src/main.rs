@@ -4,7 +4,7 @@
 //! ```text
 //! dem2d-mpi run SCENARIO [--set KEY=VALUE]… [--threads N] [--checkpoint DIR] [--from FILE]
 //! dem2d-mpi bench --case dense|settling|flowing|shear --particles N [--steps S] [--threads N]
-//! (either with --serial)
+//! (either with --serial; either with --balance count|work, for a run over `[mpi] balance`)
 //! ```
 //!
 //! `--serial` runs the same steps on the undivided world without any decomposition: the
@@ -37,6 +37,7 @@ struct Args {
     checkpoint: Option<PathBuf>,
     from: Option<PathBuf>,
     serial: bool,
+    balance: Option<dem2d_mpi::Balance>,
 }
 
 fn parse() -> Result<Args, String> {
@@ -55,6 +56,7 @@ fn parse() -> Result<Args, String> {
         checkpoint: None,
         from: None,
         serial: false,
+        balance: None,
     };
     while let Some(x) = it.next() {
         let mut value = |what: &str| it.next().ok_or(format!("{x}: give {what}"));
@@ -81,6 +83,13 @@ fn parse() -> Result<Args, String> {
             "--checkpoint" => a.checkpoint = Some(PathBuf::from(value("a folder")?)),
             "--from" => a.from = Some(PathBuf::from(value("a checkpoint file")?)),
             "--serial" => a.serial = true,
+            "--balance" => {
+                a.balance = Some(match value("count or work")?.as_str() {
+                    "count" => dem2d_mpi::Balance::Count,
+                    "work" => dem2d_mpi::Balance::Work,
+                    b => return Err(format!("--balance: '{b}'; give count or work")),
+                })
+            }
             "--quiet" | "--force" => {}
             "--out" | "--resume" => {
                 return Err(format!(
@@ -231,6 +240,7 @@ fn run<C: Comm>(comm: C, a: &Args) -> Result<(), Fail> {
         return serial(world, 0, steps, a.checkpoint.as_ref());
     }
     let mut part = Part::new(comm, world).map_err(engine)?;
+    part.set_balance(a.balance.unwrap_or(scenario.mpi_balance.into()));
     let started = Instant::now();
     advance(&mut part, steps)?;
     finish(&mut part, started, steps, a.checkpoint.as_ref())
@@ -246,6 +256,7 @@ fn bench<C: Comm>(comm: C, a: &Args) -> Result<(), Fail> {
         return serial(world, 1, steps, None);
     }
     let mut part = Part::new(comm, world).map_err(engine)?;
+    part.set_balance(a.balance.unwrap_or_default());
     // As `dem2d bench`: the first step (the first build) is not timed.
     advance(&mut part, 1)?;
     let started = Instant::now();

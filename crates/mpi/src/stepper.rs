@@ -81,10 +81,7 @@ impl<C: Comm> Distributed<C> {
         scenario: &dem2d_scenario::Scenario,
     ) -> Result<Self, Failure> {
         let mut d = Self::new(comm, world)?;
-        d.part.set_balance(match scenario.mpi_balance {
-            dem2d_scenario::MpiBalanceFile::Count => crate::Balance::Count,
-            dem2d_scenario::MpiBalanceFile::Work => crate::Balance::Work,
-        });
+        d.part.set_balance(scenario.mpi_balance.into());
         Ok(d)
     }
 
