@@ -14,12 +14,19 @@ pub fn requested() -> bool {
 }
 
 /// Installs the handler; a failure to install it is printed as a warning (the run then cannot
-/// be stopped cleanly, but runs).
-pub fn install() {
-    let set = ctrlc::set_handler(|| {
+/// be stopped cleanly, but runs). `announce`: whether the first signal is acknowledged on
+/// stderr (false on the ranks of a distributed run other than rank 0, which all receive the
+/// signal `mpirun` forwards: one acknowledgement is enough).
+pub fn install(announce: bool) {
+    let set = ctrlc::set_handler(move || {
         if INTERRUPTED.swap(true, Ordering::SeqCst) {
-            eprintln!("\ndem2d: second interrupt: exiting at once");
+            if announce {
+                eprintln!("\ndem2d: second interrupt: exiting at once");
+            }
             std::process::exit(ExitCode::Interrupted as i32);
+        }
+        if !announce {
+            return;
         }
         eprintln!(
             "\ndem2d: interrupt: stopping after this step and writing a checkpoint \

@@ -28,7 +28,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     if dem2d_mpi::stepper::under_mpirun() {
         return distributed(a);
     }
-    drive(a, true, |w, _| Ok(w))
+    drive(a, true, None, |w, _| Ok(w))
 }
 
 /// `dem2d run` on one rank of `mpirun`. Every failure is every rank's (the driver's loop
@@ -45,7 +45,8 @@ fn distributed(a: &RunArgs) -> Result<(), Failure> {
         ));
     };
     let writes = comm.rank() == 0;
-    let result = drive(a, writes, move |w, sc| {
+    let ranks = comm.size();
+    let result = drive(a, writes, Some(ranks), move |w, sc| {
         dem2d_mpi::stepper::Distributed::for_scenario(comm, w, sc)
     });
     match result {
@@ -55,10 +56,12 @@ fn distributed(a: &RunArgs) -> Result<(), Failure> {
 }
 
 /// The run on this process: the whole world (`split` = `Ok`), or this rank's part of it.
-/// `writes`: whether this process writes the outputs and prints.
+/// `writes`: whether this process writes the outputs and prints; `ranks`: the number of
+/// ranks of a distributed run (named in the hint to resume).
 fn drive<S: Stepper>(
     a: &RunArgs,
     writes: bool,
+    ranks: Option<usize>,
     split: impl FnOnce(World, &Scenario) -> Result<S, Failure>,
 ) -> Result<(), Failure> {
     let mut walls = 0;
@@ -127,7 +130,7 @@ fn drive<S: Stepper>(
             ))
         }
     };
-    interrupt::install();
+    interrupt::install(writes);
     let steps = r.end_step();
     let end_time = r.scenario().end_time;
     let dir = r.dir().map(PathBuf::from).unwrap_or_default();
@@ -159,13 +162,20 @@ fn drive<S: Stepper>(
             print_hash();
             let saved = saved?.unwrap_or_default();
             closed?;
+            let resume = match ranks {
+                Some(k) => format!(
+                    "mpirun -np {k} dem2d run --resume {0} (on any number of ranks, or \
+                     serial: dem2d run --resume {0})",
+                    dir.display()
+                ),
+                None => format!("dem2d run --resume {}", dir.display()),
+            };
             Err(Failure::new(
                 ExitCode::Interrupted,
                 anyhow!(
                     "stopped at step {step} (t = {time:.6e} s) on request; checkpoint {}, \
-                     outputs flushed and closed.\nResume with: dem2d run --resume {}",
+                     outputs flushed and closed.\nResume with: {resume}",
                     saved.display(),
-                    dir.display()
                 ),
             ))
         }
