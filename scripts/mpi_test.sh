@@ -9,7 +9,7 @@
 # --features mpi): `mpirun -np 2` and `-np 3 dem2d run … --out DIR` write the serial run's
 # folder byte for byte (the collapse; the chute and a Lees–Edwards shear, pairs across seams),
 # and a SIGTERM to one rank stops every rank at one step with a checkpoint that resumes on 3
-# ranks to the same folder.
+# ranks to the same folder; `dem2d bench --ranks 2` and `3` give the serial bench's hash.
 #
 #   bash scripts/mpi_test.sh [BIN [DEM2D]]   (BIN: a dem2d-mpi built with --features mpi;
 #                                             default target/release/dem2d-mpi)
@@ -103,5 +103,17 @@ if [ -n "$dem2d" ]; then
         failed=1
     fi
     rm -rf "$out"
+    # `dem2d bench --ranks K` (it starts mpirun itself): the serial bench's state hash, and the
+    # rate per core over the ranks.
+    ref=$("$dem2d" bench --case settling --particles 10000 --steps 300 | grep '^state_hash:')
+    for np in 2 3; do
+        got=$("$dem2d" bench --case settling --particles 10000 --steps 300 --ranks "$np" | grep '^state_hash:\|^ranks:' | tr '\n' ' ' || true)
+        if [ "$got" = "ranks: $np $ref " ]; then
+            echo "dem2d bench --ranks $np: $ref"
+        else
+            echo "dem2d bench --ranks $np gave '${got:-nothing}', serial '$ref'" >&2
+            failed=1
+        fi
+    done
 fi
 exit $failed

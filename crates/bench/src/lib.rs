@@ -273,13 +273,15 @@ pub struct BenchReport {
     pub model: &'static str,
     /// Discs.
     pub particles: usize,
-    /// Threads.
+    /// Threads (of each rank).
     pub threads: usize,
+    /// Ranks (MPI processes; 1 without MPI).
+    pub ranks: usize,
     /// Steps timed.
     pub steps: u64,
     /// Wall time of the timed steps (s).
     pub seconds: f64,
-    /// Particle-steps per second, all threads.
+    /// Particle-steps per second, all threads of all ranks.
     pub particle_steps_per_second: f64,
     /// CPU time of the timed steps, all threads (s), if the OS reports it: on a machine
     /// shared with other jobs, the figure to set against LAMMPS's loop time × its "% CPU use".
@@ -415,13 +417,8 @@ pub fn run_model(
     sweep: &Sweep,
     model: Model,
 ) -> Result<BenchReport, String> {
-    let mut world =
-        build_with(case, particles, threads, 1, model.materials()).map_err(|e| e.to_string())?;
-    world.set_kernels(sweep.kernels);
-    world.set_monodisperse_path(sweep.monodisperse);
-    world.set_lanes(sweep.lanes);
+    let mut world = world_for(case, particles, threads, sweep, model)?;
     let steps = steps.unwrap_or_else(|| default_steps(case, particles));
-    let n = world.particles().len();
     // One untimed step builds the neighbour lists and computes the first forces, as LAMMPS's
     // `setup` does before its timed loop.
     world.step().map_err(|e| e.to_string())?;
@@ -431,37 +428,91 @@ pub fn run_model(
         world.step().map_err(|e| e.to_string())?;
     }
     let last = world.step_with_summary().map_err(|e| e.to_string())?;
-    let seconds = start.elapsed().as_secs_f64();
-    let cpu = cpu_start.zip(cpu_seconds()).map(|(a, b)| b - a);
-    let runout = world
-        .particles()
-        .position
-        .iter()
-        .map(|p| p.x)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let cell = world.cell_stress();
-    Ok(BenchReport {
-        case: case.name(),
-        model: model.name(),
-        particles: n,
-        threads,
+    let timed = Timed {
         steps,
-        seconds,
-        particle_steps_per_second: n as f64 * steps as f64 / seconds,
-        cpu_seconds: cpu,
-        kinetic_energy: last.kinetic_energy,
-        contacts: last.contacts,
-        wall_contacts: last.wall_contacts,
-        runout,
-        builds: world.builds(),
-        peak_rss: peak_rss(),
-        kernels: world.kernels().name(),
-        monodisperse: world.monodisperse_path(),
-        lane_sweeps: world.lane_sweeps(),
-        state_hash: state_hash(world.particles()),
-        stress: cell.stress,
-        granular_temperature: cell.granular_temperature,
-    })
+        seconds: start.elapsed().as_secs_f64(),
+        cpu_seconds: cpu_start.zip(cpu_seconds()).map(|(a, b)| b - a),
+        threads,
+        ranks: 1,
+    };
+    Ok(BenchReport::of(&world, case, model, &timed, &last))
+}
+
+/// The world of `case` with `particles` discs, `threads` threads, the contact model `model` and
+/// the sweep's compilations chosen by `sweep`, before its first step.
+pub fn world_for(
+    case: Case,
+    particles: usize,
+    threads: usize,
+    sweep: &Sweep,
+    model: Model,
+) -> Result<World, String> {
+    let mut world =
+        build_with(case, particles, threads, 1, model.materials()).map_err(|e| e.to_string())?;
+    world.set_kernels(sweep.kernels);
+    world.set_monodisperse_path(sweep.monodisperse);
+    world.set_lanes(sweep.lanes);
+    Ok(world)
+}
+
+/// What was timed: `steps` steps in `seconds` of wall time and `cpu_seconds` of CPU time, on
+/// `ranks` processes of `threads` threads each.
+#[derive(Debug, Clone, Copy)]
+pub struct Timed {
+    /// Steps timed.
+    pub steps: u64,
+    /// Wall time of the timed steps (s).
+    pub seconds: f64,
+    /// CPU time of the timed steps, all threads of every rank (s), if the OS reports it.
+    pub cpu_seconds: Option<f64>,
+    /// Threads of each rank.
+    pub threads: usize,
+    /// Ranks (MPI processes; 1 without MPI).
+    pub ranks: usize,
+}
+
+impl BenchReport {
+    /// The report of a run of `case` that ended in `world` (the whole world), its last step's
+    /// summary `last`, after the steps `timed`.
+    pub fn of(
+        world: &World,
+        case: Case,
+        model: Model,
+        timed: &Timed,
+        last: &dem2d_engine::StepSummary,
+    ) -> BenchReport {
+        let n = world.particles().len();
+        let runout = world
+            .particles()
+            .position
+            .iter()
+            .map(|p| p.x)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let cell = world.cell_stress();
+        BenchReport {
+            case: case.name(),
+            model: model.name(),
+            particles: n,
+            threads: timed.threads,
+            ranks: timed.ranks,
+            steps: timed.steps,
+            seconds: timed.seconds,
+            particle_steps_per_second: n as f64 * timed.steps as f64 / timed.seconds,
+            cpu_seconds: timed.cpu_seconds,
+            kinetic_energy: last.kinetic_energy,
+            contacts: last.contacts,
+            wall_contacts: last.wall_contacts,
+            runout,
+            builds: world.builds(),
+            peak_rss: peak_rss(),
+            kernels: world.kernels().name(),
+            monodisperse: world.monodisperse_path(),
+            lane_sweeps: world.lane_sweeps(),
+            state_hash: state_hash(world.particles()),
+            stress: cell.stress,
+            granular_temperature: cell.granular_temperature,
+        }
+    }
 }
 
 /// CPU time used so far by all threads of this process (s), from the scheduler's statistics
@@ -500,6 +551,10 @@ impl std::fmt::Display for BenchReport {
             self.lane_sweeps,
             self.model
         )?;
+        if self.ranks > 1 {
+            // A line of its own: scripts read the first line by position.
+            writeln!(f, "ranks: {}", self.ranks)?;
+        }
         writeln!(f, "kinetic_energy: {:.6e}", self.kinetic_energy)?;
         writeln!(f, "contacts: {}", self.contacts)?;
         writeln!(f, "wall_contacts: {}", self.wall_contacts)?;
@@ -532,7 +587,7 @@ impl std::fmt::Display for BenchReport {
         writeln!(
             f,
             "particle-steps/s/core: {:.6e}",
-            self.particle_steps_per_second / self.threads as f64
+            self.particle_steps_per_second / (self.threads * self.ranks) as f64
         )?;
         write!(
             f,

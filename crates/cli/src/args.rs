@@ -247,6 +247,12 @@ pub struct BenchArgs {
     /// hertz_mindlin_epsd (the same with EPSD rolling resistance, μ_r = 0.1) (docs/perf.md).
     #[arg(long, value_enum, default_value_t = ModelArg::Linear)]
     pub model: ModelArg,
+    /// MPI ranks: the case split over K processes by the domain decomposition of `dem2d run`
+    /// under mpirun (docs/mpi.md); `dem2d bench --ranks K …` starts `mpirun -np K dem2d bench
+    /// --ranks K …` itself. Needs a dem2d built with `--features mpi`. The rate per core is
+    /// over ranks × threads; the hashes are the serial run's.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub ranks: Option<u32>,
 }
 
 /// `--model` of `dem2d bench`.

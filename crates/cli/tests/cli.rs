@@ -378,6 +378,18 @@ fn bench_prints_the_rate_last() {
     assert!((20_000..=29_501).contains(&contacts), "{contacts} contacts");
     let bad = dem2d(&["bench", "--case", "dense", "--particles", "lots"]);
     assert_eq!(bad.status.code(), Some(2));
+    let none = dem2d(&["bench", "--particles", "1e3", "--ranks", "0"]);
+    assert_eq!(none.status.code(), Some(2), "{}", text(&none));
+    if !cfg!(feature = "mpi") {
+        // Ranks need the MPI build: refused, saying how to make one.
+        let o = dem2d(&["bench", "--particles", "1e3", "--ranks", "2"]);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("--ranks 2") && err.contains("--features mpi"),
+            "{err}"
+        );
+    }
 }
 
 #[test]

@@ -1,6 +1,8 @@
 //! The subcommands, one per file.
 
 pub mod bench;
+#[cfg(feature = "mpi")]
+pub mod bench_mpi;
 pub mod check;
 pub mod discharge;
 pub mod export;
