@@ -699,13 +699,14 @@ impl World {
         // A servo wall senses the force on the discs it drives as well as its own. On a part
         // of a distributed world its force is summed over every part by the driver, which
         // then moves it (`World::servo_step_with`).
+        // There the driver also places the driven discs at t + Δt, once their walls have moved.
         let servo_elsewhere = self.part_edits && self.walls.any_servo();
         if self.driven > 0 {
             self.sum_driven_forces();
             if !servo_elsewhere {
                 self.walls.servo_step(dt, &self.driven_force);
+                self.place_driven(t + dt);
             }
-            self.place_driven(t + dt);
         } else if !servo_elsewhere {
             self.walls.servo_step(dt, &[]);
         }

@@ -73,6 +73,8 @@ pub struct Part<C: Comm> {
     seams: Seams,
     /// Per wall: whether it is a servo wall (its force is summed over the ranks).
     servo: Vec<bool>,
+    /// Whether a servo wall drives discs (the force on them is summed over the ranks too).
+    servo_driven: bool,
     /// Per rank: the local indices of owned discs it holds as ghosts, and of the ghosts it
     /// owns here, both in gid order.
     send: Vec<Vec<u32>>,
@@ -180,14 +182,9 @@ pub fn run_steps(s: &dem2d_scenario::Scenario) -> u64 {
 /// Why a world cannot be distributed yet, if it cannot.
 pub fn unsupported(w: &World) -> Option<String> {
     let p = w.params();
-    let servo = |k: usize| matches!(w.walls().walls[k].motion, WallMotion::Servo(_));
     let why = if w.particles().held() > 0 && (w.sources().next().is_some() || !w.sinks().is_empty())
     {
         "sources or sinks together with held discs (a changed disc set renumbers held discs last)"
-    } else if (w.particles().kind.iter())
-        .any(|k| matches!(k, DiscKind::Driven { wall, .. } if servo(*wall as usize)))
-    {
-        "servo walls that drive discs (the force on those discs must be summed over the ranks too)"
     } else if w.particles().held() > 0
         && (p.reorder_interval == 0 || matches!(p.broad_phase, BroadPhase::LinkedList))
     {
@@ -276,14 +273,17 @@ impl<C: Comm> Part<C> {
         let cuts = choose_cuts(&counts, comm.size());
         let size = comm.size();
         let boundary = full.boundary().copied();
-        let servo = (full.walls().walls.iter())
+        let servo: Vec<bool> = (full.walls().walls.iter())
             .map(|w| matches!(w.motion, WallMotion::Servo(_)))
             .collect();
+        let servo_driven = (full.particles().kind.iter())
+            .any(|k| matches!(k, DiscKind::Driven { wall, .. } if servo[*wall as usize]));
         let mut part = Part {
             comm,
             boundary,
             seams: Seams::default(),
             servo,
+            servo_driven,
             world: full,
             params,
             gid,
@@ -597,13 +597,21 @@ impl<C: Comm> Part<C> {
             self.timing.redistribute += t0.elapsed().as_secs_f64();
             self.timing.rebuilds += 1;
         }
-        let result = self.world.step();
+        let mut result = self.world.step().map_err(PartError::from);
         if rebuilds {
             // The Lees–Edwards skin test bounds the drift of two discs within reach by the
             // whole world's 2 R_max + skin.
             self.world.pin_build_reach(self.r_max);
         }
         let t0 = std::time::Instant::now();
+        // The servo walls move before the skin test: the discs they drive then take their
+        // places at the end of the step from the moved walls, where the serial step puts them
+        // (after its servos) and its skin test sees them. A collective call on every rank,
+        // whatever its step gave.
+        if self.servo.iter().any(|&s| s) {
+            let moved = self.servo_step();
+            result = result.and(moved);
+        }
         // The serial skin test compares the largest displacement of any disc with skin/2. The
         // step's own maximum here covers the ghosts too, whose state is not yet their owners':
         // it bounds the owned discs' maximum from above, so only when it is over skin/2 does
@@ -627,9 +635,6 @@ impl<C: Comm> Part<C> {
         if m[1] > 0.0 {
             return Err(PartError::Elsewhere);
         }
-        if self.servo.iter().any(|&s| s) {
-            self.servo_step()?;
-        }
         self.refresh_ghosts();
         self.world.set_max_displacement2(m[0]);
         // As the serial step ends: sinks, then sources, on the exact states of every disc.
@@ -644,46 +649,108 @@ impl<C: Comm> Part<C> {
     }
 
     /// Moves the servo walls by the force on them summed over every rank in the serial order
-    /// (by disc gid, then the disc's own order of wall candidates, as `World::step` sums it):
-    /// every rank sends every other one the touching contacts of its owned discs with a servo
-    /// wall, and every rank sums them alike. A contact without force is left out: subtracting
-    /// ±0 from the running sum changes no bit of it.
+    /// (by disc gid, then the disc's own order of wall candidates, as `World::step` sums it),
+    /// and by the force on the discs they drive (a rough plate), summed in the serial order too
+    /// ([`Part::carried_contacts`]): every rank sends every other one the touching contacts of
+    /// its owned discs with a servo wall and with a disc a servo wall drives, and every rank
+    /// sums them alike. A contact without force is left out: adding or subtracting ±0 to the
+    /// running sum changes no bit of it. A collective call, made on every rank whatever its
+    /// step gave (an error is told to the others by the step's reduction).
     fn servo_step(&mut self) -> Result<(), PartError> {
         let mut mine = Vec::new();
-        {
-            let mut w = Writer(&mut mine);
-            let wc = self.world.wall_contacts();
-            for i in (0..self.gid.len()).filter(|&i| self.owned[i]) {
-                let row = wc.first[i] as usize..wc.first[i + 1] as usize;
-                for q in row.clone() {
-                    let (k, f) = (wc.wall[q] as usize, wc.state[q].force);
-                    if self.servo[k] && f != Vec2::ZERO {
-                        w.u64(self.gid[i]);
-                        w.u64((q - row.start) as u64 | (k as u64) << 32);
-                        w.vec2(f);
-                    }
+        let mut w = Writer(&mut mine);
+        let wc = self.world.wall_contacts();
+        for i in (0..self.gid.len()).filter(|&i| self.owned[i]) {
+            let row = wc.first[i] as usize..wc.first[i + 1] as usize;
+            for q in row.clone() {
+                let (k, f) = (wc.wall[q] as usize, wc.state[q].force);
+                if self.servo[k] && f != Vec2::ZERO {
+                    w.u64(0);
+                    w.u64(self.gid[i]);
+                    w.u64((q - row.start) as u64 | (k as u64) << 32);
+                    w.vec2(f);
                 }
             }
+        }
+        if self.servo_driven {
+            self.carried_contacts(&mut w);
         }
         for b in &mut self.sbuf {
             b.clone_from(&mine);
         }
         self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
-        let mut all: Vec<(u64, u64, Vec2)> = Vec::new();
+        // (tag, first key, second key, force): tag 0 the wall contacts (disc gid, place |
+        // wall << 32); tag list | side << 2 | wall << 3 the pairs with a driven disc (list 1)
+        // and those across a seam (list 2), by the gids of their two discs, side 0 for the
+        // first disc's share and 1 for the second's.
+        let mut all: Vec<(u64, u64, u64, Vec2)> = Vec::new();
         for b in &self.rbuf {
             let mut r = Reader::new(b);
             while !r.done() {
-                let (g, at) = (r.u64(), r.u64());
-                all.push((g, at, r.vec2()));
+                let (l, a, c) = (r.u64(), r.u64(), r.u64());
+                all.push((l, a, c, r.vec2()));
             }
         }
-        all.sort_unstable_by_key(|e| (e.0, e.1 & 0xffff_ffff));
-        let mut force = vec![Vec2::ZERO; self.servo.len()];
-        for &(_, at, f) in &all {
-            force[(at >> 32) as usize] -= f;
+        // The serial orders: wall contacts by disc and place; a driven disc's pairs by list
+        // (ordinary pairs, then across a seam), first disc, second disc, then the first disc's
+        // share before the second's.
+        let key = |e: &(u64, u64, u64, Vec2)| match e.0 & 3 {
+            0 => (0, e.1, e.2 & 0xffff_ffff, 0),
+            list => (list, e.1, e.2, (e.0 >> 2) & 1),
+        };
+        all.sort_unstable_by_key(key);
+        let nw = self.servo.len();
+        let mut force = vec![Vec2::ZERO; nw];
+        let mut carried = vec![Vec2::ZERO; if self.servo_driven { nw } else { 0 }];
+        for &(tag, _, c, f) in &all {
+            if tag == 0 {
+                force[(c >> 32) as usize] -= f;
+            } else {
+                carried[(tag >> 3) as usize] += f;
+            }
         }
-        self.world.servo_step_with(&force)?;
+        self.world.servo_step_with(&force, &carried)?;
         Ok(())
+    }
+
+    /// Writes, for [`Part::servo_step`], the touching contacts of the owned discs' rows (and
+    /// their rows of pairs across a seam) that join a disc driven by a servo wall, as
+    /// (list, gid of the first disc, gid of the second, the force on the driven disc): the
+    /// force on a pair's first disc counts +, on its second − (`World::step` sums the force
+    /// on the discs each wall drives over the pairs in list order, then over those across a
+    /// seam). The rank owning a pair's first disc has every pair of its row, with the serial
+    /// bits.
+    fn carried_contacts(&self, w: &mut Writer) {
+        let (pairs, kind) = (self.world.pairs(), &self.world.particles().kind);
+        let servo_wall = |i: usize| match kind[i] {
+            DiscKind::Driven { wall, .. } if self.servo[wall as usize] => Some(wall as u64),
+            _ => None,
+        };
+        let mut put = |list: u64, i: usize, j: usize, f: Vec2| {
+            for (side, d, f) in [(0, i, f), (1, j, -f)] {
+                if let Some(k) = servo_wall(d) {
+                    w.u64(list | side << 2 | k << 3);
+                    w.u64(self.gid[i]);
+                    w.u64(self.gid[j]);
+                    w.vec2(f);
+                }
+            }
+        };
+        for i in (0..pairs.discs()).filter(|&i| self.owned[i]) {
+            for q in pairs.row(i) {
+                let f = pairs.state[q].force;
+                if f != Vec2::ZERO {
+                    put(1, i, pairs.j[q] as usize, f);
+                }
+            }
+        }
+        let im = self.world.images();
+        for k in (0..im.len()).filter(|&k| self.owned[im.i[k] as usize]) {
+            let f = im.state[k].force;
+            if f != Vec2::ZERO {
+                put(2, im.i[k] as usize, im.j[k] as usize, f);
+            }
+        }
     }
 
     /// The owned discs a sink takes: (local index, index of the first sink containing it).

@@ -3,7 +3,7 @@
 //! boundaries all the time, every disc owned by exactly one rank and the total momentum, summed
 //! in the serial order, equal to the serial run's bits at every step.
 
-use dem2d_engine::{DiscInit, MassModel, Params, Rng, Vec2, Wall, World};
+use dem2d_engine::{DiscInit, DiscKind, MassModel, Params, Rng, Vec2, Wall, World};
 use dem2d_mpi::comm::{Comm, ThreadComm};
 use dem2d_mpi::{Balance, Part};
 use std::path::Path;
@@ -298,15 +298,23 @@ fn checkpoint_resume(first: u64, second: u64, make: impl Fn() -> World + Sync) {
 /// The paper's cascade (`scenarios/cascade.toml`) with `extra` TOML appended, as `dem2d run`
 /// reads it: an empty box whose inlet inserts 29 discs at t = 0 and 29/s after.
 fn cascade_with(extra: &str) -> dem2d_scenario::Scenario {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(dir.join("../../scenarios/cascade.toml")).expect("read");
+    scenario_with("cascade.toml", extra, &[])
+}
+
+/// `scenarios/NAME` with `extra` TOML appended and the overrides `set` (`KEY=VALUE`), as
+/// `dem2d run` reads it.
+fn scenario_with(name: &str, extra: &str, set: &[&str]) -> dem2d_scenario::Scenario {
+    static CALLS: AtomicUsize = AtomicUsize::new(0);
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let text = std::fs::read_to_string(dir.join(name)).expect("read");
     let path = std::env::temp_dir().join(format!(
-        "dem2d-mpi-cascade-{}-{}.toml",
+        "dem2d-mpi-{}-{}-{name}",
         std::process::id(),
-        extra.len()
+        CALLS.fetch_add(1, Relaxed)
     ));
     std::fs::write(&path, format!("{text}\n{extra}")).expect("write");
-    let s = dem2d_driver::load(&path, &[]).expect("cascade scenario");
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let s = dem2d_driver::load(&path, &set).expect(name);
     std::fs::remove_file(&path).ok();
     s
 }
@@ -567,4 +575,112 @@ fn rolling_springs_turn_with_the_serial_renumbering() {
     use dem2d_bench::{build_with, hertz_materials, Case};
     let make = || build_with(Case::Settling, 2500, 1, 1, hertz_materials(true)).expect("bed");
     periodic_matches_serial(&[3], (8000, 21, 0), make);
+}
+
+/// The touching contacts of the discs `part` owns (the rows it heads, and those across a
+/// seam) that join a disc driven by a wall: the contacts whose forces a rough plate carries.
+fn driven_contacts(part: &Part<ThreadComm>) -> usize {
+    let (w, (_, owned)) = (part.world(), part.local_discs());
+    let (pairs, kind) = (w.pairs(), &w.particles().kind);
+    let driven = |i: usize| matches!(kind[i], DiscKind::Driven { .. });
+    let rows = (0..pairs.discs()).filter(|&i| owned[i]);
+    let ordinary = rows
+        .flat_map(|i| pairs.row(i).map(move |q| (i, q)))
+        .filter(|&(i, q)| {
+            pairs.state[q].force != Vec2::ZERO && (driven(i) || driven(pairs.j[q] as usize))
+        })
+        .count();
+    let im = w.images();
+    let seam = (0..im.len())
+        .filter(|&k| owned[im.i[k] as usize] && im.state[k].force != Vec2::ZERO)
+        .filter(|&k| driven(im.i[k] as usize) || driven(im.j[k] as usize))
+        .count();
+    ordinary + seam
+}
+
+/// Runs `make()` serially and on each of `ranks` for `steps` steps: the serial state hash,
+/// builds and servo states (every wall's motion) on each. Returns, per rank count, how many
+/// ranks owned touching contacts with driven discs at the end ([`driven_contacts`]).
+fn servo_plate_matches_serial(
+    ranks: &[usize],
+    steps: u64,
+    reference: &World,
+    make: impl Fn() -> World + Sync,
+) -> Vec<usize> {
+    let mut carrying = Vec::new();
+    for &k in ranks {
+        let on = AtomicUsize::new(0);
+        let whole = split_run(k, steps, &make, |n, part| {
+            if n + 1 == steps && driven_contacts(part) > 0 {
+                on.fetch_add(1, Relaxed);
+            }
+        });
+        assert_eq!(
+            format!("{:016x}", whole.state_hash()),
+            format!("{:016x}", reference.state_hash()),
+            "{k} ranks"
+        );
+        assert_eq!(whole.builds(), reference.builds(), "{k} ranks: builds");
+        for (a, b) in whole.walls().walls.iter().zip(&reference.walls().walls) {
+            assert_eq!(a.motion, b.motion, "{k} ranks: wall '{}'", a.name);
+        }
+        carrying.push(on.into_inner());
+    }
+    carrying
+}
+
+/// A rough servo plate: `scenarios/plane_shear.toml` (periodic along x, 1160 discs, above one
+/// chunk: reordered by cell, the 80 plate discs numbered last), whose lid drives a row of 40
+/// discs and holds its pressure against the force on its discs, sliding at 1 m/s; here
+/// 1000 N/m (80 N), so that it reaches the bed within 2.5 ms rather than 40 ms. For 8000
+/// steps (20 ms) the lid compacts the bed through its discs alone (it touches none itself):
+/// the same state hash and servo state on 2–4 ranks as serially, the force of the bed on the
+/// plate summed over the ranks in the serial order (60 N at the end, 2026-12-15).
+#[test]
+fn rough_servo_plate_matches_serial() {
+    let make = || scenario_world("plane_shear.toml", &["walls[0].motion.servo.pressure=1000"]);
+    let steps = 8000;
+    let reference = serial(steps, make);
+    let carried = reference.driven_forces().0[0];
+    assert_eq!(
+        reference.walls().force[0],
+        Vec2::ZERO,
+        "the lid itself touches nothing"
+    );
+    assert!(
+        carried.y > 20.0,
+        "the bed should push the plate up: {carried:?}"
+    );
+    servo_plate_matches_serial(&[2, 3, 4], steps, &reference, make);
+}
+
+/// A rough piston across every slab: `scenarios/press.toml` (690 discs falling into a box
+/// under a servo lid) with a second servo wall upright at x = 4 mm driving a column of 20
+/// discs (radius 2 mm, up to y = 8 cm) into the bed along +x at 100 N/m (8 N). Below one
+/// chunk the discs keep their numbering (the driven ones among the first). For 10 000 steps
+/// (80 ms): the serial state hash and servo states on 2–4 ranks, with the plate's contacts
+/// owned by at least two ranks (the slabs cut the column), so its force is summed from
+/// several ranks in the serial order.
+#[test]
+fn rough_servo_piston_across_slabs_matches_serial() {
+    let piston = "[[walls]]\nname = \"piston\"\np = [0.004, 0.0]\nq = [0.004, 0.08]\n\
+                  material = \"glass\"\nmotion = { servo = { pressure = 1000.0, axis = \"+x\", \
+                  max_speed = 0.5 } }\n\
+                  [[lattices]]\nkind = \"square\"\norigin = [0.006, 0.002]\nnx = 1\nny = 20\n\
+                  radius = 0.002\nmaterial = \"glass\"\nmoves_with = \"piston\"\n";
+    let set = ["fills[0].region=[[0.012, 0.0], [0.2, 0.08]]"];
+    let scenario = scenario_with("press.toml", piston, &set);
+    let make = || dem2d_scenario::build_world(&scenario).expect("press with a piston");
+    let steps = 10_000;
+    let reference = serial(steps, make);
+    let carried = reference.driven_forces().0[1];
+    assert!(
+        carried.x < -0.2,
+        "the bed should push the piston back: {carried:?}"
+    );
+    let carrying = servo_plate_matches_serial(&[2, 3, 4], steps, &reference, make);
+    assert!(
+        carrying.iter().all(|&r| r >= 2),
+        "ranks owning plate contacts: {carrying:?}"
+    );
 }

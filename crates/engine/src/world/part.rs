@@ -300,12 +300,18 @@ impl World {
 
     /// On a part whose world has servo walls, moves them at the end of the step just taken
     /// (which left them where they were: [`World::make_part`]) from `force[k]`, the force (N)
-    /// on wall `k` summed over every part in the serial order; the entries of other walls are
-    /// ignored. Fails, moving nothing, if `force` has not one entry per wall.
-    pub fn servo_step_with(&mut self, force: &[Vec2]) -> Result<(), EngineError> {
-        if force.len() != self.walls.len() {
+    /// on wall `k` summed over every part in the serial order, and `carried[k]`, the force (N)
+    /// the discs exert on the discs wall `k` drives, summed likewise (empty: no driven discs);
+    /// the entries of other walls are ignored. Then puts the driven discs where their walls
+    /// carry them at the end of the step, as the serial step does after its servos. Fails,
+    /// moving nothing, if `force` has not one entry per wall or `carried` is neither empty nor
+    /// one per wall.
+    pub fn servo_step_with(&mut self, force: &[Vec2], carried: &[Vec2]) -> Result<(), EngineError> {
+        let nw = self.walls.len();
+        if force.len() != nw || !(carried.is_empty() || carried.len() == nw) {
             return Err(EngineError::InvalidInput(
-                "servo_step_with: one force per wall is needed".into(),
+                "servo_step_with: one force (and none or one carried force) per wall is needed"
+                    .into(),
             ));
         }
         for (k, w) in self.walls.walls.iter().enumerate() {
@@ -313,7 +319,39 @@ impl World {
                 self.walls.force[k] = force[k];
             }
         }
-        self.walls.servo_step(self.params.dt, &[]);
+        self.walls.servo_step(self.params.dt, carried);
+        if self.driven > 0 {
+            self.place_driven(self.time());
+        }
         Ok(())
+    }
+
+    /// Whether the disc set changed since the last neighbour-list build (set-up, sources,
+    /// sinks, a restore, a new disc set from [`World::replace_discs`] with `rebuild`): then the
+    /// next build of a serial world of more than [`CHUNK_DISCS`] discs numbers its held discs
+    /// after the free ones.
+    pub fn disc_set_changed(&self) -> bool {
+        self.needs_rebuild
+    }
+
+    /// On a part, numbers the held discs after the free ones now (order kept within each,
+    /// every contact's history and the build positions kept), as a serial build does when the
+    /// disc set has changed: a distributed driver calls it at such a build of a whole world
+    /// of more than [`CHUNK_DISCS`] discs, whatever the part's own count. Returns the order
+    /// applied (new disc k is old disc `order[k]`), or `None` if the held discs were last
+    /// already.
+    pub fn number_held_last_now(&mut self) -> Option<Vec<u32>> {
+        self.held = self.particles.held();
+        if self.held == 0 || self.held_numbered_last() {
+            return None;
+        }
+        let order = self.held_last((0..self.particles.len() as u32).collect());
+        if self.x_build.len() == order.len() {
+            self.x_build = order.iter().map(|&o| self.x_build[o as usize]).collect();
+        }
+        self.apply_order(&order);
+        self.build_box = None;
+        self.plan_key = None;
+        Some(order)
     }
 }
