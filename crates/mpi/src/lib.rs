@@ -181,15 +181,7 @@ pub fn run_steps(s: &dem2d_scenario::Scenario) -> u64 {
 
 /// Why a world cannot be distributed yet, if it cannot.
 pub fn unsupported(w: &World) -> Option<String> {
-    let p = w.params();
-    let why = if w.particles().held() > 0 && (w.sources().next().is_some() || !w.sinks().is_empty())
-    {
-        "sources or sinks together with held discs (a changed disc set renumbers held discs last)"
-    } else if w.particles().held() > 0
-        && (p.reorder_interval == 0 || matches!(p.broad_phase, BroadPhase::LinkedList))
-    {
-        "held discs without reordering by cell"
-    } else if w.has_external_forces() {
+    let why = if w.has_external_forces() {
         "external forces"
     } else {
         return None;
@@ -593,6 +585,15 @@ impl<C: Comm> Part<C> {
                 && self.world.builds().is_multiple_of(interval)
                 && self.n_global > CHUNK_DISCS;
             let t0 = std::time::Instant::now();
+            // As the serial build numbers the held discs after the free ones when the disc
+            // set changed (set-up, sources, sinks) above one chunk; a reordering does it too.
+            if !reorder
+                && self.held_global > 0
+                && self.n_global > CHUNK_DISCS
+                && self.world.disc_set_changed()
+            {
+                self.number_held_last()?;
+            }
             self.redistribute(reorder)?;
             self.timing.redistribute += t0.elapsed().as_secs_f64();
             self.timing.rebuilds += 1;
@@ -751,6 +752,65 @@ impl<C: Comm> Part<C> {
                 put(2, im.i[k] as usize, im.j[k] as usize, f);
             }
         }
+    }
+
+    /// Numbers the held discs after the free ones, order kept within each, as a serial build
+    /// does (`World::step`: after a change of the disc set, above one chunk): every rank tells
+    /// every other one the gids of the held discs it owns; then a free disc's new gid is its
+    /// old one less the held discs before it, a held disc's the count of free discs plus the
+    /// held discs before it. The local discs, a part of the whole in gid order, take the same
+    /// stable partition (`World::number_held_last_now`), so they stay in gid order. Called
+    /// just before a redistribution (which makes the ghost exchange lists anew). A collective
+    /// call.
+    fn number_held_last(&mut self) -> Result<(), PartError> {
+        let mut mine = Vec::new();
+        let kind = &self.world.particles().kind;
+        let held_here: Vec<bool> = kind.iter().map(|k| k.is_held()).collect();
+        let mut w = Writer(&mut mine);
+        for (i, &g) in self.gid.iter().enumerate() {
+            if self.owned[i] && held_here[i] {
+                w.u64(g);
+            }
+        }
+        for b in &mut self.sbuf {
+            b.clone_from(&mine);
+        }
+        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
+        let mut held = Vec::with_capacity(self.held_global);
+        for b in &self.rbuf {
+            let mut r = Reader::new(b);
+            while !r.done() {
+                held.push(r.u64());
+            }
+        }
+        held.sort_unstable();
+        if held.len() != self.held_global {
+            return Err(PartError::Unsupported(format!(
+                "{} held discs owned over the ranks, {} expected (internal error)",
+                held.len(),
+                self.held_global
+            )));
+        }
+        let free = (self.n_global - held.len()) as u64;
+        let new = |g: u64, is_held: bool| {
+            let before = held.partition_point(|&h| h < g) as u64;
+            if is_held {
+                free + before
+            } else {
+                g - before
+            }
+        };
+        let n = self.gid.len();
+        let order = (self.world.number_held_last_now()).unwrap_or_else(|| (0..n as u32).collect());
+        let gid = (order.iter()).map(|&o| new(self.gid[o as usize], held_here[o as usize]));
+        self.gid = gid.collect();
+        self.owned = order.iter().map(|&o| self.owned[o as usize]).collect();
+        // The ghost exchange lists no longer match the local discs after a change of the disc
+        // set; the redistribution that follows makes them anew.
+        for list in self.send.iter_mut().chain(self.recv.iter_mut()) {
+            list.clear();
+        }
+        Ok(())
     }
 
     /// The owned discs a sink takes: (local index, index of the first sink containing it).

@@ -684,3 +684,67 @@ fn rough_servo_piston_across_slabs_matches_serial() {
         "ranks owning plate contacts: {carrying:?}"
     );
 }
+
+/// Sources and sinks with held discs: the chute (`scenarios/chute.toml`: periodic along x,
+/// its 50 glued grains the first discs, 968 flowing ones: 1018, below one chunk) with an inlet
+/// above the layer (10 discs of radius 1 mm at t = 0, then 2000/s, falling at 0.5 m/s) and a
+/// sink in the layer. The sink empties its region at once, the inlet brings the world above
+/// one chunk some milliseconds later, and from then on the serial run numbers the glued
+/// grains after every free disc at each build after a change of the disc set (the first time
+/// every gid changes; then the inserted discs go before the grains), and reorders by cell
+/// every 20 builds. For 19 900 steps (49.75 ms, the last insertion 100 steps before the
+/// end): the serial state hash, builds, disc count, momentum bits, source states and sink
+/// counts on 2 and 3 ranks.
+#[test]
+fn sources_and_sinks_with_held_discs_match_serial() {
+    let extra = "[[sources]]\nname = \"inlet\"\nregion = [[0.002, 0.06], [0.098, 0.075]]\n\
+                 initial = 10\nrate = 2000.0\nvelocity = [0.0, -0.5]\nradius = 0.001\n\
+                 material = \"grain\"\nattempts = 20\n\
+                 [[sinks]]\nname = \"hole\"\nregion = [[0.045, 0.02], [0.055, 0.025]]\n";
+    let scenario = scenario_with("chute.toml", extra, &[]);
+    let make = || dem2d_scenario::build_world(&scenario).expect("chute with an inlet");
+    let steps = 19_900;
+    let reference = serial(steps, make);
+    let n = reference.particles().len();
+    let (_, inlet) = reference.sources().next().expect("the inlet");
+    // 10 + ⌊2000 × 0.04975⌋ = 109 inserted.
+    assert_eq!(inlet.inserted, 109);
+    let removed = reference.sinks()[0].removed;
+    assert!(removed >= 5, "removed {removed}");
+    assert_eq!(n as u64, 1018 + 109 - removed);
+    assert!(n > 1024, "{n} discs: the world should be above one chunk");
+    let held = reference.particles().kind.iter().map(|k| k.is_held());
+    assert!(
+        held.skip(n - 50).all(|h| h),
+        "the glued grains should be numbered last"
+    );
+    for ranks in [2, 3] {
+        let whole = split_run(ranks, steps, make, |_, _| {});
+        assert_same_edits(&whole, &reference, ranks);
+        assert_eq!(momentum(&whole), momentum(&reference), "{ranks} ranks");
+    }
+}
+
+/// Held discs without reordering by cell: `scenarios/plane_shear.toml` (1160 discs, its 80
+/// plate discs first) with the paper's linked list, rebuilt every step and never reordered:
+/// the serial run numbers the plate discs after the free ones at its first build only. For
+/// 1500 steps with the lid at 1000 N/m: the serial hash, builds and servo states on 2 and 3
+/// ranks.
+#[test]
+fn held_discs_without_reordering_match_serial() {
+    let set = [
+        "walls[0].motion.servo.pressure=1000",
+        "contact.broad_phase=\"linked-list\"",
+    ];
+    let make = || scenario_world("plane_shear.toml", &set);
+    let steps = 1500;
+    let reference = serial(steps, make);
+    let first = make();
+    assert!(
+        first.particles().kind[0].is_held(),
+        "the plates come first in the file"
+    );
+    let n = reference.particles().len();
+    assert!((reference.particles().kind[n - 80..].iter()).all(|k| k.is_held()));
+    servo_plate_matches_serial(&[2, 3], steps, &reference, make);
+}
