@@ -137,7 +137,8 @@ pub enum PartError {
     Engine(EngineError),
     /// Another rank failed in the same step.
     Elsewhere,
-    /// What the decomposition does not support yet.
+    /// What the decomposition cannot do: split a world whose positions are not finite, or
+    /// go on after an internal inconsistency (named in the message).
     Unsupported(String),
 }
 
@@ -177,19 +178,6 @@ pub fn run_steps(s: &dem2d_scenario::Scenario) -> u64 {
         }
     }
     steps + u64::from(last_record + half < s.end_time)
-}
-
-/// Why a world cannot be distributed yet, if it cannot.
-pub fn unsupported(w: &World) -> Option<String> {
-    let why = if w.has_external_forces() {
-        "external forces"
-    } else {
-        return None;
-    };
-    Some(format!(
-        "the domain decomposition does not support {why} yet (docs/mpi.md, \"What is missing\"); \
-         run it without mpirun"
-    ))
 }
 
 /// With y periodic, which ranks hold a disc: the cell's height is cut into `n` rows of side `h`
@@ -240,12 +228,10 @@ fn choose_cuts(counts: &[f64], ranks: usize) -> Vec<usize> {
 
 impl<C: Comm> Part<C> {
     /// Splits `full`, the whole world as every rank built it (from the scenario or a
-    /// checkpoint, identically), keeping this rank's part. Fails on what is not supported yet
-    /// ([`unsupported`]).
+    /// checkpoint, identically), keeping this rank's part; its external forces, if any, are
+    /// kept by every part ([`Part::set_external_forces_by_id`]). Fails on a world whose
+    /// positions are not finite, or whose part the engine refuses.
     pub fn new(comm: C, mut full: World) -> Result<Self, PartError> {
-        if let Some(why) = unsupported(&full) {
-            return Err(PartError::Unsupported(why));
-        }
         let params = full.params().clone();
         let default_skin = matches!(params.broad_phase, BroadPhase::VerletCells { skin: None });
         let skin = full.make_part();
@@ -476,6 +462,20 @@ impl<C: Comm> Part<C> {
         self.gid = gid;
         self.owned = owned;
         Ok(())
+    }
+
+    /// Sets the external forces (N) and torques (N m) by disc id, acting from the next step
+    /// as `World::set_external_forces_by_id` on the whole world: every rank must give the same
+    /// (every part keeps the whole table, for the discs that migrate to it). Each disc's force
+    /// starts its force sum on the rank owning it, as in a serial run: no sum over ranks is
+    /// involved (on a held disc it does nothing, as serially). Refused, changing nothing, as
+    /// that function refuses.
+    pub fn set_external_forces_by_id(
+        &mut self,
+        force: Vec<Vec2>,
+        torque: Vec<f64>,
+    ) -> Result<(), PartError> {
+        Ok(self.world.set_external_forces_by_id(force, torque)?)
     }
 
     /// The local world (owned discs and ghosts).
@@ -1111,6 +1111,12 @@ impl<C: Comm> Part<C> {
         state.wall_contacts = walls;
         state.x_build = x_build;
         state.max_disp2 = d2[0];
-        Ok(Some(World::from_state(state)?))
+        let mut whole = World::from_state(state)?;
+        // Not part of the state (nor of checkpoints), but of the world's next step.
+        if self.world.has_external_forces() {
+            let (f, t) = self.world.external_forces_by_id();
+            whole.set_external_forces_by_id(f.to_vec(), t.to_vec())?;
+        }
+        Ok(Some(whole))
     }
 }

@@ -28,15 +28,28 @@ fn split_run_balanced(
     make: impl Fn() -> World + Sync,
     check: impl Fn(u64, &Part<ThreadComm>) + Sync,
 ) -> World {
+    split_run_with(ranks, steps, balance, make, |_, _| {}, check)
+}
+
+/// [`split_run_balanced`] calling `before(step, part)` on every rank before every step.
+fn split_run_with(
+    ranks: usize,
+    steps: u64,
+    balance: Balance,
+    make: impl Fn() -> World + Sync,
+    before: impl Fn(u64, &mut Part<ThreadComm>) + Sync,
+    check: impl Fn(u64, &Part<ThreadComm>) + Sync,
+) -> World {
     std::thread::scope(|s| {
         let handles: Vec<_> = ThreadComm::group(ranks)
             .into_iter()
             .map(|comm| {
-                let (make, check) = (&make, &check);
+                let (make, before, check) = (&make, &before, &check);
                 s.spawn(move || {
                     let mut part = Part::new(comm, make()).expect("split");
                     part.set_balance(balance);
                     for n in 0..steps {
+                        before(n, &mut part);
                         part.step().unwrap_or_else(|e| panic!("step {n}: {e}"));
                         check(n, &part);
                     }
@@ -747,4 +760,74 @@ fn held_discs_without_reordering_match_serial() {
     let n = reference.particles().len();
     assert!((reference.particles().kind[n - 80..].iter()).all(|k| k.is_held()));
     servo_plate_matches_serial(&[2, 3], steps, &reference, make);
+}
+
+/// External forces and torques by disc id on the collapsing tower (1692 discs, reordered by
+/// cell: the forces follow the discs by id through the renumberings and from rank to rank):
+/// from the start a push along +x of 0.3 m g on every third disc and a torque on every
+/// fifth, from step 2500 on (set on every rank between steps) a pull along −x of 0.5 m g on
+/// every other disc, the held ones among them. For 5000 steps: the serial state hash and the
+/// bits of the total momentum on 2–4 ranks, which the forces change (more than 10 % of the
+/// unforced run's in x).
+#[test]
+fn external_forces_match_serial() {
+    let by_id = |n: usize, every: usize, fx: f64, torque: f64| {
+        let w = collapse();
+        let p = w.particles();
+        let (mut f, mut t) = (vec![Vec2::ZERO; n], vec![0.0; n]);
+        for i in 0..p.len() {
+            let id = p.id[i] as usize;
+            if id.is_multiple_of(every) {
+                f[id] = Vec2::new(fx * 9.81 * p.mass[i], 0.0);
+            }
+            if id.is_multiple_of(5) {
+                t[id] = torque * p.mass[i] * p.radius[i];
+            }
+        }
+        (f, t)
+    };
+    let n = collapse().particles().len();
+    let first = by_id(n, 3, 0.3, 2.0);
+    let second = by_id(n, 2, -0.5, 0.0);
+    let make = || {
+        let mut w = collapse();
+        w.set_external_forces_by_id(first.0.clone(), first.1.clone())
+            .expect("forces");
+        w
+    };
+    let (steps, change) = (5000, 2500);
+    let mut reference = make();
+    let mut free = collapse();
+    for k in 0..steps {
+        if k == change {
+            (reference.set_external_forces_by_id(second.0.clone(), second.1.clone()))
+                .expect("forces");
+        }
+        reference.step().expect("serial");
+        free.step().expect("serial");
+    }
+    let (p, p_free) = (momentum(&reference), momentum(&free));
+    assert!(
+        (p.x - p_free.x).abs() > 0.1 * p_free.length(),
+        "the forces should change the momentum: {p:?} against {p_free:?}"
+    );
+    for ranks in 2..=4 {
+        let change_forces = |k: u64, part: &mut Part<ThreadComm>| {
+            if k == change {
+                let (f, t) = second.clone();
+                part.set_external_forces_by_id(f, t).expect("forces");
+            }
+        };
+        let whole = split_run_with(ranks, steps, Balance::Count, make, change_forces, |_, _| {});
+        assert_eq!(
+            format!("{:016x}", whole.state_hash()),
+            format!("{:016x}", reference.state_hash()),
+            "{ranks} ranks"
+        );
+        assert_eq!(momentum(&whole), p, "{ranks} ranks: momentum bits");
+        assert_eq!(
+            whole.external_forces_by_id(),
+            reference.external_forces_by_id()
+        );
+    }
 }

@@ -302,6 +302,41 @@ impl World {
         self.external = External::default();
     }
 
+    /// Sets the external forces (N) and torques (N m) by disc id: the disc with id k gets
+    /// `force[k]` and `torque[k]` (none for ids beyond them), whichever discs this world holds
+    /// now or later; acting from the next step as [`World::set_external_forces`]. For a part
+    /// of a distributed world, which holds some of the discs and receives others as they
+    /// migrate: every part takes the whole table. Empty arrays clear them. Refused (nothing
+    /// changed) if the lengths differ or a value is not finite.
+    pub fn set_external_forces_by_id(
+        &mut self,
+        force: Vec<Vec2>,
+        torque: Vec<f64>,
+    ) -> Result<(), EngineError> {
+        if force.len() != torque.len() {
+            return Err(invalid(format!(
+                "{} external forces and {} torques by id",
+                force.len(),
+                torque.len()
+            )));
+        }
+        let bad = (0..force.len()).find(|&k| !(force[k].is_finite() && torque[k].is_finite()));
+        if let Some(k) = bad {
+            return Err(invalid(format!(
+                "external force or torque on disc id {k} is not finite: {:?}, {}",
+                force[k], torque[k]
+            )));
+        }
+        self.external = External { force, torque };
+        Ok(())
+    }
+
+    /// The external forces (N) and torques (N m) by disc id (empty when none are set; zero for
+    /// ids beyond them).
+    pub fn external_forces_by_id(&self) -> (&[Vec2], &[f64]) {
+        (&self.external.force, &self.external.torque)
+    }
+
     /// Whether external forces or torques are set.
     pub fn has_external_forces(&self) -> bool {
         self.external.is_active()
