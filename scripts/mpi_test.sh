@@ -3,8 +3,9 @@
 # oversubscribed on a 2-core machine) must print the state hash of the same steps run serially
 # (`--serial`), bit for bit, on the paper's collapse cut to 1 s, the settling bed of 1e5 discs
 # and the cascade (an inlet inserting discs: sources) cut to 2 s, the chute (periodic along x)
-# cut to 0.025 s, the Lees–Edwards shear benchmark of 1e4 discs for 3000 steps (81 builds) and
-# the bed pressed by a servo lid cut to 0.2 s (on 2 and 3 ranks); and the collapse checkpointed
+# cut to 0.025 s, the Lees–Edwards shear benchmark of 1e4 discs for 3000 steps (81 builds),
+# the bed pressed by a servo lid cut to 0.2 s and the plane shear cell's rough servo plate (a
+# lid driving discs) cut to 0.02 s (both on 2 and 3 ranks); and the collapse checkpointed
 # on 3 ranks and resumed on 2 must end as the straight run. With DEM2D (`dem2d` built with
 # --features mpi): `mpirun -np 2` and `-np 3 dem2d run … --out DIR` write the serial run's
 # folder byte for byte (the collapse; the chute and a Lees–Edwards shear, pairs across seams),
@@ -44,6 +45,10 @@ check "chute (periodic x) to 0.025 s" run scenarios/chute.toml --set time.end=0.
 check "Lees-Edwards shear 1e4, 3000 steps" bench --case shear --particles 10000 --steps 3000
 # The lid meets the bed at 0.16 s; on 2 and 3 ranks only (25 000 steps: -np 4 takes long here).
 NPS="2 3" check "servo lid to 0.2 s" run scenarios/press.toml --set time.end=0.2
+# A rough servo plate (40 discs driven by the lid; 1000 N/m, so that it meets the bed within
+# 2.5 ms): the force on its discs summed over the ranks in the serial order.
+NPS="2 3" check "rough servo plate to 0.02 s" run scenarios/plane_shear.toml --set time.end=0.02 \
+    --set 'walls[0].motion.servo.pressure=1000'
 # Checkpointed on 3 ranks at 0.5 s, resumed from the file on 2 ranks to 1 s: the straight run.
 ckpt=$(mktemp -d)
 "${mpirun[@]}" -np 3 "$bin" run scenarios/collapse.toml --set time.end=0.5 --checkpoint "$ckpt" >/dev/null

@@ -235,6 +235,12 @@ pub struct World {
     /// it drives.
     driven_force: Vec<Vec2>,
     driven_torque: Vec<f64>,
+    /// On a part ([`World::make_part`]), per disc, what each driven disc added to the skin
+    /// test's displacement at its last placement: the largest of its squared displacement
+    /// after the sweep's own step (from the sweep's origins) and where the wall put it (from
+    /// its build position); empty in a serial world. A part's driver takes its owned discs'
+    /// share of the serial maximum from it.
+    driven_d2: Vec<f64>,
 }
 
 impl World {
@@ -333,6 +339,7 @@ impl World {
             driven: 0,
             driven_force: Vec::new(),
             driven_torque: Vec::new(),
+            driven_d2: Vec::new(),
         })
     }
 
@@ -752,6 +759,12 @@ impl World {
     fn place_driven(&mut self, t: f64) {
         let dt = self.params.dt;
         let p = &mut self.particles;
+        if self.part_edits {
+            self.driven_d2.resize(p.len(), 0.0);
+        }
+        // The sweep's origins of displacements (`World::displacement_origins`).
+        let affine =
+            self.boundary.is_some_and(|b| b.sheared()) && self.x_affine.len() == self.x_build.len();
         for i in 0..p.len() {
             let DiscKind::Driven {
                 wall,
@@ -774,11 +787,16 @@ impl World {
                     x.y -= b.l.y * ((x.y - xb.y) / b.l.y).round();
                 }
             }
+            let (swept, placed) = (p.position[i], (x - xb).length_squared());
+            if self.part_edits {
+                let origin = if affine { self.x_affine[i] } else { xb };
+                self.driven_d2[i] = (swept - origin).length_squared().max(placed);
+            }
             p.position[i] = x;
             p.velocity[i] = v;
             p.omega[i] = omega;
             p.theta[i] = theta0 + omega * t;
-            self.max_disp2 = self.max_disp2.max((x - xb).length_squared());
+            self.max_disp2 = self.max_disp2.max(placed);
         }
     }
 

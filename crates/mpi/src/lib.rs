@@ -899,16 +899,26 @@ impl<C: Comm> Part<C> {
         Ok(())
     }
 
-    /// The largest squared displacement since the last build of a disc owned here (m²).
-    /// Branch-free: one pass over the positions.
+    /// The largest squared displacement since the last build of a disc owned here (m²), as
+    /// the serial step finds it. Branch-free: one pass over the positions; with driven discs,
+    /// whose share no position shows (`World::driven_displacement2`), a pass that takes it
+    /// for them instead.
     fn owned_max_displacement2(&self) -> f64 {
-        let (x, xb) = (
-            &self.world.particles().position,
-            self.world.displacement_origins(),
-        );
-        (x.iter().zip(xb).zip(&self.owned)).fold(0.0f64, |m, ((&x, &b), &own)| {
-            m.max(if own { (x - b).length_squared() } else { 0.0 })
-        })
+        let p = self.world.particles();
+        let (x, xb) = (&p.position, self.world.displacement_origins());
+        let driven = self.world.driven_displacement2();
+        if driven.len() != x.len() {
+            return (x.iter().zip(xb).zip(&self.owned)).fold(0.0f64, |m, ((&x, &b), &own)| {
+                m.max(if own { (x - b).length_squared() } else { 0.0 })
+            });
+        }
+        let share = |i: usize| match p.kind[i] {
+            DiscKind::Driven { .. } => driven[i],
+            _ => (x[i] - xb[i]).length_squared(),
+        };
+        (0..x.len())
+            .filter(|&i| self.owned[i])
+            .fold(0.0f64, |m, i| m.max(share(i)))
     }
 
     /// Sends every owned disc's kinematics to the ranks holding it as a ghost.

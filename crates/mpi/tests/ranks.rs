@@ -612,18 +612,37 @@ fn driven_contacts(part: &Part<ThreadComm>) -> usize {
 }
 
 /// Runs `make()` serially and on each of `ranks` for `steps` steps: the serial state hash,
-/// builds and servo states (every wall's motion) on each. Returns, per rank count, how many
-/// ranks owned touching contacts with driven discs at the end ([`driven_contacts`]).
+/// builds and servo states (every wall's motion) on each at the end, and every 10 steps the
+/// skin test's displacement of the gathered world, which decides the next build (the driven
+/// discs' share is not where they stand: the sweep moved them before their walls did).
+/// Returns the serial world and, per rank count, how many ranks owned touching contacts with
+/// driven discs at the end ([`driven_contacts`]).
 fn servo_plate_matches_serial(
     ranks: &[usize],
     steps: u64,
-    reference: &World,
     make: impl Fn() -> World + Sync,
-) -> Vec<usize> {
+) -> (World, Vec<usize>) {
+    let mut reference = make();
+    let mut d2 = Vec::new();
+    for n in 0..steps {
+        if n.is_multiple_of(10) {
+            d2.push(reference.max_displacement2().to_bits());
+        }
+        reference.step().expect("serial step");
+    }
     let mut carrying = Vec::new();
     for &k in ranks {
         let on = AtomicUsize::new(0);
-        let whole = split_run(k, steps, &make, |n, part| {
+        let d2 = &d2;
+        let gathered = |n: u64, part: &mut Part<ThreadComm>| {
+            if n.is_multiple_of(10) {
+                if let Some(w) = part.gather().expect("gather") {
+                    let at = (w.max_displacement2().to_bits(), d2[(n / 10) as usize]);
+                    assert_eq!(at.0, at.1, "{k} ranks, step {n}: skin-test displacement");
+                }
+            }
+        };
+        let whole = split_run_with(k, steps, Balance::Count, &make, gathered, |n, part| {
             if n + 1 == steps && driven_contacts(part) > 0 {
                 on.fetch_add(1, Relaxed);
             }
@@ -639,7 +658,7 @@ fn servo_plate_matches_serial(
         }
         carrying.push(on.into_inner());
     }
-    carrying
+    (reference, carrying)
 }
 
 /// A rough servo plate: `scenarios/plane_shear.toml` (periodic along x, 1160 discs, above one
@@ -652,8 +671,7 @@ fn servo_plate_matches_serial(
 #[test]
 fn rough_servo_plate_matches_serial() {
     let make = || scenario_world("plane_shear.toml", &["walls[0].motion.servo.pressure=1000"]);
-    let steps = 8000;
-    let reference = serial(steps, make);
+    let (reference, _) = servo_plate_matches_serial(&[2, 3, 4], 8000, make);
     let carried = reference.driven_forces().0[0];
     assert_eq!(
         reference.walls().force[0],
@@ -664,12 +682,11 @@ fn rough_servo_plate_matches_serial() {
         carried.y > 20.0,
         "the bed should push the plate up: {carried:?}"
     );
-    servo_plate_matches_serial(&[2, 3, 4], steps, &reference, make);
 }
 
 /// A rough piston across every slab: `scenarios/press.toml` (690 discs falling into a box
 /// under a servo lid) with a second servo wall upright at x = 4 mm driving a column of 20
-/// discs (radius 2 mm, up to y = 8 cm) into the bed along +x at 100 N/m (8 N). Below one
+/// discs (radius 2 mm, up to y = 8 cm) into the bed along +x at 1000 N/m (80 N). Below one
 /// chunk the discs keep their numbering (the driven ones among the first). For 10 000 steps
 /// (80 ms): the serial state hash and servo states on 2–4 ranks, with the plate's contacts
 /// owned by at least two ranks (the slabs cut the column), so its force is summed from
@@ -684,14 +701,12 @@ fn rough_servo_piston_across_slabs_matches_serial() {
     let set = ["fills[0].region=[[0.012, 0.0], [0.2, 0.08]]"];
     let scenario = scenario_with("press.toml", piston, &set);
     let make = || dem2d_scenario::build_world(&scenario).expect("press with a piston");
-    let steps = 10_000;
-    let reference = serial(steps, make);
+    let (reference, carrying) = servo_plate_matches_serial(&[2, 3, 4], 10_000, make);
     let carried = reference.driven_forces().0[1];
     assert!(
         carried.x < -0.2,
         "the bed should push the piston back: {carried:?}"
     );
-    let carrying = servo_plate_matches_serial(&[2, 3, 4], steps, &reference, make);
     assert!(
         carrying.iter().all(|&r| r >= 2),
         "ranks owning plate contacts: {carrying:?}"
@@ -750,16 +765,14 @@ fn held_discs_without_reordering_match_serial() {
         "contact.broad_phase=\"linked-list\"",
     ];
     let make = || scenario_world("plane_shear.toml", &set);
-    let steps = 1500;
-    let reference = serial(steps, make);
     let first = make();
     assert!(
         first.particles().kind[0].is_held(),
         "the plates come first in the file"
     );
+    let (reference, _) = servo_plate_matches_serial(&[2, 3], 1500, make);
     let n = reference.particles().len();
     assert!((reference.particles().kind[n - 80..].iter()).all(|k| k.is_held()));
-    servo_plate_matches_serial(&[2, 3], steps, &reference, make);
 }
 
 /// External forces and torques by disc id on the collapsing tower (1692 discs, reordered by

@@ -164,6 +164,16 @@ impl World {
         self.lists_stale()
     }
 
+    /// On a part, per disc, what each driven disc added to the skin test's displacement (m²)
+    /// when the last step placed it: the larger of its squared displacement after the sweep
+    /// (from [`World::displacement_origins`]) and at the place its wall carried it to (from
+    /// its build position) — its share of the serial run's largest displacement, which no
+    /// position shows once it is placed. Empty before the first placement and after a new
+    /// disc set; other discs' entries are meaningless.
+    pub fn driven_displacement2(&self) -> &[f64] {
+        &self.driven_d2
+    }
+
     /// The disc positions of the last neighbour-list build (m), in disc order.
     pub fn build_positions(&self) -> &[Vec2] {
         &self.x_build
@@ -234,6 +244,7 @@ impl World {
             .count();
         self.r_min = particles.min_radius();
         self.particles = particles;
+        self.driven_d2.clear();
         self.pairs = pairs;
         self.wall_contacts = wall_contacts;
         self.x_build = x_build;
@@ -319,9 +330,13 @@ impl World {
                 self.walls.force[k] = force[k];
             }
         }
-        self.walls.servo_step(self.params.dt, carried);
+        let dt = self.params.dt;
+        self.walls.servo_step(dt, carried);
         if self.driven > 0 {
-            self.place_driven(self.time());
+            // At t + Δt with t the time of the step's start, as the step computes it (which
+            // need not be the bits of the time after it, (N + 1) Δt).
+            let t = self.step.saturating_sub(1) as f64 * dt;
+            self.place_driven(t + dt);
         }
         Ok(())
     }
