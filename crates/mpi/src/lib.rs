@@ -30,7 +30,11 @@
 //!   y periodic the ghost rows are counted around the cell (`Seams`), so a rank at the seam
 //!   holds the discs across it and finds their images by the serial displacement rule; the
 //!   pairs across a seam migrate with their image and history. Servo walls move by their
-//!   force summed over the ranks in the serial order (`Part::servo_step`).
+//!   force, and that on the discs they drive (rough plates), summed over the ranks in the
+//!   serial order (`Part::servo_step`).
+//! - Held (fixed or driven) discs are numbered after the free ones as the serial run numbers
+//!   them, at reorderings and at the builds after a change of the disc set
+//!   (`Part::number_held_last`); external forces follow the discs by id on every rank.
 
 pub mod codec;
 pub mod comm;
