@@ -30,7 +30,11 @@
 //!   y periodic the ghost rows are counted around the cell (`Seams`), so a rank at the seam
 //!   holds the discs across it and finds their images by the serial displacement rule; the
 //!   pairs across a seam migrate with their image and history. Servo walls move by their
-//!   force summed over the ranks in the serial order (`Part::servo_step`).
+//!   force, and that on the discs they drive (rough plates), summed over the ranks in the
+//!   serial order (`Part::servo_step`).
+//! - Held (fixed or driven) discs are numbered after the free ones as the serial run numbers
+//!   them, at reorderings and at the builds after a change of the disc set
+//!   (`Part::number_held_last`); external forces follow the discs by id on every rank.
 
 pub mod codec;
 pub mod comm;
@@ -73,6 +77,8 @@ pub struct Part<C: Comm> {
     seams: Seams,
     /// Per wall: whether it is a servo wall (its force is summed over the ranks).
     servo: Vec<bool>,
+    /// Whether a servo wall drives discs (the force on them is summed over the ranks too).
+    servo_driven: bool,
     /// Per rank: the local indices of owned discs it holds as ghosts, and of the ghosts it
     /// owns here, both in gid order.
     send: Vec<Vec<u32>>,
@@ -135,7 +141,8 @@ pub enum PartError {
     Engine(EngineError),
     /// Another rank failed in the same step.
     Elsewhere,
-    /// What the decomposition does not support yet.
+    /// What the decomposition cannot do: split a world whose positions are not finite, or
+    /// go on after an internal inconsistency (named in the message).
     Unsupported(String),
 }
 
@@ -175,32 +182,6 @@ pub fn run_steps(s: &dem2d_scenario::Scenario) -> u64 {
         }
     }
     steps + u64::from(last_record + half < s.end_time)
-}
-
-/// Why a world cannot be distributed yet, if it cannot.
-pub fn unsupported(w: &World) -> Option<String> {
-    let p = w.params();
-    let servo = |k: usize| matches!(w.walls().walls[k].motion, WallMotion::Servo(_));
-    let why = if w.particles().held() > 0 && (w.sources().next().is_some() || !w.sinks().is_empty())
-    {
-        "sources or sinks together with held discs (a changed disc set renumbers held discs last)"
-    } else if (w.particles().kind.iter())
-        .any(|k| matches!(k, DiscKind::Driven { wall, .. } if servo(*wall as usize)))
-    {
-        "servo walls that drive discs (the force on those discs must be summed over the ranks too)"
-    } else if w.particles().held() > 0
-        && (p.reorder_interval == 0 || matches!(p.broad_phase, BroadPhase::LinkedList))
-    {
-        "held discs without reordering by cell"
-    } else if w.has_external_forces() {
-        "external forces"
-    } else {
-        return None;
-    };
-    Some(format!(
-        "the domain decomposition does not support {why} yet (docs/mpi.md, \"What is missing\"); \
-         run it without mpirun"
-    ))
 }
 
 /// With y periodic, which ranks hold a disc: the cell's height is cut into `n` rows of side `h`
@@ -251,12 +232,10 @@ fn choose_cuts(counts: &[f64], ranks: usize) -> Vec<usize> {
 
 impl<C: Comm> Part<C> {
     /// Splits `full`, the whole world as every rank built it (from the scenario or a
-    /// checkpoint, identically), keeping this rank's part. Fails on what is not supported yet
-    /// ([`unsupported`]).
+    /// checkpoint, identically), keeping this rank's part; its external forces, if any, are
+    /// kept by every part ([`Part::set_external_forces_by_id`]). Fails on a world whose
+    /// positions are not finite, or whose part the engine refuses.
     pub fn new(comm: C, mut full: World) -> Result<Self, PartError> {
-        if let Some(why) = unsupported(&full) {
-            return Err(PartError::Unsupported(why));
-        }
         let params = full.params().clone();
         let default_skin = matches!(params.broad_phase, BroadPhase::VerletCells { skin: None });
         let skin = full.make_part();
@@ -276,14 +255,17 @@ impl<C: Comm> Part<C> {
         let cuts = choose_cuts(&counts, comm.size());
         let size = comm.size();
         let boundary = full.boundary().copied();
-        let servo = (full.walls().walls.iter())
+        let servo: Vec<bool> = (full.walls().walls.iter())
             .map(|w| matches!(w.motion, WallMotion::Servo(_)))
             .collect();
+        let servo_driven = (full.particles().kind.iter())
+            .any(|k| matches!(k, DiscKind::Driven { wall, .. } if servo[*wall as usize]));
         let mut part = Part {
             comm,
             boundary,
             seams: Seams::default(),
             servo,
+            servo_driven,
             world: full,
             params,
             gid,
@@ -486,6 +468,20 @@ impl<C: Comm> Part<C> {
         Ok(())
     }
 
+    /// Sets the external forces (N) and torques (N m) by disc id, acting from the next step
+    /// as `World::set_external_forces_by_id` on the whole world: every rank must give the same
+    /// (every part keeps the whole table, for the discs that migrate to it). Each disc's force
+    /// starts its force sum on the rank owning it, as in a serial run: no sum over ranks is
+    /// involved (on a held disc it does nothing, as serially). Refused, changing nothing, as
+    /// that function refuses.
+    pub fn set_external_forces_by_id(
+        &mut self,
+        force: Vec<Vec2>,
+        torque: Vec<f64>,
+    ) -> Result<(), PartError> {
+        Ok(self.world.set_external_forces_by_id(force, torque)?)
+    }
+
     /// The local world (owned discs and ghosts).
     pub fn world(&self) -> &World {
         &self.world
@@ -593,17 +589,34 @@ impl<C: Comm> Part<C> {
                 && self.world.builds().is_multiple_of(interval)
                 && self.n_global > CHUNK_DISCS;
             let t0 = std::time::Instant::now();
+            // As the serial build numbers the held discs after the free ones when the disc
+            // set changed (set-up, sources, sinks) above one chunk; a reordering does it too.
+            if !reorder
+                && self.held_global > 0
+                && self.n_global > CHUNK_DISCS
+                && self.world.disc_set_changed()
+            {
+                self.number_held_last()?;
+            }
             self.redistribute(reorder)?;
             self.timing.redistribute += t0.elapsed().as_secs_f64();
             self.timing.rebuilds += 1;
         }
-        let result = self.world.step();
+        let mut result = self.world.step().map_err(PartError::from);
         if rebuilds {
             // The Lees–Edwards skin test bounds the drift of two discs within reach by the
             // whole world's 2 R_max + skin.
             self.world.pin_build_reach(self.r_max);
         }
         let t0 = std::time::Instant::now();
+        // The servo walls move before the skin test: the discs they drive then take their
+        // places at the end of the step from the moved walls, where the serial step puts them
+        // (after its servos) and its skin test sees them. A collective call on every rank,
+        // whatever its step gave.
+        if self.servo.iter().any(|&s| s) {
+            let moved = self.servo_step();
+            result = result.and(moved);
+        }
         // The serial skin test compares the largest displacement of any disc with skin/2. The
         // step's own maximum here covers the ghosts too, whose state is not yet their owners':
         // it bounds the owned discs' maximum from above, so only when it is over skin/2 does
@@ -627,9 +640,6 @@ impl<C: Comm> Part<C> {
         if m[1] > 0.0 {
             return Err(PartError::Elsewhere);
         }
-        if self.servo.iter().any(|&s| s) {
-            self.servo_step()?;
-        }
         self.refresh_ghosts();
         self.world.set_max_displacement2(m[0]);
         // As the serial step ends: sinks, then sources, on the exact states of every disc.
@@ -644,45 +654,166 @@ impl<C: Comm> Part<C> {
     }
 
     /// Moves the servo walls by the force on them summed over every rank in the serial order
-    /// (by disc gid, then the disc's own order of wall candidates, as `World::step` sums it):
-    /// every rank sends every other one the touching contacts of its owned discs with a servo
-    /// wall, and every rank sums them alike. A contact without force is left out: subtracting
-    /// ±0 from the running sum changes no bit of it.
+    /// (by disc gid, then the disc's own order of wall candidates, as `World::step` sums it),
+    /// and by the force on the discs they drive (a rough plate), summed in the serial order too
+    /// ([`Part::carried_contacts`]): every rank sends every other one the touching contacts of
+    /// its owned discs with a servo wall and with a disc a servo wall drives, and every rank
+    /// sums them alike. A contact without force is left out: adding or subtracting ±0 to the
+    /// running sum changes no bit of it. A collective call, made on every rank whatever its
+    /// step gave (an error is told to the others by the step's reduction).
     fn servo_step(&mut self) -> Result<(), PartError> {
         let mut mine = Vec::new();
-        {
-            let mut w = Writer(&mut mine);
-            let wc = self.world.wall_contacts();
-            for i in (0..self.gid.len()).filter(|&i| self.owned[i]) {
-                let row = wc.first[i] as usize..wc.first[i + 1] as usize;
-                for q in row.clone() {
-                    let (k, f) = (wc.wall[q] as usize, wc.state[q].force);
-                    if self.servo[k] && f != Vec2::ZERO {
-                        w.u64(self.gid[i]);
-                        w.u64((q - row.start) as u64 | (k as u64) << 32);
-                        w.vec2(f);
-                    }
+        let mut w = Writer(&mut mine);
+        let wc = self.world.wall_contacts();
+        for i in (0..self.gid.len()).filter(|&i| self.owned[i]) {
+            let row = wc.first[i] as usize..wc.first[i + 1] as usize;
+            for q in row.clone() {
+                let (k, f) = (wc.wall[q] as usize, wc.state[q].force);
+                if self.servo[k] && f != Vec2::ZERO {
+                    w.u64(0);
+                    w.u64(self.gid[i]);
+                    w.u64((q - row.start) as u64 | (k as u64) << 32);
+                    w.vec2(f);
                 }
+            }
+        }
+        if self.servo_driven {
+            self.carried_contacts(&mut w);
+        }
+        for b in &mut self.sbuf {
+            b.clone_from(&mine);
+        }
+        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
+        // (tag, first key, second key, force): tag 0 the wall contacts (disc gid, place |
+        // wall << 32); tag list | side << 2 | wall << 3 the pairs with a driven disc (list 1)
+        // and those across a seam (list 2), by the gids of their two discs, side 0 for the
+        // first disc's share and 1 for the second's.
+        let mut all: Vec<(u64, u64, u64, Vec2)> = Vec::new();
+        for b in &self.rbuf {
+            let mut r = Reader::new(b);
+            while !r.done() {
+                let (l, a, c) = (r.u64(), r.u64(), r.u64());
+                all.push((l, a, c, r.vec2()));
+            }
+        }
+        // The serial orders: wall contacts by disc and place; a driven disc's pairs by list
+        // (ordinary pairs, then across a seam), first disc, second disc, then the first disc's
+        // share before the second's.
+        let key = |e: &(u64, u64, u64, Vec2)| match e.0 & 3 {
+            0 => (0, e.1, e.2 & 0xffff_ffff, 0),
+            list => (list, e.1, e.2, (e.0 >> 2) & 1),
+        };
+        all.sort_unstable_by_key(key);
+        let nw = self.servo.len();
+        let mut force = vec![Vec2::ZERO; nw];
+        let mut carried = vec![Vec2::ZERO; if self.servo_driven { nw } else { 0 }];
+        for &(tag, _, c, f) in &all {
+            if tag == 0 {
+                force[(c >> 32) as usize] -= f;
+            } else {
+                carried[(tag >> 3) as usize] += f;
+            }
+        }
+        self.world.servo_step_with(&force, &carried)?;
+        Ok(())
+    }
+
+    /// Writes, for [`Part::servo_step`], the touching contacts of the owned discs' rows (and
+    /// their rows of pairs across a seam) that join a disc driven by a servo wall, as
+    /// (list, gid of the first disc, gid of the second, the force on the driven disc): the
+    /// force on a pair's first disc counts +, on its second − (`World::step` sums the force
+    /// on the discs each wall drives over the pairs in list order, then over those across a
+    /// seam). The rank owning a pair's first disc has every pair of its row, with the serial
+    /// bits.
+    fn carried_contacts(&self, w: &mut Writer) {
+        let (pairs, kind) = (self.world.pairs(), &self.world.particles().kind);
+        let servo_wall = |i: usize| match kind[i] {
+            DiscKind::Driven { wall, .. } if self.servo[wall as usize] => Some(wall as u64),
+            _ => None,
+        };
+        let mut put = |list: u64, i: usize, j: usize, f: Vec2| {
+            for (side, d, f) in [(0, i, f), (1, j, -f)] {
+                if let Some(k) = servo_wall(d) {
+                    w.u64(list | side << 2 | k << 3);
+                    w.u64(self.gid[i]);
+                    w.u64(self.gid[j]);
+                    w.vec2(f);
+                }
+            }
+        };
+        for i in (0..pairs.discs()).filter(|&i| self.owned[i]) {
+            for q in pairs.row(i) {
+                let f = pairs.state[q].force;
+                if f != Vec2::ZERO {
+                    put(1, i, pairs.j[q] as usize, f);
+                }
+            }
+        }
+        let im = self.world.images();
+        for k in (0..im.len()).filter(|&k| self.owned[im.i[k] as usize]) {
+            let f = im.state[k].force;
+            if f != Vec2::ZERO {
+                put(2, im.i[k] as usize, im.j[k] as usize, f);
+            }
+        }
+    }
+
+    /// Numbers the held discs after the free ones, order kept within each, as a serial build
+    /// does (`World::step`: after a change of the disc set, above one chunk): every rank tells
+    /// every other one the gids of the held discs it owns; then a free disc's new gid is its
+    /// old one less the held discs before it, a held disc's the count of free discs plus the
+    /// held discs before it. The local discs, a part of the whole in gid order, take the same
+    /// stable partition (`World::number_held_last_now`), so they stay in gid order. Called
+    /// just before a redistribution (which makes the ghost exchange lists anew). A collective
+    /// call.
+    fn number_held_last(&mut self) -> Result<(), PartError> {
+        let mut mine = Vec::new();
+        let kind = &self.world.particles().kind;
+        let held_here: Vec<bool> = kind.iter().map(|k| k.is_held()).collect();
+        let mut w = Writer(&mut mine);
+        for (i, &g) in self.gid.iter().enumerate() {
+            if self.owned[i] && held_here[i] {
+                w.u64(g);
             }
         }
         for b in &mut self.sbuf {
             b.clone_from(&mine);
         }
         self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
-        let mut all: Vec<(u64, u64, Vec2)> = Vec::new();
+        let mut held = Vec::with_capacity(self.held_global);
         for b in &self.rbuf {
             let mut r = Reader::new(b);
             while !r.done() {
-                let (g, at) = (r.u64(), r.u64());
-                all.push((g, at, r.vec2()));
+                held.push(r.u64());
             }
         }
-        all.sort_unstable_by_key(|e| (e.0, e.1 & 0xffff_ffff));
-        let mut force = vec![Vec2::ZERO; self.servo.len()];
-        for &(_, at, f) in &all {
-            force[(at >> 32) as usize] -= f;
+        held.sort_unstable();
+        if held.len() != self.held_global {
+            return Err(PartError::Unsupported(format!(
+                "{} held discs owned over the ranks, {} expected (internal error)",
+                held.len(),
+                self.held_global
+            )));
         }
-        self.world.servo_step_with(&force)?;
+        let free = (self.n_global - held.len()) as u64;
+        let new = |g: u64, is_held: bool| {
+            let before = held.partition_point(|&h| h < g) as u64;
+            if is_held {
+                free + before
+            } else {
+                g - before
+            }
+        };
+        let n = self.gid.len();
+        let order = (self.world.number_held_last_now()).unwrap_or_else(|| (0..n as u32).collect());
+        let gid = (order.iter()).map(|&o| new(self.gid[o as usize], held_here[o as usize]));
+        self.gid = gid.collect();
+        self.owned = order.iter().map(|&o| self.owned[o as usize]).collect();
+        // The ghost exchange lists no longer match the local discs after a change of the disc
+        // set; the redistribution that follows makes them anew.
+        for list in self.send.iter_mut().chain(self.recv.iter_mut()) {
+            list.clear();
+        }
         Ok(())
     }
 
@@ -772,16 +903,26 @@ impl<C: Comm> Part<C> {
         Ok(())
     }
 
-    /// The largest squared displacement since the last build of a disc owned here (m²).
-    /// Branch-free: one pass over the positions.
+    /// The largest squared displacement since the last build of a disc owned here (m²), as
+    /// the serial step finds it. Branch-free: one pass over the positions; with driven discs,
+    /// whose share no position shows (`World::driven_displacement2`), a pass that takes it
+    /// for them instead.
     fn owned_max_displacement2(&self) -> f64 {
-        let (x, xb) = (
-            &self.world.particles().position,
-            self.world.displacement_origins(),
-        );
-        (x.iter().zip(xb).zip(&self.owned)).fold(0.0f64, |m, ((&x, &b), &own)| {
-            m.max(if own { (x - b).length_squared() } else { 0.0 })
-        })
+        let p = self.world.particles();
+        let (x, xb) = (&p.position, self.world.displacement_origins());
+        let driven = self.world.driven_displacement2();
+        if driven.len() != x.len() {
+            return (x.iter().zip(xb).zip(&self.owned)).fold(0.0f64, |m, ((&x, &b), &own)| {
+                m.max(if own { (x - b).length_squared() } else { 0.0 })
+            });
+        }
+        let share = |i: usize| match p.kind[i] {
+            DiscKind::Driven { .. } => driven[i],
+            _ => (x[i] - xb[i]).length_squared(),
+        };
+        (0..x.len())
+            .filter(|&i| self.owned[i])
+            .fold(0.0f64, |m, i| m.max(share(i)))
     }
 
     /// Sends every owned disc's kinematics to the ranks holding it as a ghost.
@@ -984,6 +1125,12 @@ impl<C: Comm> Part<C> {
         state.wall_contacts = walls;
         state.x_build = x_build;
         state.max_disp2 = d2[0];
-        Ok(Some(World::from_state(state)?))
+        let mut whole = World::from_state(state)?;
+        // Not part of the state (nor of checkpoints), but of the world's next step.
+        if self.world.has_external_forces() {
+            let (f, t) = self.world.external_forces_by_id();
+            whole.set_external_forces_by_id(f.to_vec(), t.to_vec())?;
+        }
+        Ok(Some(whole))
     }
 }

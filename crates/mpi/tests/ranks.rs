@@ -3,7 +3,7 @@
 //! boundaries all the time, every disc owned by exactly one rank and the total momentum, summed
 //! in the serial order, equal to the serial run's bits at every step.
 
-use dem2d_engine::{DiscInit, MassModel, Params, Rng, Vec2, Wall, World};
+use dem2d_engine::{DiscInit, DiscKind, MassModel, Params, Rng, Vec2, Wall, World};
 use dem2d_mpi::comm::{Comm, ThreadComm};
 use dem2d_mpi::{Balance, Part};
 use std::path::Path;
@@ -28,15 +28,28 @@ fn split_run_balanced(
     make: impl Fn() -> World + Sync,
     check: impl Fn(u64, &Part<ThreadComm>) + Sync,
 ) -> World {
+    split_run_with(ranks, steps, balance, make, |_, _| {}, check)
+}
+
+/// [`split_run_balanced`] calling `before(step, part)` on every rank before every step.
+fn split_run_with(
+    ranks: usize,
+    steps: u64,
+    balance: Balance,
+    make: impl Fn() -> World + Sync,
+    before: impl Fn(u64, &mut Part<ThreadComm>) + Sync,
+    check: impl Fn(u64, &Part<ThreadComm>) + Sync,
+) -> World {
     std::thread::scope(|s| {
         let handles: Vec<_> = ThreadComm::group(ranks)
             .into_iter()
             .map(|comm| {
-                let (make, check) = (&make, &check);
+                let (make, before, check) = (&make, &before, &check);
                 s.spawn(move || {
                     let mut part = Part::new(comm, make()).expect("split");
                     part.set_balance(balance);
                     for n in 0..steps {
+                        before(n, &mut part);
                         part.step().unwrap_or_else(|e| panic!("step {n}: {e}"));
                         check(n, &part);
                     }
@@ -298,15 +311,23 @@ fn checkpoint_resume(first: u64, second: u64, make: impl Fn() -> World + Sync) {
 /// The paper's cascade (`scenarios/cascade.toml`) with `extra` TOML appended, as `dem2d run`
 /// reads it: an empty box whose inlet inserts 29 discs at t = 0 and 29/s after.
 fn cascade_with(extra: &str) -> dem2d_scenario::Scenario {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(dir.join("../../scenarios/cascade.toml")).expect("read");
+    scenario_with("cascade.toml", extra, &[])
+}
+
+/// `scenarios/NAME` with `extra` TOML appended and the overrides `set` (`KEY=VALUE`), as
+/// `dem2d run` reads it.
+fn scenario_with(name: &str, extra: &str, set: &[&str]) -> dem2d_scenario::Scenario {
+    static CALLS: AtomicUsize = AtomicUsize::new(0);
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let text = std::fs::read_to_string(dir.join(name)).expect("read");
     let path = std::env::temp_dir().join(format!(
-        "dem2d-mpi-cascade-{}-{}.toml",
+        "dem2d-mpi-{}-{}-{name}",
         std::process::id(),
-        extra.len()
+        CALLS.fetch_add(1, Relaxed)
     ));
     std::fs::write(&path, format!("{text}\n{extra}")).expect("write");
-    let s = dem2d_driver::load(&path, &[]).expect("cascade scenario");
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let s = dem2d_driver::load(&path, &set).expect(name);
     std::fs::remove_file(&path).ok();
     s
 }
@@ -567,4 +588,259 @@ fn rolling_springs_turn_with_the_serial_renumbering() {
     use dem2d_bench::{build_with, hertz_materials, Case};
     let make = || build_with(Case::Settling, 2500, 1, 1, hertz_materials(true)).expect("bed");
     periodic_matches_serial(&[3], (8000, 21, 0), make);
+}
+
+/// The touching contacts of the discs `part` owns (the rows it heads, and those across a
+/// seam) that join a disc driven by a wall: the contacts whose forces a rough plate carries.
+fn driven_contacts(part: &Part<ThreadComm>) -> usize {
+    let (w, (_, owned)) = (part.world(), part.local_discs());
+    let (pairs, kind) = (w.pairs(), &w.particles().kind);
+    let driven = |i: usize| matches!(kind[i], DiscKind::Driven { .. });
+    let rows = (0..pairs.discs()).filter(|&i| owned[i]);
+    let ordinary = rows
+        .flat_map(|i| pairs.row(i).map(move |q| (i, q)))
+        .filter(|&(i, q)| {
+            pairs.state[q].force != Vec2::ZERO && (driven(i) || driven(pairs.j[q] as usize))
+        })
+        .count();
+    let im = w.images();
+    let seam = (0..im.len())
+        .filter(|&k| owned[im.i[k] as usize] && im.state[k].force != Vec2::ZERO)
+        .filter(|&k| driven(im.i[k] as usize) || driven(im.j[k] as usize))
+        .count();
+    ordinary + seam
+}
+
+/// Runs `make()` serially and on each of `ranks` for `steps` steps: the serial state hash,
+/// builds and servo states (every wall's motion) on each at the end, and every 10 steps the
+/// skin test's displacement of the gathered world, which decides the next build (the driven
+/// discs' share is not where they stand: the sweep moved them before their walls did).
+/// Returns the serial world and, per rank count, how many ranks owned touching contacts with
+/// driven discs at the end ([`driven_contacts`]).
+fn servo_plate_matches_serial(
+    ranks: &[usize],
+    steps: u64,
+    make: impl Fn() -> World + Sync,
+) -> (World, Vec<usize>) {
+    let mut reference = make();
+    let mut d2 = Vec::new();
+    for n in 0..steps {
+        if n.is_multiple_of(10) {
+            d2.push(reference.max_displacement2().to_bits());
+        }
+        reference.step().expect("serial step");
+    }
+    let mut carrying = Vec::new();
+    for &k in ranks {
+        let on = AtomicUsize::new(0);
+        let d2 = &d2;
+        let gathered = |n: u64, part: &mut Part<ThreadComm>| {
+            if n.is_multiple_of(10) {
+                if let Some(w) = part.gather().expect("gather") {
+                    let at = (w.max_displacement2().to_bits(), d2[(n / 10) as usize]);
+                    assert_eq!(at.0, at.1, "{k} ranks, step {n}: skin-test displacement");
+                }
+            }
+        };
+        let whole = split_run_with(k, steps, Balance::Count, &make, gathered, |n, part| {
+            if n + 1 == steps && driven_contacts(part) > 0 {
+                on.fetch_add(1, Relaxed);
+            }
+        });
+        assert_eq!(
+            format!("{:016x}", whole.state_hash()),
+            format!("{:016x}", reference.state_hash()),
+            "{k} ranks"
+        );
+        assert_eq!(whole.builds(), reference.builds(), "{k} ranks: builds");
+        for (a, b) in whole.walls().walls.iter().zip(&reference.walls().walls) {
+            assert_eq!(a.motion, b.motion, "{k} ranks: wall '{}'", a.name);
+        }
+        carrying.push(on.into_inner());
+    }
+    (reference, carrying)
+}
+
+/// A rough servo plate: `scenarios/plane_shear.toml` (periodic along x, 1160 discs, above one
+/// chunk: reordered by cell, the 80 plate discs numbered last), whose lid drives a row of 40
+/// discs and holds its pressure against the force on its discs, sliding at 1 m/s; here
+/// 1000 N/m (80 N), so that it reaches the bed within 2.5 ms rather than 40 ms. For 8000
+/// steps (20 ms) the lid compacts the bed through its discs alone (it touches none itself):
+/// the same state hash and servo state on 2–4 ranks as serially, the force of the bed on the
+/// plate summed over the ranks in the serial order (60 N at the end, 2026-12-15).
+#[test]
+fn rough_servo_plate_matches_serial() {
+    let make = || scenario_world("plane_shear.toml", &["walls[0].motion.servo.pressure=1000"]);
+    let (reference, _) = servo_plate_matches_serial(&[2, 3, 4], 8000, make);
+    let carried = reference.driven_forces().0[0];
+    assert_eq!(
+        reference.walls().force[0],
+        Vec2::ZERO,
+        "the lid itself touches nothing"
+    );
+    assert!(
+        carried.y > 20.0,
+        "the bed should push the plate up: {carried:?}"
+    );
+}
+
+/// A rough piston across every slab: `scenarios/press.toml` (690 discs falling into a box
+/// under a servo lid) with a second servo wall upright at x = 4 mm driving a column of 20
+/// discs (radius 2 mm, up to y = 8 cm) into the bed along +x at 1000 N/m (80 N). Below one
+/// chunk the discs keep their numbering (the driven ones among the first). For 10 000 steps
+/// (80 ms): the serial state hash and servo states on 2–4 ranks, with the plate's contacts
+/// owned by at least two ranks (the slabs cut the column), so its force is summed from
+/// several ranks in the serial order.
+#[test]
+fn rough_servo_piston_across_slabs_matches_serial() {
+    let piston = "[[walls]]\nname = \"piston\"\np = [0.004, 0.0]\nq = [0.004, 0.08]\n\
+                  material = \"glass\"\nmotion = { servo = { pressure = 1000.0, axis = \"+x\", \
+                  max_speed = 0.5 } }\n\
+                  [[lattices]]\nkind = \"square\"\norigin = [0.006, 0.002]\nnx = 1\nny = 20\n\
+                  radius = 0.002\nmaterial = \"glass\"\nmoves_with = \"piston\"\n";
+    let set = ["fills[0].region=[[0.012, 0.0], [0.2, 0.08]]"];
+    let scenario = scenario_with("press.toml", piston, &set);
+    let make = || dem2d_scenario::build_world(&scenario).expect("press with a piston");
+    let (reference, carrying) = servo_plate_matches_serial(&[2, 3, 4], 10_000, make);
+    let carried = reference.driven_forces().0[1];
+    assert!(
+        carried.x < -0.2,
+        "the bed should push the piston back: {carried:?}"
+    );
+    assert!(
+        carrying.iter().all(|&r| r >= 2),
+        "ranks owning plate contacts: {carrying:?}"
+    );
+}
+
+/// Sources and sinks with held discs: the chute (`scenarios/chute.toml`: periodic along x,
+/// its 50 glued grains the first discs, 968 flowing ones: 1018, below one chunk) with an inlet
+/// above the layer (10 discs of radius 1 mm at t = 0, then 2000/s, falling at 0.5 m/s) and a
+/// sink in the layer. The sink empties its region at once, the inlet brings the world above
+/// one chunk some milliseconds later, and from then on the serial run numbers the glued
+/// grains after every free disc at each build after a change of the disc set (the first time
+/// every gid changes; then the inserted discs go before the grains), and reorders by cell
+/// every 20 builds. For 19 900 steps (49.75 ms, the last insertion 100 steps before the
+/// end): the serial state hash, builds, disc count, momentum bits, source states and sink
+/// counts on 2 and 3 ranks.
+#[test]
+fn sources_and_sinks_with_held_discs_match_serial() {
+    let extra = "[[sources]]\nname = \"inlet\"\nregion = [[0.002, 0.06], [0.098, 0.075]]\n\
+                 initial = 10\nrate = 2000.0\nvelocity = [0.0, -0.5]\nradius = 0.001\n\
+                 material = \"grain\"\nattempts = 20\n\
+                 [[sinks]]\nname = \"hole\"\nregion = [[0.045, 0.02], [0.055, 0.025]]\n";
+    let scenario = scenario_with("chute.toml", extra, &[]);
+    let make = || dem2d_scenario::build_world(&scenario).expect("chute with an inlet");
+    let steps = 19_900;
+    let reference = serial(steps, make);
+    let n = reference.particles().len();
+    let (_, inlet) = reference.sources().next().expect("the inlet");
+    // 10 + ⌊2000 × 0.04975⌋ = 109 inserted.
+    assert_eq!(inlet.inserted, 109);
+    let removed = reference.sinks()[0].removed;
+    assert!(removed >= 5, "removed {removed}");
+    assert_eq!(n as u64, 1018 + 109 - removed);
+    assert!(n > 1024, "{n} discs: the world should be above one chunk");
+    let held = reference.particles().kind.iter().map(|k| k.is_held());
+    assert!(
+        held.skip(n - 50).all(|h| h),
+        "the glued grains should be numbered last"
+    );
+    for ranks in [2, 3] {
+        let whole = split_run(ranks, steps, make, |_, _| {});
+        assert_same_edits(&whole, &reference, ranks);
+        assert_eq!(momentum(&whole), momentum(&reference), "{ranks} ranks");
+    }
+}
+
+/// Held discs without reordering by cell: `scenarios/plane_shear.toml` (1160 discs, its 80
+/// plate discs first) with the paper's linked list, rebuilt every step and never reordered:
+/// the serial run numbers the plate discs after the free ones at its first build only. For
+/// 1500 steps with the lid at 1000 N/m: the serial hash, builds and servo states on 2 and 3
+/// ranks.
+#[test]
+fn held_discs_without_reordering_match_serial() {
+    let set = [
+        "walls[0].motion.servo.pressure=1000",
+        "contact.broad_phase=\"linked-list\"",
+    ];
+    let make = || scenario_world("plane_shear.toml", &set);
+    let first = make();
+    assert!(
+        first.particles().kind[0].is_held(),
+        "the plates come first in the file"
+    );
+    let (reference, _) = servo_plate_matches_serial(&[2, 3], 1500, make);
+    let n = reference.particles().len();
+    assert!((reference.particles().kind[n - 80..].iter()).all(|k| k.is_held()));
+}
+
+/// External forces and torques by disc id on the collapsing tower (1692 discs, reordered by
+/// cell: the forces follow the discs by id through the renumberings and from rank to rank):
+/// from the start a push along +x of 0.3 m g on every third disc and a torque on every
+/// fifth, from step 2500 on (set on every rank between steps) a pull along −x of 0.5 m g on
+/// every other disc, the held ones among them. For 5000 steps: the serial state hash and the
+/// bits of the total momentum on 2–4 ranks, which the forces change (more than 10 % of the
+/// unforced run's in x).
+#[test]
+fn external_forces_match_serial() {
+    let by_id = |n: usize, every: usize, fx: f64, torque: f64| {
+        let w = collapse();
+        let p = w.particles();
+        let (mut f, mut t) = (vec![Vec2::ZERO; n], vec![0.0; n]);
+        for i in 0..p.len() {
+            let id = p.id[i] as usize;
+            if id.is_multiple_of(every) {
+                f[id] = Vec2::new(fx * 9.81 * p.mass[i], 0.0);
+            }
+            if id.is_multiple_of(5) {
+                t[id] = torque * p.mass[i] * p.radius[i];
+            }
+        }
+        (f, t)
+    };
+    let n = collapse().particles().len();
+    let first = by_id(n, 3, 0.3, 2.0);
+    let second = by_id(n, 2, -0.5, 0.0);
+    let make = || {
+        let mut w = collapse();
+        w.set_external_forces_by_id(first.0.clone(), first.1.clone())
+            .expect("forces");
+        w
+    };
+    let (steps, change) = (5000, 2500);
+    let mut reference = make();
+    let mut free = collapse();
+    for k in 0..steps {
+        if k == change {
+            (reference.set_external_forces_by_id(second.0.clone(), second.1.clone()))
+                .expect("forces");
+        }
+        reference.step().expect("serial");
+        free.step().expect("serial");
+    }
+    let (p, p_free) = (momentum(&reference), momentum(&free));
+    assert!(
+        (p.x - p_free.x).abs() > 0.1 * p_free.length(),
+        "the forces should change the momentum: {p:?} against {p_free:?}"
+    );
+    for ranks in 2..=4 {
+        let change_forces = |k: u64, part: &mut Part<ThreadComm>| {
+            if k == change {
+                let (f, t) = second.clone();
+                part.set_external_forces_by_id(f, t).expect("forces");
+            }
+        };
+        let whole = split_run_with(ranks, steps, Balance::Count, make, change_forces, |_, _| {});
+        assert_eq!(
+            format!("{:016x}", whole.state_hash()),
+            format!("{:016x}", reference.state_hash()),
+            "{ranks} ranks"
+        );
+        assert_eq!(momentum(&whole), p, "{ranks} ranks: momentum bits");
+        assert_eq!(
+            whole.external_forces_by_id(),
+            reference.external_forces_by_id()
+        );
+    }
 }

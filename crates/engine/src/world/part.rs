@@ -164,6 +164,16 @@ impl World {
         self.lists_stale()
     }
 
+    /// On a part, per disc, what each driven disc added to the skin test's displacement (m²)
+    /// when the last step placed it: the larger of its squared displacement after the sweep
+    /// (from [`World::displacement_origins`]) and at the place its wall carried it to (from
+    /// its build position) — its share of the serial run's largest displacement, which no
+    /// position shows once it is placed. Empty before the first placement and after a new
+    /// disc set; other discs' entries are meaningless.
+    pub fn driven_displacement2(&self) -> &[f64] {
+        &self.driven_d2
+    }
+
     /// The disc positions of the last neighbour-list build (m), in disc order.
     pub fn build_positions(&self) -> &[Vec2] {
         &self.x_build
@@ -234,6 +244,7 @@ impl World {
             .count();
         self.r_min = particles.min_radius();
         self.particles = particles;
+        self.driven_d2.clear();
         self.pairs = pairs;
         self.wall_contacts = wall_contacts;
         self.x_build = x_build;
@@ -300,12 +311,18 @@ impl World {
 
     /// On a part whose world has servo walls, moves them at the end of the step just taken
     /// (which left them where they were: [`World::make_part`]) from `force[k]`, the force (N)
-    /// on wall `k` summed over every part in the serial order; the entries of other walls are
-    /// ignored. Fails, moving nothing, if `force` has not one entry per wall.
-    pub fn servo_step_with(&mut self, force: &[Vec2]) -> Result<(), EngineError> {
-        if force.len() != self.walls.len() {
+    /// on wall `k` summed over every part in the serial order, and `carried[k]`, the force (N)
+    /// the discs exert on the discs wall `k` drives, summed likewise (empty: no driven discs);
+    /// the entries of other walls are ignored. Then puts the driven discs where their walls
+    /// carry them at the end of the step, as the serial step does after its servos. Fails,
+    /// moving nothing, if `force` has not one entry per wall or `carried` is neither empty nor
+    /// one per wall.
+    pub fn servo_step_with(&mut self, force: &[Vec2], carried: &[Vec2]) -> Result<(), EngineError> {
+        let nw = self.walls.len();
+        if force.len() != nw || !(carried.is_empty() || carried.len() == nw) {
             return Err(EngineError::InvalidInput(
-                "servo_step_with: one force per wall is needed".into(),
+                "servo_step_with: one force (and none or one carried force) per wall is needed"
+                    .into(),
             ));
         }
         for (k, w) in self.walls.walls.iter().enumerate() {
@@ -313,7 +330,43 @@ impl World {
                 self.walls.force[k] = force[k];
             }
         }
-        self.walls.servo_step(self.params.dt, &[]);
+        let dt = self.params.dt;
+        self.walls.servo_step(dt, carried);
+        if self.driven > 0 {
+            // At t + Δt with t the time of the step's start, as the step computes it (which
+            // need not be the bits of the time after it, (N + 1) Δt).
+            let t = self.step.saturating_sub(1) as f64 * dt;
+            self.place_driven(t + dt);
+        }
         Ok(())
+    }
+
+    /// Whether the disc set changed since the last neighbour-list build (set-up, sources,
+    /// sinks, a restore, a new disc set from [`World::replace_discs`] with `rebuild`): then the
+    /// next build of a serial world of more than [`CHUNK_DISCS`] discs numbers its held discs
+    /// after the free ones.
+    pub fn disc_set_changed(&self) -> bool {
+        self.needs_rebuild
+    }
+
+    /// On a part, numbers the held discs after the free ones now (order kept within each,
+    /// every contact's history and the build positions kept), as a serial build does when the
+    /// disc set has changed: a distributed driver calls it at such a build of a whole world
+    /// of more than [`CHUNK_DISCS`] discs, whatever the part's own count. Returns the order
+    /// applied (new disc k is old disc `order[k]`), or `None` if the held discs were last
+    /// already.
+    pub fn number_held_last_now(&mut self) -> Option<Vec<u32>> {
+        self.held = self.particles.held();
+        if self.held == 0 || self.held_numbered_last() {
+            return None;
+        }
+        let order = self.held_last((0..self.particles.len() as u32).collect());
+        if self.x_build.len() == order.len() {
+            self.x_build = order.iter().map(|&o| self.x_build[o as usize]).collect();
+        }
+        self.apply_order(&order);
+        self.build_box = None;
+        self.plan_key = None;
+        Some(order)
     }
 }
