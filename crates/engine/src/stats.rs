@@ -38,6 +38,29 @@ impl Default for ChunkStats {
 }
 
 impl ChunkStats {
+    /// Records a pair of disc `i` that interacts: its overlap `overlap` (m) relative to the
+    /// smaller radius `r_min` (m) when they touch, and with `want` the pair and its elastic
+    /// energy `elastic` (J).
+    #[inline(always)]
+    pub fn note_pair(&mut self, overlap: f64, r_min: f64, i: usize, elastic: f64, want: bool) {
+        if overlap > 0.0 {
+            self.note_ratio(overlap / r_min, i);
+        }
+        if want {
+            self.contacts += 1;
+            self.elastic += elastic;
+        }
+    }
+
+    /// Keeps `ratio` and disc `i` if the ratio is the largest so far (the first of equal ones).
+    #[inline(always)]
+    pub fn note_ratio(&mut self, ratio: f64, i: usize) {
+        if ratio > self.max_overlap_ratio {
+            self.max_overlap_ratio = ratio;
+            self.worst = i;
+        }
+    }
+
     pub fn merge(mut self, o: &ChunkStats) -> Self {
         self.contacts += o.contacts;
         self.elastic += o.elastic;

@@ -500,7 +500,12 @@ fn sweep<const WANT: bool, const CODE: u8, const MONO: bool>(
     let mut next_cross = 0usize;
     for (c, out) in b.stats.iter_mut().enumerate() {
         let (c0, c1) = (c * DISC_CHUNK, ((c + 1) * DISC_CHUNK).min(nd));
-        let mut st = SweepStats::default();
+        // The chunk's sums apart (not one `SweepStats`): only the walls' are handed out of
+        // line, the others can stay in registers.
+        let (mut st_pairs, mut st_walls) = (ChunkStats::default(), ChunkStats::default());
+        let mut st_discs = ChunkStats::default();
+        // The overlap of `st_pairs`' largest ratio, with `MONO` (see `RowSums::add`).
+        let mut best = 0.0;
         for li in c0..c1 {
             let i = i0 + li;
             let r = if MONO { mono.r } else { inp.radius[i] };
@@ -518,7 +523,7 @@ fn sweep<const WANT: bool, const CODE: u8, const MONO: bool>(
                 inv_m: if MONO { 1.0 } else { inp.inv_mass[i] }, // never read with MONO
                 mat: if MONO { mono.mat } else { inp.material[i] },
             };
-            let (mut f_row, mut t_row, mut m_row) = (Vec2::ZERO, 0.0, 0.0);
+            let mut row = RowSums::default();
             let (p0, p1) = (first[li] as usize, first[li + 1] as usize);
             let js = &inp.j[p0..p1];
             let states = &mut b.pairs[p0 - p_base..p1 - p_base];
@@ -530,14 +535,17 @@ fn sweep<const WANT: bool, const CODE: u8, const MONO: bool>(
             } else {
                 js.len()
             };
-            for (k, &j) in js.iter().enumerate() {
+            // Zipped, not indexed: no bounds check per candidate on its records and flag.
+            let records = states
+                .iter_mut()
+                .zip(models.iter_mut())
+                .zip(lives.iter_mut());
+            for (k, (&j, ((s, h), live))) in js.iter().zip(records).enumerate() {
                 let j = j as usize;
-                let (s, h) = (&mut states[k], &mut models[k]);
                 let r_b = if MONO { mono.r } else { inp.radius[j] };
                 let hit = if k < n_in {
                     let lj = j - i0;
                     let (x_b, v_b, w_b) = (x[lj], v[lj], omega[lj]);
-                    let live = &mut lives[k];
                     let hit = pair_law_energy::<CODE>(
                         inp, class, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h, live,
                     );
@@ -554,50 +562,47 @@ fn sweep<const WANT: bool, const CODE: u8, const MONO: bool>(
                     next_cross += 1;
                     b.cross[next_cross - 1]
                 };
-                if let Some((overlap, elastic)) = hit {
-                    f_row += s.force;
-                    t_row += s.f_t;
-                    if rolls || k >= n_in {
-                        m_row += h.torque;
-                    }
-                    if overlap > 0.0 {
-                        let ratio = overlap / r.min(r_b);
-                        if ratio > st.pairs.max_overlap_ratio {
-                            st.pairs.max_overlap_ratio = ratio;
-                            st.pairs.worst = i;
-                        }
-                    }
-                    if WANT {
-                        st.pairs.contacts += 1;
-                        st.pairs.elastic += elastic;
-                    }
-                }
+                row.add::<WANT, MONO>(&mut st_pairs, &mut best, hit, s, h, rolls, r.min(r_b), i);
             }
-            let (mut f_wall, mut t_wall, mut m_wall) = (Vec2::ZERO, 0.0, 0.0);
-            for lq in wall_first[li] as usize - w_base..wall_first[li + 1] as usize - w_base {
-                let (s, h) = (&mut b.walls[lq], &mut b.wall_model[lq]);
-                if let Some((f, t, torque, elastic)) =
-                    wall_law_model(inp, &mut st.walls, &a, inv_i, i, lq + w_base, s, h)
-                {
-                    f_wall += f;
-                    t_wall += t;
-                    m_wall += torque;
-                    if WANT {
-                        st.walls.contacts += 1;
-                        st.walls.elastic += elastic;
-                    }
-                }
-            }
+            let RowSums {
+                f: f_row,
+                t: t_row,
+                m: m_row,
+            } = row;
+            let (w0, w1) = (
+                wall_first[li] as usize - w_base,
+                wall_first[li + 1] as usize - w_base,
+            );
+            let (f_wall, t_wall, m_wall) = if w0 == w1 {
+                (Vec2::ZERO, 0.0, 0.0)
+            } else {
+                let (s, h) = (&mut b.walls[w0..w1], &mut b.wall_model[w0..w1]);
+                wall_sums::<WANT>(inp, &mut st_walls, &a, inv_i, i, w0 + w_base, s, h)
+            };
             let sum = std::mem::take(&mut acc[li]);
-            let pure = std::mem::take(&mut acc_torque[li]);
             let weight = if MONO { mono.weight } else { inp.gravity * a.m };
             let force = ((sum.f + f_row) + f_wall) + weight;
             let torque = ((sum.t + t_row) + t_wall) * r; // (P15)
-                                                         // Added only when present, so that the linear law gives the fast sweep's bits.
-            let torque = if pure != 0.0 || m_row != 0.0 || m_wall != 0.0 {
-                torque + ((pure + m_row) + m_wall)
+
+            // Pure torques added only when present, so that the linear law gives the fast
+            // sweep's bits.
+            let torque = if rolls {
+                let pure = std::mem::take(&mut acc_torque[li]);
+                if pure != 0.0 || m_row != 0.0 || m_wall != 0.0 {
+                    torque + ((pure + m_row) + m_wall)
+                } else {
+                    torque
+                }
             } else {
-                torque
+                // Without rolling every disc–disc pure torque is +0.0, so `acc_torque` stays
+                // all +0.0 (nothing to take) and m_row is +0.0: ((±0 + 0) + m_wall) is m_wall
+                // whenever m_wall != 0 (the walls may roll: their pairs read the table).
+                debug_assert!(acc_torque[li] == 0.0, "a pure torque without rolling");
+                if m_wall != 0.0 {
+                    torque + m_wall
+                } else {
+                    torque
+                }
             };
             advance::<WANT>(
                 inp,
@@ -613,9 +618,101 @@ fn sweep<const WANT: bool, const CODE: u8, const MONO: bool>(
                 &mut v[li],
                 &mut theta[li],
                 &mut omega[li],
-                &mut st.discs,
+                &mut st_discs,
             );
         }
-        *out = st;
+        *out = SweepStats {
+            pairs: st_pairs,
+            walls: st_walls,
+            discs: st_discs,
+        };
     }
+}
+
+/// The sums of one disc's row of pairs: force and F_s + D_s on the disc (N), pure torque
+/// (N·m).
+#[derive(Default)]
+struct RowSums {
+    f: Vec2,
+    t: f64,
+    m: f64,
+}
+
+impl RowSums {
+    /// Adds a pair's result `hit` (its records `s`, `h`) for disc `i`, and its overlap
+    /// relative to `r_min` (m, the smaller radius) to the chunk's record `st`; `MONO`: `r_min`
+    /// is the same for every pair, and `best` the overlap (m) of `st`'s largest ratio (0 for
+    /// none).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn add<const WANT: bool, const MONO: bool>(
+        &mut self,
+        st: &mut ChunkStats,
+        best: &mut f64,
+        hit: Option<(f64, f64)>,
+        s: &ContactState,
+        h: &ModelState,
+        rolls: bool,
+        r_min: f64,
+        i: usize,
+    ) {
+        let Some((overlap, elastic)) = hit else {
+            return;
+        };
+        self.f += s.force;
+        self.t += s.f_t;
+        if rolls {
+            self.m += h.torque;
+        } else {
+            // Every disc–disc pure torque is +0.0 without rolling (the cross pairs' too: one
+            // pair class), so the sum stays +0.0.
+            debug_assert!(h.torque.to_bits() == 0, "a pure torque without rolling");
+        }
+        if MONO {
+            // One radius: the ratio fl(δ / r) is a non-decreasing function of δ, so it can
+            // only be a new largest when δ exceeds the overlap `best` of the largest so far
+            // (kept with fl(best / r) = the largest ratio): the division is left out for the
+            // others, with the same largest ratio and disc (the first of equal ratios).
+            if overlap > *best {
+                st.note_ratio(overlap / r_min, i);
+                *best = overlap;
+            }
+            if WANT {
+                st.contacts += 1;
+                st.elastic += elastic;
+            }
+        } else {
+            st.note_pair(overlap, r_min, i, elastic, WANT);
+        }
+    }
+}
+
+/// The wall candidates of disc `i` (a), the first at `q0` in the list, with their records `s`,
+/// `h`: the sums of their forces on the disc, of F_s + D_s and of pure torques. Out of line:
+/// few discs have wall candidates, and the sweep's loop keeps its registers.
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn wall_sums<const WANT: bool>(
+    inp: &SweepInput,
+    st: &mut ChunkStats,
+    a: &Body,
+    inv_i: f64,
+    i: usize,
+    q0: usize,
+    s: &mut [ContactState],
+    h: &mut [ModelState],
+) -> (Vec2, f64, f64) {
+    let (mut f_wall, mut t_wall, mut m_wall) = (Vec2::ZERO, 0.0, 0.0);
+    for (k, (s, h)) in s.iter_mut().zip(h.iter_mut()).enumerate() {
+        if let Some((f, t, torque, elastic)) = wall_law_model(inp, st, a, inv_i, i, q0 + k, s, h) {
+            f_wall += f;
+            t_wall += t;
+            m_wall += torque;
+            if WANT {
+                st.contacts += 1;
+                st.elastic += elastic;
+            }
+        }
+    }
+    (f_wall, t_wall, m_wall)
 }

@@ -140,16 +140,6 @@ pub(crate) fn image_pairs_general(
         acc[j].f -= s.force;
         acc[j].t += s.f_t;
         acc_torque[j] -= h.torque;
-        if overlap > 0.0 {
-            let ratio = overlap / r.min(r_b);
-            if ratio > st.max_overlap_ratio {
-                st.max_overlap_ratio = ratio;
-                st.worst = i;
-            }
-        }
-        if want {
-            st.contacts += 1;
-            st.elastic += elastic;
-        }
+        st.note_pair(overlap, r.min(r_b), i, elastic, want);
     }
 }
