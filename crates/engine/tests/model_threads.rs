@@ -1,7 +1,9 @@
 //! The general sweep in blocks (issue 14): a Hertz–Mindlin bed with EPSD rolling resistance
 //! gives the same bits on one and two threads, and the sweep compiled for the one pair class
 //! of a single material gives the bits of the choice read per contact (the same discs split
-//! between two materials with equal properties, which mix to the same coefficients).
+//! between two materials with equal properties, which mix to the same coefficients) — also
+//! when the discs do not roll but their contacts with the walls do (an `[[interactions]]`
+//! override), where the compiled sweep adds only the walls' pure torques.
 
 mod common;
 
@@ -10,8 +12,14 @@ use dem2d_engine::*;
 
 /// 4500 discs (five chunks of the sweep, so two threads cut them into two blocks) of radius
 /// 2 mm on a jittered lattice above the floor of a 0.5 m wide box; with `split`, every other
-/// disc is of material 1, a copy of material 0 under another name.
-fn bed(threads: usize, split: bool, rolling: RollingModel) -> World {
+/// disc is of material 1, a copy of material 0 under another name; `wall_rolling`: the
+/// discs' pairs with the walls (material 2) take that rolling model instead.
+fn bed(
+    threads: usize,
+    split: bool,
+    rolling: RollingModel,
+    wall_rolling: Option<RollingModel>,
+) -> World {
     let m = Material {
         name: "glass".into(),
         density: RHO,
@@ -43,8 +51,23 @@ fn bed(threads: usize, split: bool, rolling: RollingModel) -> World {
         rolling,
         ..ModelChoice::default()
     };
-    let table =
-        MaterialTable::with_models(vec![m, copy, wall], vec![model; 3], choice, &[], true).unwrap();
+    let overrides: Vec<Interaction> = [0, 1]
+        .into_iter()
+        .filter(|_| wall_rolling.is_some())
+        .map(|mat| Interaction {
+            materials: [mat, 2],
+            rolling: wall_rolling,
+            ..Interaction::default()
+        })
+        .collect();
+    let table = MaterialTable::with_models(
+        vec![m, copy, wall],
+        vec![model; 3],
+        choice,
+        &overrides,
+        true,
+    )
+    .unwrap();
     let params = Params {
         dt: 5e-6,
         threads,
@@ -84,10 +107,15 @@ fn bed(threads: usize, split: bool, rolling: RollingModel) -> World {
 
 #[test]
 fn hertz_bed_is_the_same_on_one_and_two_threads_and_with_the_choice_per_contact() {
-    for rolling in [RollingModel::Epsd, RollingModel::None] {
+    let cases = [
+        (RollingModel::Epsd, None),
+        (RollingModel::None, None),
+        (RollingModel::None, Some(RollingModel::ConstantTorque)),
+    ];
+    for (rolling, wall_rolling) in cases {
         let mut runs: Vec<World> = [(1, false), (2, false), (1, true), (2, true)]
             .into_iter()
-            .map(|(t, split)| bed(t, split, rolling))
+            .map(|(t, split)| bed(t, split, rolling, wall_rolling))
             .collect();
         for step in 0..3000 {
             for w in &mut runs {
@@ -110,15 +138,28 @@ fn hertz_bed_is_the_same_on_one_and_two_threads_and_with_the_choice_per_contact(
             with_torque += (c.torque != 0.0) as usize;
         });
         assert!(listed > 300, "{listed}");
+        // The floor's contacts: the rolling torque of the last step where the walls roll.
+        let wc = first.wall_contacts();
+        let wall_torques = wc.model.iter().filter(|h| h.torque != 0.0).count();
         if rolling == RollingModel::Epsd {
             assert!(first.pairs().model.iter().any(|h| h.slots[1] != 0.0));
             assert!(with_torque > listed / 10, "{with_torque} of {listed}");
+        } else if wall_rolling.is_some() {
+            // Only the walls' contacts (about 110 discs on the floor) have a pure torque.
+            assert!(first.pairs().model.iter().all(|h| h.torque == 0.0));
+            assert!(
+                wall_torques > 20,
+                "{wall_torques} wall contacts with a torque"
+            );
         } else {
             assert_eq!(with_torque, 0);
+            assert_eq!(wall_torques, 0);
         }
         for (k, w) in runs.iter().enumerate().skip(1) {
-            assert_eq!(state_bits(first), state_bits(w), "{rolling:?}, run {k}");
-            assert_eq!(first.pairs().model, w.pairs().model, "{rolling:?}, run {k}");
+            let case = format!("{rolling:?}, walls {wall_rolling:?}, run {k}");
+            assert_eq!(state_bits(first), state_bits(w), "{case}");
+            assert_eq!(first.pairs().model, w.pairs().model, "{case}");
+            assert_eq!(wc.model, w.wall_contacts().model, "{case}");
         }
     }
 }
