@@ -177,7 +177,7 @@ pub struct Records {
 }
 
 /// An image pair's key: the partner's gid (below 2^48) with the image in the top two bytes.
-fn image_key(gid: u64, img: Image) -> u64 {
+pub(crate) fn image_key(gid: u64, img: Image) -> u64 {
     gid | (img[0] as u8 as u64) << 48 | (img[1] as u8 as u64) << 56
 }
 
@@ -287,15 +287,90 @@ impl Held<'_> {
         let chosen = || rows.clone().filter(|&q| all || self.has_history(q));
         w.u64(chosen().count() as u64 | u64::from(all) << 63);
         for q in chosen() {
-            w.u64(key(q));
-            w.f64(self.0[q].f_s);
-            w.f64(self.1.get(q).copied().unwrap_or(0.0));
-            model_slots(w, &self.2.get(q).copied().unwrap_or_default());
+            self.write_entry(w, q, key(q));
             if all {
                 w.vec2(self.0[q].force);
                 w.f64(self.0[q].f_t);
             }
         }
+    }
+
+    /// Candidate `q`'s key and history (F_s, F_n, slots), as [`read_entry`] reads them.
+    fn write_entry(&self, w: &mut Writer, q: usize, key: u64) {
+        w.u64(key);
+        w.f64(self.0[q].f_s);
+        w.f64(self.1.get(q).copied().unwrap_or(0.0));
+        model_slots(w, &self.2.get(q).copied().unwrap_or_default());
+    }
+}
+
+/// Whether disc–disc candidate `q` of `pairs` has a history to carry (what a disc record
+/// written without `all` sends).
+pub fn pair_has_history(pairs: &PairList, q: usize) -> bool {
+    Held(&pairs.state, &pairs.f_n, &pairs.model).has_history(q)
+}
+
+/// Whether pair `k` across a seam of `images` has a history to carry.
+pub fn image_has_history(images: &ImagePairs, k: usize) -> bool {
+    Held(&images.state, &images.f_n, &images.model).has_history(k)
+}
+
+/// Appends a candidate that a disc arriving at a rank shares with a disc the rank holds
+/// already (so that neither disc's record carries it): its heading disc `a` (gid), the key
+/// (the partner's gid, or [`image_key`] for a pair across a seam, with `image` set) and the
+/// history of candidate `q` of `pairs` or of `images`. [`read_loose`] reads them back.
+pub fn write_loose(out: &mut Vec<u8>, a: u64, key: u64, q: usize, list: LooseFrom) {
+    let mut w = Writer(out);
+    let image = matches!(list, LooseFrom::Images(_));
+    w.u64(a | u64::from(image) << 63);
+    match list {
+        LooseFrom::Pairs(p) => Held(&p.state, &p.f_n, &p.model).write_entry(&mut w, q, key),
+        LooseFrom::Images(im) => Held(&im.state, &im.f_n, &im.model).write_entry(&mut w, q, key),
+    }
+}
+
+/// Where [`write_loose`] takes a candidate from.
+#[derive(Clone, Copy)]
+pub enum LooseFrom<'a> {
+    /// The ordinary disc–disc candidates.
+    Pairs(&'a PairList),
+    /// The pairs across a periodic seam.
+    Images(&'a ImagePairs),
+}
+
+/// Reads what [`write_loose`] wrote, every entry of `bytes`, into `into` (its pairs and its
+/// pairs across a seam).
+pub fn read_loose(bytes: &[u8], into: &mut Records) {
+    let mut r = Reader::new(bytes);
+    while !r.done() {
+        let head = r.u64();
+        let a = head & !(1 << 63);
+        let (key, f_s, f_n, model, last) = read_entry(&mut r, false);
+        if head >> 63 == 1 {
+            into.images.push(image_rec(a, key, f_s, f_n, model, last));
+        } else {
+            into.pairs.push(PairRec {
+                a,
+                b: key,
+                f_s,
+                f_n,
+                model,
+                last,
+            });
+        }
+    }
+}
+
+/// A pair across a seam from its heading disc's gid and its key ([`image_key`]).
+fn image_rec(a: u64, key: u64, f_s: f64, f_n: f64, model: ModelState, last: Last) -> ImageRec {
+    ImageRec {
+        a,
+        b: key & ((1 << 48) - 1),
+        image: [(key >> 48) as u8 as i8, (key >> 56) as u8 as i8],
+        f_s,
+        f_n,
+        model,
+        last,
     }
 }
 
@@ -395,16 +470,7 @@ pub fn read_discs(bytes: &[u8], into: &mut Records) {
         let (count, sent) = read_count(&mut r);
         for _ in 0..count {
             let (key, f_s, f_n, model, last) = read_entry(&mut r, sent);
-            let image = [(key >> 48) as u8 as i8, (key >> 56) as u8 as i8];
-            into.images.push(ImageRec {
-                a: gid,
-                b: key & ((1 << 48) - 1),
-                image,
-                f_s,
-                f_n,
-                model,
-                last,
-            });
+            into.images.push(image_rec(gid, key, f_s, f_n, model, last));
         }
     }
 }
@@ -480,6 +546,21 @@ fn running_sum(first: &mut [u32]) {
     }
 }
 
+/// Appends the disc of `d` to `p`.
+pub fn push_disc(p: &mut Particles, d: &DiscRec) {
+    p.id.push(d.id);
+    p.position.push(d.x);
+    p.velocity.push(d.v);
+    p.theta.push(d.theta);
+    p.omega.push(d.omega);
+    p.radius.push(d.radius);
+    p.mass.push(d.mass);
+    p.inv_mass.push(d.inv_mass);
+    p.inv_inertia.push(d.inv_inertia);
+    p.material.push(d.material);
+    p.kind.push(d.kind);
+}
+
 /// The discs of `recs` in ascending gid order as arrays, with their candidate lists (pairs
 /// and wall candidates of discs not among them dropped), for [`World::replace_discs`] or a
 /// whole world's state: (particles, pairs, wall candidates, positions at the last build, gids,
@@ -504,17 +585,7 @@ pub fn assemble(
     let mut x_build = Vec::with_capacity(recs.discs.len());
     let mut owned = Vec::with_capacity(recs.discs.len());
     for d in &recs.discs {
-        p.id.push(d.id);
-        p.position.push(d.x);
-        p.velocity.push(d.v);
-        p.theta.push(d.theta);
-        p.omega.push(d.omega);
-        p.radius.push(d.radius);
-        p.mass.push(d.mass);
-        p.inv_mass.push(d.inv_mass);
-        p.inv_inertia.push(d.inv_inertia);
-        p.material.push(d.material);
-        p.kind.push(d.kind);
+        push_disc(&mut p, d);
         x_build.push(d.x_build);
         owned.push(d.owned);
     }

@@ -34,6 +34,7 @@
 
 pub mod codec;
 pub mod comm;
+mod migrate;
 #[cfg(feature = "mpi")]
 pub mod mpi_comm;
 pub mod stepper;
@@ -83,6 +84,15 @@ pub struct Part<C: Comm> {
     pub timing: Timing,
     /// How the slabs are cut at each reordering.
     balance: Balance,
+    /// Every how many builds the slabs are cut anew (`[mpi] rebalance_every`; `None`: at the
+    /// serial reorderings, [`Part::set_rebalance_every`]).
+    rebalance_every: Option<u64>,
+    /// The height (m) of each rank's lower slab boundary when the slabs were last cut (rank
+    /// 0's unused): where a reordering that does not cut them anew puts them back.
+    cut_y: Vec<f64>,
+    /// The gids of the local discs when `send` and `recv` were made: while the local discs
+    /// start with them, the lists still say which ranks hold each disc (sinks renumber).
+    listed: Vec<u64>,
 }
 
 /// How the slabs are cut at each reordering by cell (every `reorder_interval` builds), the
@@ -126,6 +136,18 @@ pub struct Timing {
     pub exchange: f64,
     /// Rebuilds redistributed.
     pub rebuilds: u64,
+    /// Disc records written at rebuilds (every disc once per rank holding it when every
+    /// disc is re-sent, only the discs arriving at a rank otherwise).
+    pub moved: u64,
+    /// Rebuilds whose slabs were cut anew (the first cut excluded).
+    pub recuts: u64,
+    /// The engine's steps on this rank (its builds included).
+    pub step: f64,
+    /// The step's reduction (skin test, failures, sinks), including the wait for the slowest
+    /// rank: part of `exchange`.
+    pub reduce: f64,
+    /// The ghost kinematics' exchange: part of `exchange`.
+    pub ghosts: f64,
 }
 
 /// What stops a distributed run.
@@ -302,7 +324,11 @@ impl<C: Comm> Part<C> {
             rbuf: vec![Vec::new(); size],
             timing: Timing::default(),
             balance: Balance::Count,
+            rebalance_every: None,
+            cut_y: Vec::new(),
+            listed: Vec::new(),
         };
+        part.cut_y = part.cut_heights();
         part.band = part.band_rows();
         // Every rank holds every disc: the ghost rows need no reduction.
         part.set_seams(xb.iter().copied(), false);
@@ -460,6 +486,18 @@ impl<C: Comm> Part<C> {
                 "a ghost disc got no new number at a reordering (internal error)".into(),
             ));
         }
+        self.set_exchange_lists(if split { &x_build } else { &p.position }, &owned);
+        self.world.replace_discs(p, pairs, walls, x_build, !split)?;
+        self.world.set_image_pairs(images)?;
+        self.gid = gid;
+        self.owned = owned;
+        self.listed.clone_from(&self.gid);
+        Ok(())
+    }
+
+    /// The ghost exchange lists ([`Part::send`], [`Part::recv`]) for local discs at `at` (m),
+    /// owned here where `owned`.
+    fn set_exchange_lists(&mut self, at: &[Vec2], owned: &[bool]) {
         for s in &mut self.send {
             s.clear();
         }
@@ -467,7 +505,6 @@ impl<C: Comm> Part<C> {
             r.clear();
         }
         let me = self.comm.rank();
-        let at = if split { &x_build } else { &p.position };
         let mut hold = Vec::new();
         for (i, &x) in at.iter().enumerate() {
             let owner = self.holders(x, &mut hold);
@@ -479,11 +516,6 @@ impl<C: Comm> Part<C> {
                 self.recv[owner].push(i as u32);
             }
         }
-        self.world.replace_discs(p, pairs, walls, x_build, !split)?;
-        self.world.set_image_pairs(images)?;
-        self.gid = gid;
-        self.owned = owned;
-        Ok(())
     }
 
     /// The local world (owned discs and ghosts).
@@ -517,9 +549,33 @@ impl<C: Comm> Part<C> {
         self.balance = balance;
     }
 
+    /// Cuts the slabs anew every `every` neighbour-list builds (`[mpi] rebalance_every`):
+    /// at the builds whose count of builds before them is a multiple of `every`; `Some(0)`
+    /// never after the first cut (the slabs keep their place in y through the serial
+    /// reorderings); `None` (the default) at the serial reorderings by cell (every
+    /// `reorder_interval` builds), and at every build in a world of at most one chunk, which
+    /// the serial run never reorders. The bits are the serial run's whatever the interval.
+    pub fn set_rebalance_every(&mut self, every: Option<u64>) {
+        self.rebalance_every = every;
+    }
+
     /// The slabs: the first cell row of each rank's slab, and one past the last row.
     pub fn cuts(&self) -> &[usize] {
         &self.cuts
+    }
+
+    /// The side (m) of the cell rows the slabs are cut in.
+    pub fn row_height(&self) -> f64 {
+        self.layout.cell
+    }
+
+    /// The height (m) of each rank's lower slab boundary (rank 0's: the bottom of the cell
+    /// layout).
+    pub fn cut_heights(&self) -> Vec<f64> {
+        let (l, size) = (&self.layout, self.cuts.len() - 1);
+        (0..size)
+            .map(|r| l.origin.y + self.cuts[r] as f64 * l.cell)
+            .collect()
     }
 
     /// Local disc `i`'s weight in the cut of the slabs.
@@ -597,7 +653,9 @@ impl<C: Comm> Part<C> {
             self.timing.redistribute += t0.elapsed().as_secs_f64();
             self.timing.rebuilds += 1;
         }
+        let t_step = std::time::Instant::now();
         let result = self.world.step();
+        self.timing.step += t_step.elapsed().as_secs_f64();
         if rebuilds {
             // The Lees–Edwards skin test bounds the drift of two discs within reach by the
             // whole world's 2 R_max + skin.
@@ -622,7 +680,9 @@ impl<C: Comm> Part<C> {
         // Whether a sink takes an owned disc: every rank learns it from the same reduction.
         let sunk = !self.world.sinks().is_empty() && self.owned_in_sink().next().is_some();
         let mut m = [d2, result.is_err() as u8 as f64, sunk as u8 as f64];
+        let t_reduce = std::time::Instant::now();
         self.comm.all_max(&mut m);
+        self.timing.reduce += t_reduce.elapsed().as_secs_f64();
         result?;
         if m[1] > 0.0 {
             return Err(PartError::Elsewhere);
@@ -799,7 +859,9 @@ impl<C: Comm> Part<C> {
                 w.f64(p.omega[i]);
             }
         }
+        let t0 = std::time::Instant::now();
         self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
+        self.timing.ghosts += t0.elapsed().as_secs_f64();
         let k = self.world.kinematics_mut();
         for (s, list) in self.recv.iter().enumerate() {
             let mut r = Reader::new(&self.rbuf[s]);
@@ -823,19 +885,32 @@ impl<C: Comm> Part<C> {
         // R_max over every disc, and with it the default skin, as a serial build finds them
         // (sources and sinks change them).
         let radius = &self.world.particles().radius;
-        let mut r_max = [(0..radius.len())
-            .filter(|&i| self.owned[i])
-            .fold(0.0, |m: f64, i| m.max(radius[i]))];
+        // And whether the exchange lists of every rank still say who holds each of its discs
+        // (sinks renumber the local discs): then only the discs arriving at a rank need move.
+        let stale = !self.gid.starts_with(&self.listed);
+        let mut r_max = [
+            (0..radius.len())
+                .filter(|&i| self.owned[i])
+                .fold(0.0, |m: f64, i| m.max(radius[i])),
+            stale as u8 as f64,
+        ];
         self.comm.all_max(&mut r_max);
         self.r_max = r_max[0];
+        let lists_current = r_max[1] == 0.0;
         if self.default_skin {
             self.skin = 0.2 * self.r_max;
             self.world.pin_skin(self.skin);
         }
         self.band = self.band_rows();
-        // A world that is never reordered keeps its numbering, but its slabs follow the discs
-        // at every rebuild (a small world with sources starts empty).
-        if reorder || self.n_global <= CHUNK_DISCS {
+        // A world that is never reordered keeps its numbering, but by default its slabs
+        // follow the discs at every rebuild (a small world with sources starts empty).
+        let small = self.n_global <= CHUNK_DISCS;
+        let recut = match self.rebalance_every {
+            None => reorder || small,
+            Some(0) => false,
+            Some(every) => self.world.builds().is_multiple_of(every),
+        };
+        if reorder || (small && recut) {
             // The serial layout: the box of every position, the whole count.
             let mut b = [f64::NEG_INFINITY; 4];
             for (_, x) in positions.iter().enumerate().filter(|(i, _)| self.owned[*i]) {
@@ -848,6 +923,17 @@ impl<C: Comm> Part<C> {
                 (Vec2::new(-b[0], -b[1]), Vec2::new(b[2], b[3]))
             };
             self.layout = Self::layout_for(lo, hi, self.n_global, self.r_max, self.skin)?;
+            if !recut {
+                // The slabs keep their place: each boundary at the row edge of the new layout
+                // nearest to its height at the last cut (not to the last row edge: no drift).
+                let (new, ny) = (&self.layout, self.layout.ny);
+                for (c, &y) in self.cuts[1..size].iter_mut().zip(&self.cut_y[1..]) {
+                    *c = (((y - new.origin.y) / new.cell).round().max(0.0) as usize).min(ny);
+                }
+                self.cuts[size] = ny;
+            }
+        }
+        if recut {
             let mut counts = vec![0.0; self.layout.ny];
             for (i, x) in positions.iter().enumerate() {
                 if self.owned[i] {
@@ -856,8 +942,10 @@ impl<C: Comm> Part<C> {
             }
             self.comm.all_sum(&mut counts);
             self.cuts = choose_cuts(&counts, size);
-            self.band = self.band_rows();
+            self.cut_y = self.cut_heights();
+            self.timing.recuts += 1;
         }
+        self.band = self.band_rows();
         let owned_x = (positions.iter().zip(&self.owned)).filter_map(|(&x, &o)| o.then_some(x));
         let owned_x: Vec<Vec2> = if self.boundary.is_some_and(|b| b.py) {
             owned_x.collect()
@@ -865,6 +953,15 @@ impl<C: Comm> Part<C> {
             Vec::new()
         };
         self.set_seams(owned_x.into_iter(), true);
+        // Only the discs arriving at a rank move; a reordering then renumbers them in place.
+        if lists_current {
+            self.migrate()?;
+            return if reorder {
+                self.renumber_in_place()
+            } else {
+                Ok(())
+            };
+        }
         for b in &mut self.sbuf {
             b.clear();
         }
@@ -874,6 +971,7 @@ impl<C: Comm> Part<C> {
                 continue;
             }
             let owner = self.holders(x, &mut hold);
+            self.timing.moved += hold.len() as u64;
             for &d in &hold {
                 write_disc(
                     &mut self.sbuf[d],
@@ -903,22 +1001,8 @@ impl<C: Comm> Part<C> {
         let mut mine: Vec<(bool, u64, u64)> =
             recs.discs.iter().filter(|d| d.owned).map(key).collect();
         mine.sort_unstable();
-        let held_here = mine.iter().filter(|k| k.0).count();
-        let mut counts = vec![0.0; 2 * size];
-        counts[2 * me] = (mine.len() - held_here) as f64;
-        counts[2 * me + 1] = held_here as f64;
-        self.comm.all_sum(&mut counts);
-        let free_total: f64 = (0..size).map(|r| counts[2 * r]).sum();
-        let free_before: f64 = (0..me).map(|r| counts[2 * r]).sum();
-        let held_before: f64 = (0..me).map(|r| counts[2 * r + 1]).sum();
-        let (mut next_free, mut next_held) =
-            (free_before as u64, (free_total + held_before) as u64);
         let mut map: Vec<(u64, u64)> = Vec::with_capacity(recs.discs.len());
-        for k in &mine {
-            let slot = if k.0 { &mut next_held } else { &mut next_free };
-            map.push((k.2, *slot));
-            *slot += 1;
-        }
+        map.extend(mine.iter().map(|k| k.2).zip(self.number_owned(&mine)));
         // The ghosts' new numbers from their owners, along the ghost lists of the new slabs.
         for b in &mut self.sbuf {
             b.clear();
@@ -951,6 +1035,30 @@ impl<C: Comm> Part<C> {
         }
         map.sort_unstable();
         self.install(recs, Some(&map), false)
+    }
+
+    /// The serial reordering's numbers of this rank's owned discs, given their keys (held
+    /// last, cell, old gid) sorted (a collective call): a contiguous run of each of the two
+    /// ranges, free discs first, after those of the ranks before this one.
+    fn number_owned(&self, mine: &[(bool, u64, u64)]) -> Vec<u64> {
+        let (me, size) = (self.comm.rank(), self.comm.size());
+        let held_here = mine.iter().filter(|k| k.0).count();
+        let mut counts = vec![0.0; 2 * size];
+        counts[2 * me] = (mine.len() - held_here) as f64;
+        counts[2 * me + 1] = held_here as f64;
+        self.comm.all_sum(&mut counts);
+        let free_total: f64 = (0..size).map(|r| counts[2 * r]).sum();
+        let free_before: f64 = (0..me).map(|r| counts[2 * r]).sum();
+        let held_before: f64 = (0..me).map(|r| counts[2 * r + 1]).sum();
+        let (mut next_free, mut next_held) =
+            (free_before as u64, (free_total + held_before) as u64);
+        (mine.iter())
+            .map(|k| {
+                let slot = if k.0 { &mut next_held } else { &mut next_free };
+                *slot += 1;
+                *slot - 1
+            })
+            .collect()
     }
 
     /// The whole world, gathered on rank 0 in the serial order (`None` on the other ranks; a

@@ -4,7 +4,8 @@
 //! ```text
 //! dem2d-mpi run SCENARIO [--set KEY=VALUE]… [--threads N] [--checkpoint DIR] [--from FILE]
 //! dem2d-mpi bench --case dense|settling|flowing|shear --particles N [--steps S] [--threads N]
-//! (either with --serial; either with --balance count|work, for a run over `[mpi] balance`)
+//! (either with --serial; either with --balance count|work and --rebalance-every N, for a run
+//! over `[mpi] balance` and `[mpi] rebalance_every`)
 //! ```
 //!
 //! `--serial` runs the same steps on the undivided world without any decomposition: the
@@ -22,7 +23,7 @@
 use dem2d_engine::World;
 use dem2d_mpi::comm::{Comm, ThreadComm};
 use dem2d_mpi::mpi_comm::MpiComm;
-use dem2d_mpi::{Part, PartError};
+use dem2d_mpi::{Part, PartError, Timing};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -38,6 +39,7 @@ struct Args {
     from: Option<PathBuf>,
     serial: bool,
     balance: Option<dem2d_mpi::Balance>,
+    rebalance_every: Option<u64>,
 }
 
 fn parse() -> Result<Args, String> {
@@ -57,6 +59,7 @@ fn parse() -> Result<Args, String> {
         from: None,
         serial: false,
         balance: None,
+        rebalance_every: None,
     };
     while let Some(x) = it.next() {
         let mut value = |what: &str| it.next().ok_or(format!("{x}: give {what}"));
@@ -89,6 +92,11 @@ fn parse() -> Result<Args, String> {
                     "work" => dem2d_mpi::Balance::Work,
                     b => return Err(format!("--balance: '{b}'; give count or work")),
                 })
+            }
+            "--rebalance-every" => {
+                a.rebalance_every = Some(value("a build count")?.parse().map_err(|e| {
+                    format!("--rebalance-every: {e}; give a whole number ≥ 0 (0: never)")
+                })?)
             }
             "--quiet" | "--force" => {}
             "--out" | "--resume" => {
@@ -171,6 +179,20 @@ fn finish<C: Comm>(
     let owned = part.owned_count();
     let local = part.world().particles().len();
     let t = part.timing;
+    // Every rank's phases (wall seconds over the timed steps).
+    eprintln!(
+        "dem2d-mpi: rank {} of {size}: engine steps {:.3} s, reductions {:.3} s (waiting \
+         included), ghost exchange {:.3} s, redistribution {:.3} s at {} rebuilds ({} disc \
+         records, {} cuts)",
+        part.rank(),
+        t.step,
+        t.reduce,
+        t.ghosts,
+        t.redistribute,
+        t.rebuilds,
+        t.moved,
+        t.recuts
+    );
     if let Some(whole) = part.gather().map_err(engine)? {
         let how = format!(
             "on {size} ranks (rank 0 owns {owned} discs and holds {local}; spent {:.3} s \
@@ -241,6 +263,7 @@ fn run<C: Comm>(comm: C, a: &Args) -> Result<(), Fail> {
     }
     let mut part = Part::new(comm, world).map_err(engine)?;
     part.set_balance(a.balance.unwrap_or(scenario.mpi_balance.into()));
+    part.set_rebalance_every(a.rebalance_every.or(scenario.mpi_rebalance_every));
     let started = Instant::now();
     advance(&mut part, steps)?;
     finish(&mut part, started, steps, a.checkpoint.as_ref())
@@ -257,8 +280,11 @@ fn bench<C: Comm>(comm: C, a: &Args) -> Result<(), Fail> {
     }
     let mut part = Part::new(comm, world).map_err(engine)?;
     part.set_balance(a.balance.unwrap_or_default());
+    part.set_rebalance_every(a.rebalance_every);
     // As `dem2d bench`: the first step (the first build) is not timed.
     advance(&mut part, 1)?;
+    // The phases reported are those of the timed steps.
+    part.timing = Timing::default();
     let started = Instant::now();
     advance(&mut part, steps)?;
     finish(&mut part, started, steps, None)

@@ -82,6 +82,7 @@ impl<C: Comm> Distributed<C> {
     ) -> Result<Self, Failure> {
         let mut d = Self::new(comm, world)?;
         d.part.set_balance(scenario.mpi_balance.into());
+        d.part.set_rebalance_every(scenario.mpi_rebalance_every);
         Ok(d)
     }
 

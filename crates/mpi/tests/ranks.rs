@@ -28,14 +28,25 @@ fn split_run_balanced(
     make: impl Fn() -> World + Sync,
     check: impl Fn(u64, &Part<ThreadComm>) + Sync,
 ) -> World {
+    split_run_with(ranks, steps, |p| p.set_balance(balance), make, check)
+}
+
+/// [`split_run`] with `setup` applied to every rank's part after the split.
+fn split_run_with(
+    ranks: usize,
+    steps: u64,
+    setup: impl Fn(&mut Part<ThreadComm>) + Sync,
+    make: impl Fn() -> World + Sync,
+    check: impl Fn(u64, &Part<ThreadComm>) + Sync,
+) -> World {
     std::thread::scope(|s| {
         let handles: Vec<_> = ThreadComm::group(ranks)
             .into_iter()
             .map(|comm| {
-                let (make, check) = (&make, &check);
+                let (make, check, setup) = (&make, &check, &setup);
                 s.spawn(move || {
                     let mut part = Part::new(comm, make()).expect("split");
-                    part.set_balance(balance);
+                    setup(&mut part);
                     for n in 0..steps {
                         part.step().unwrap_or_else(|e| panic!("step {n}: {e}"));
                         check(n, &part);
@@ -152,6 +163,140 @@ fn work_balanced_slabs_keep_the_serial_bits_and_move_the_cut() {
     assert!(
         fewer.count() >= 3,
         "the work cut should give the bed's rank fewer discs: {count:?} against {work:?}"
+    );
+}
+
+/// How the slab boundaries moved in a run: per rebuild of rank 0, the count of builds before
+/// it, whether the slabs were cut anew and how far (m) the boundaries moved; the largest
+/// distance (m) of a boundary from its height after the split; the disc records written at
+/// rebuilds with the rebuilds.
+#[derive(Default)]
+struct CutLog {
+    builds: u64,
+    heights: Vec<f64>,
+    first: Vec<f64>,
+    changes: Vec<(u64, bool, f64)>,
+    recuts: u64,
+    drift: f64,
+    cell: f64,
+    moved: u64,
+    rebuilds: u64,
+}
+
+/// The benchmark's settling bed of 2500 discs.
+fn bed() -> World {
+    dem2d_bench::build(dem2d_bench::Case::Settling, 2500, 1, 1).expect("bed")
+}
+
+/// The settling bed of 2500 discs on 2 ranks for `steps` steps with `[mpi] rebalance_every`
+/// = `every`: the gathered world and rank 0's [`CutLog`].
+fn settling_cuts(every: Option<u64>, steps: u64) -> (World, CutLog) {
+    let make = bed;
+    let log = std::sync::Mutex::new(CutLog::default());
+    let setup = |p: &mut Part<ThreadComm>| {
+        p.set_rebalance_every(every);
+        if p.rank() == 0 {
+            let mut l = log.lock().unwrap();
+            (l.heights, l.first) = (p.cut_heights(), p.cut_heights());
+        }
+    };
+    let whole = split_run_with(2, steps, setup, make, |_, part| {
+        if part.rank() != 0 {
+            return;
+        }
+        let mut l = log.lock().unwrap();
+        let (builds, heights) = (part.world().builds(), part.cut_heights());
+        if builds > l.builds {
+            // A rebuild of this step, the (builds − 1)-th: the cut is decided before it.
+            let moved = (heights.iter().zip(&l.heights))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            let recut = part.timing.recuts > l.recuts;
+            l.changes.push((builds - 1, recut, moved));
+            (l.builds, l.recuts) = (builds, part.timing.recuts);
+        }
+        let drift = (heights.iter().zip(&l.first))
+            .map(|(a, b)| (a - b).abs())
+            .fold(l.drift, f64::max);
+        (l.heights, l.drift) = (heights, drift);
+        l.cell = l.cell.max(part.row_height());
+        (l.moved, l.rebuilds) = (part.timing.moved, part.timing.rebuilds);
+    });
+    (whole, log.into_inner().unwrap())
+}
+
+/// `[mpi] rebalance_every = 3`: the settling bed's slabs are cut anew exactly at the rebuilds
+/// whose count of builds before them is a multiple of 3, and the boundary moves by whole rows
+/// at some of those between the serial reorderings (every 20 builds, the default interval),
+/// by less than half a row at the other reorderings (the new layout's row edge nearest to it)
+/// and not at all at the other rebuilds, with the serial bits; and the discs moved at every
+/// rebuild, the reorderings included, are only those that arrive at a rank (far fewer than
+/// every disc at every rebuild or at every reordering).
+#[test]
+fn slabs_are_cut_at_the_rebalancing_interval() {
+    let steps = 8000;
+    let reference = serial(steps, bed);
+    let (whole, log) = settling_cuts(Some(3), steps);
+    assert_eq!(whole.state_hash(), reference.state_hash());
+    let moved: Vec<(u64, bool, f64)> = (log.changes.iter())
+        .filter(|c| c.2 > 0.0)
+        .copied()
+        .collect();
+    println!(
+        "{} rebuilds; the boundary moved at (build, cut anew, m): {moved:?}",
+        log.changes.len()
+    );
+    assert!(log.changes.len() >= 60, "{} rebuilds", log.changes.len());
+    for &(k, recut, by) in &log.changes {
+        assert_eq!(recut, k % 3 == 0, "build {k}: cut anew {recut}");
+        if !recut {
+            let limit = if k % 20 == 0 { 0.5 * log.cell } else { 0.0 };
+            assert!(
+                by <= limit,
+                "build {k}: the boundary moved {by} m without a cut"
+            );
+        }
+    }
+    let between = moved.iter().filter(|c| c.1 && c.0 % 20 != 0).count();
+    assert!(
+        between >= 2,
+        "cut anew and moved between reorderings {between} times: {moved:?}"
+    );
+    // Rank 0 re-sending its ~1250 discs at every rebuild would be ≥ 1250 records a rebuild,
+    // and at the reorderings alone (every 20 builds) ≥ 60.
+    let per_rebuild = log.moved as f64 / log.rebuilds as f64;
+    println!(
+        "{} disc records at {} rebuilds on rank 0",
+        log.moved, log.rebuilds
+    );
+    assert!(per_rebuild < 25.0, "{per_rebuild} records a rebuild");
+}
+
+/// `[mpi] rebalance_every = 0`: the slab boundary stays within one cell row of its first height
+/// through every reordering (each puts it at the row edge nearest to it) while the bed
+/// settles, with the serial bits; by default it follows the discs down by several rows.
+#[test]
+fn slabs_stay_put_with_rebalance_every_0() {
+    let steps = 8000;
+    let reference = serial(steps, bed);
+    let (whole, fixed) = settling_cuts(Some(0), steps);
+    assert_eq!(whole.state_hash(), reference.state_hash());
+    let (whole, default) = settling_cuts(None, steps);
+    assert_eq!(whole.state_hash(), reference.state_hash());
+    let cell = fixed.cell;
+    println!(
+        "boundary drift: {:.4} m fixed, {:.4} m by default (cell {cell:.4} m)",
+        fixed.drift, default.drift
+    );
+    assert!(
+        fixed.drift <= 0.5 * cell,
+        "fixed slabs drifted {} m",
+        fixed.drift
+    );
+    assert!(
+        default.drift > 1.5 * cell,
+        "default cut moved only {} m",
+        default.drift
     );
 }
 

@@ -419,6 +419,10 @@ pub struct MpiFile {
     /// How the slabs are cut at each reordering by cell: `"count"` (equal disc counts,
     /// default) or `"work"` (equal work by the sweep's cost model).
     pub balance: Option<MpiBalanceFile>,
+    /// Every how many neighbour-list builds the slabs are cut anew (a whole number ≥ 0; 0:
+    /// never after the first cut). Default: at the serial run's reorderings by cell.
+    #[serde(default, deserialize_with = "whole::opt_u64")]
+    pub rebalance_every: Option<u64>,
 }
 
 /// `[mpi] balance`.

@@ -128,6 +128,10 @@ pub struct Scenario {
     pub fields: Option<FieldsSettings>,
     /// How a run under `mpirun` cuts the domain (`[mpi] balance`).
     pub mpi_balance: MpiBalanceFile,
+    /// Every how many neighbour-list builds a run under `mpirun` cuts its slabs anew
+    /// (`[mpi] rebalance_every`; 0 never after the first cut; `None`: at the serial run's
+    /// reorderings by cell).
+    pub mpi_rebalance_every: Option<u64>,
     /// The file with every default filled in (what `run.toml` holds).
     pub resolved: ScenarioFile,
     pub(crate) ctx: Context,
@@ -1620,8 +1624,10 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         .map_err(|e| v.err("contact", e, "see docs/scenario.md"))?;
     drop(v);
     let mpi_balance = raw.mpi.as_ref().and_then(|m| m.balance).unwrap_or_default();
+    let mpi_rebalance_every = raw.mpi.as_ref().and_then(|m| m.rebalance_every);
     res.mpi = Some(MpiFile {
         balance: Some(mpi_balance),
+        rebalance_every: mpi_rebalance_every,
     });
     Ok(Scenario {
         params,
@@ -1642,6 +1648,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         output,
         fields,
         mpi_balance,
+        mpi_rebalance_every,
         resolved: res,
         ctx,
     })

@@ -251,6 +251,30 @@ impl World {
         Ok(())
     }
 
+    /// Renumbers the discs as the serial reordering by cell does: new disc k is old disc
+    /// `order[k]` (a permutation), every candidate and its history kept (a pair whose order
+    /// flips has its history seen from the other disc, as in a serial run), the positions of
+    /// the last build permuted alike. Fails, changing nothing, if `order` is not a
+    /// permutation of the discs.
+    pub fn renumber_discs(&mut self, order: &[u32]) -> Result<(), EngineError> {
+        let n = self.particles.len();
+        let mut seen = vec![false; n];
+        let permutation = order.len() == n
+            && order
+                .iter()
+                .all(|&o| (o as usize) < n && !std::mem::replace(&mut seen[o as usize], true));
+        if !permutation {
+            return Err(EngineError::InvalidInput(
+                "renumber_discs: the order is not a permutation of the discs".into(),
+            ));
+        }
+        if self.x_build.len() == n {
+            self.x_build = order.iter().map(|&o| self.x_build[o as usize]).collect();
+        }
+        self.apply_order(order);
+        Ok(())
+    }
+
     /// Replaces the pairs across a periodic seam with `images` (discs by index in the present
     /// disc order, i < j, sorted by (i, j); normal springs only in incremental mode, history
     /// slots only on the general path, as the ordinary lists keep them): after
