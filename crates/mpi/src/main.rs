@@ -179,11 +179,12 @@ fn finish<C: Comm>(
     let owned = part.owned_count();
     let local = part.world().particles().len();
     let t = part.timing;
-    // Every rank's phases (wall seconds over the timed steps).
-    eprintln!(
+    // Every rank's phases (wall seconds over the timed steps), in one write so that the
+    // ranks' lines do not interleave.
+    let line = format!(
         "dem2d-mpi: rank {} of {size}: engine steps {:.3} s, reductions {:.3} s (waiting \
          included), ghost exchange {:.3} s, redistribution {:.3} s at {} rebuilds ({} disc \
-         records, {} cuts)",
+         records, {} cuts)\n",
         part.rank(),
         t.step,
         t.reduce,
@@ -193,6 +194,7 @@ fn finish<C: Comm>(
         t.moved,
         t.recuts
     );
+    let _ = std::io::Write::write_all(&mut std::io::stderr(), line.as_bytes());
     if let Some(whole) = part.gather().map_err(engine)? {
         let how = format!(
             "on {size} ranks (rank 0 owns {owned} discs and holds {local}; spent {:.3} s \
