@@ -100,6 +100,9 @@ pub struct Part<C: Comm> {
     /// start with them, the lists still say which ranks hold each disc (sinks renumber);
     /// `None` when the lists were dropped (the held discs numbered last).
     listed: Option<Vec<u64>>,
+    /// The engine's wall time on this rank since the slabs were last cut (s), for
+    /// [`Balance::Time`].
+    step_since_cut: f64,
 }
 
 /// How the slabs are cut at each reordering by cell (every `reorder_interval` builds), the
@@ -118,6 +121,13 @@ pub enum Balance {
     /// step differ by 10–25 % at random from step to step (docs/perf.md), and cuts from a
     /// model are the same in every run.
     Work,
+    /// Equal measured time: the cost model of [`Balance::Work`] scaled on each rank by the
+    /// engine's wall time per unit of modelled work on that rank since the slabs were last cut
+    /// (as LAMMPS's `fix balance … weight time`), so that a slower rank — a slower core, one
+    /// sharing its core, a costlier contact law in its slab than the model knows — gets less.
+    /// The first cut, with no time measured yet, is by the model. The results stay the serial
+    /// bits; only the cuts depend on the timings, so they differ from run to run.
+    Time,
 }
 
 impl From<dem2d_scenario::MpiBalanceFile> for Balance {
@@ -125,6 +135,7 @@ impl From<dem2d_scenario::MpiBalanceFile> for Balance {
         match b {
             dem2d_scenario::MpiBalanceFile::Count => Balance::Count,
             dem2d_scenario::MpiBalanceFile::Work => Balance::Work,
+            dem2d_scenario::MpiBalanceFile::Time => Balance::Time,
         }
     }
 }
@@ -310,6 +321,7 @@ impl<C: Comm> Part<C> {
             rebalance_every: None,
             cut_y: Vec::new(),
             listed: None,
+            step_since_cut: 0.0,
         };
         part.cut_y = part.cut_heights();
         part.band = part.band_rows();
@@ -580,14 +592,51 @@ impl<C: Comm> Part<C> {
         let pairs = self.world.pairs();
         match self.balance {
             Balance::Count => 1.0,
-            Balance::Work if i < pairs.discs() => {
+            Balance::Work | Balance::Time if i < pairs.discs() => {
                 let row = pairs.row(i);
                 let touching = (pairs.state[row.clone()].iter())
                     .filter(|s| s.force != Vec2::ZERO)
                     .count();
                 WORK_DISC + row.len() as f64 + WORK_TOUCHING * touching as f64
             }
-            Balance::Work => WORK_DISC,
+            Balance::Work | Balance::Time => WORK_DISC,
+        }
+    }
+
+    /// Counts `seconds` more of engine time on this rank toward [`Balance::Time`]'s next cut,
+    /// as if its steps had taken that much longer: how a test stands in for a slower core
+    /// (the measured time of a step on a shared machine is not reproducible).
+    pub fn charge_step_time(&mut self, seconds: f64) {
+        self.step_since_cut += seconds;
+    }
+
+    /// The factor [`Balance::Time`] scales this rank's modelled work by: the engine's seconds
+    /// since the last cut per unit of the modelled work `work` of the discs it owns now
+    /// (1 for the other policies, and before any time is measured on every rank).
+    fn time_factor(&self, work: f64) -> f64 {
+        if self.balance != Balance::Time {
+            return 1.0;
+        }
+        let mine = if work > 0.0 {
+            self.step_since_cut / work
+        } else {
+            0.0
+        };
+        // Seconds per unit of work on every rank: the least is the scale a rank without
+        // discs (or without a measurement yet) is given, so that no rank's weight is zero.
+        let all = self.comm.all_gather(&[mine]);
+        let least = all
+            .iter()
+            .copied()
+            .filter(|&f| f > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        if !least.is_finite() {
+            return 1.0;
+        }
+        if mine > 0.0 {
+            mine / least
+        } else {
+            1.0
         }
     }
 
@@ -661,7 +710,9 @@ impl<C: Comm> Part<C> {
         }
         let t_step = std::time::Instant::now();
         let mut result = self.world.step().map_err(PartError::from);
-        self.timing.step += t_step.elapsed().as_secs_f64();
+        let seconds = t_step.elapsed().as_secs_f64();
+        self.timing.step += seconds;
+        self.step_since_cut += seconds;
         if rebuilds {
             // The Lees–Edwards skin test bounds the drift of two discs within reach by the
             // whole world's 2 R_max + skin.
@@ -1083,6 +1134,12 @@ impl<C: Comm> Part<C> {
                     counts[self.layout.coords(*x).1] += self.weight(i);
                 }
             }
+            // Measured time per unit of modelled work (`Balance::Time`; 1 otherwise).
+            let factor = self.time_factor(counts.iter().sum());
+            if factor != 1.0 {
+                counts.iter_mut().for_each(|c| *c *= factor);
+            }
+            self.step_since_cut = 0.0;
             self.comm.all_sum(&mut counts);
             self.cuts = choose_cuts(&counts, size);
             self.cut_y = self.cut_heights();

@@ -4,7 +4,7 @@
 //! ```text
 //! dem2d-mpi run SCENARIO [--set KEY=VALUE]… [--threads N] [--checkpoint DIR] [--from FILE]
 //! dem2d-mpi bench --case dense|settling|flowing|shear --particles N [--steps S] [--threads N]
-//! (either with --serial; either with --balance count|work and --rebalance-every N, for a run
+//! (either with --serial; either with --balance count|work|time and --rebalance-every N, for a run
 //! over `[mpi] balance` and `[mpi] rebalance_every`)
 //! ```
 //!
@@ -87,10 +87,11 @@ fn parse() -> Result<Args, String> {
             "--from" => a.from = Some(PathBuf::from(value("a checkpoint file")?)),
             "--serial" => a.serial = true,
             "--balance" => {
-                a.balance = Some(match value("count or work")?.as_str() {
+                a.balance = Some(match value("count, work or time")?.as_str() {
                     "count" => dem2d_mpi::Balance::Count,
                     "work" => dem2d_mpi::Balance::Work,
-                    b => return Err(format!("--balance: '{b}'; give count or work")),
+                    "time" => dem2d_mpi::Balance::Time,
+                    b => return Err(format!("--balance: '{b}'; give count, work or time")),
                 })
             }
             "--rebalance-every" => {

@@ -176,6 +176,47 @@ fn work_balanced_slabs_keep_the_serial_bits_and_move_the_cut() {
     );
 }
 
+/// `[mpi] balance = "time"`: a rank whose steps take longer per unit of modelled work gets
+/// less of it at the next cut. Rank 0 is charged 2 ms more per step (a core 10–100 times
+/// slower than rank 1's on this bed of 2500 discs, whose steps take tens of µs): cut every
+/// build, it must end up owning under a fifth of the discs, where the work model alone gives
+/// it 40–50 %; and the state is the serial one, the timings moving only the cuts.
+#[test]
+fn time_balanced_slabs_give_the_slower_rank_less() {
+    let steps = 3000;
+    let reference = serial(steps, bed);
+    let owned = |balance: Balance| {
+        let low = std::sync::Mutex::new(Vec::new());
+        let setup = |p: &mut Part<ThreadComm>| {
+            p.set_balance(balance);
+            p.set_rebalance_every(Some(1));
+        };
+        let slow = |_: u64, p: &mut Part<ThreadComm>| {
+            if p.rank() == 0 {
+                p.charge_step_time(2e-3);
+            }
+        };
+        let whole = split_run_with(2, steps, setup, bed, slow, |n, part| {
+            if part.rank() == 0 && n % 500 == 499 {
+                low.lock().unwrap().push(part.owned_count());
+            }
+        });
+        assert_eq!(whole.state_hash(), reference.state_hash(), "{balance:?}");
+        low.into_inner().unwrap()
+    };
+    let (work, time) = (owned(Balance::Work), owned(Balance::Time));
+    println!("rank 0 of 2 owns, by work: {work:?}; by time with rank 0 slowed: {time:?}");
+    let n = bed().particles().len();
+    assert!(
+        work.iter().all(|&w| w * 10 > n * 3),
+        "by the model the lower rank owns 30 % or more: {work:?}"
+    );
+    assert!(
+        time[2..].iter().all(|&t| t * 5 < n),
+        "the slowed rank should own under a fifth once cut by time: {time:?}"
+    );
+}
+
 /// How the slab boundaries moved in a run: per rebuild of rank 0, the count of builds before
 /// it, whether the slabs were cut anew and how far (m) the boundaries moved; the largest
 /// distance (m) of a boundary from its height after the split; the disc records written at

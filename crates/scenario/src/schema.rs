@@ -417,7 +417,8 @@ pub struct OutputFile {
 #[serde(deny_unknown_fields)]
 pub struct MpiFile {
     /// How the slabs are cut at each reordering by cell: `"count"` (equal disc counts,
-    /// default) or `"work"` (equal work by the sweep's cost model).
+    /// default), `"work"` (equal work by the sweep's cost model) or `"time"` (the cost model
+    /// scaled by each rank's measured time per unit of it).
     pub balance: Option<MpiBalanceFile>,
     /// Every how many neighbour-list builds the slabs are cut anew (a whole number ≥ 0; 0:
     /// never after the first cut). Default: at the serial run's reorderings by cell.
@@ -434,6 +435,9 @@ pub enum MpiBalanceFile {
     Count,
     /// Equal work: a disc, its candidate pairs and its touching pairs weighted by their cost.
     Work,
+    /// Equal measured time: the cost model scaled on each rank by the engine's time per unit
+    /// of modelled work since the last cut.
+    Time,
 }
 
 /// Coarse-graining kernel of `[fields]`.
