@@ -439,11 +439,7 @@ fn overlap_record(
 /// Records a pair's overlap ratio if it is the largest so far (summary steps).
 #[inline(always)]
 fn overlap_record_all(st: &mut ChunkStats, r_a: f64, r_b: f64, overlap: f64, disc: usize) {
-    let ratio = overlap / fmin(r_a, r_b);
-    if ratio > st.max_overlap_ratio {
-        st.max_overlap_ratio = ratio;
-        st.worst = disc;
-    }
+    st.note_ratio(overlap / fmin(r_a, r_b), disc);
 }
 
 /// Placeholder coefficients where none are shared (never used for a force).
@@ -513,11 +509,7 @@ fn wall_law<const WANT: bool, const INC: bool>(
     }
     let dist = dist2.sqrt();
     let overlap = a.r - dist;
-    let ratio = overlap / a.r;
-    if ratio > st.max_overlap_ratio {
-        st.max_overlap_ratio = ratio;
-        st.worst = i;
-    }
+    st.note_ratio(overlap / a.r, i);
     if dist == 0.0 {
         // Centre on the wall: no normal direction. Reported as a full overlap (ratio 1).
         *s = ContactState::default();

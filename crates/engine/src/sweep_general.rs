@@ -264,11 +264,7 @@ pub(crate) fn wall_law_model(
             if st.crossed.is_none() && wall_crossed(inp, q, w, a.x) {
                 st.crossed = Some((i, w));
             }
-            let ratio = k.overlap / a.r;
-            if ratio > st.max_overlap_ratio {
-                st.max_overlap_ratio = ratio;
-                st.worst = i;
-            }
+            st.note_ratio(k.overlap / a.r, i);
         }
         let pc = inp
             .table

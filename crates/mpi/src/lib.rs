@@ -603,6 +603,16 @@ impl<C: Comm> Part<C> {
         }
     }
 
+    /// Sends `mine` to every rank (this one included) and receives every rank's message into
+    /// `rbuf`, in rank order (a collective call).
+    fn tell_every_rank(&mut self, mine: &[u8]) {
+        for b in &mut self.sbuf {
+            b.clear();
+            b.extend_from_slice(mine);
+        }
+        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
+    }
+
     /// Counts `seconds` more of engine time on this rank toward [`Balance::Time`]'s next cut,
     /// as if its steps had taken that much longer: how a test stands in for a slower core
     /// (the measured time of a step on a shared machine is not reproducible).
@@ -792,10 +802,7 @@ impl<C: Comm> Part<C> {
         if self.servo_driven {
             self.carried_contacts(&mut w);
         }
-        for b in &mut self.sbuf {
-            b.clone_from(&mine);
-        }
-        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
+        self.tell_every_rank(&mine);
         // (tag, first key, second key, force): tag 0 the wall contacts (disc gid, place |
         // wall << 32); tag list | side << 2 | wall << 3 the pairs with a driven disc (list 1)
         // and those across a seam (list 2), by the gids of their two discs, side 0 for the
@@ -888,10 +895,7 @@ impl<C: Comm> Part<C> {
                 w.u64(g);
             }
         }
-        for b in &mut self.sbuf {
-            b.clone_from(&mine);
-        }
-        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
+        self.tell_every_rank(&mine);
         let mut held = Vec::with_capacity(self.held_global);
         for b in &self.rbuf {
             let mut r = Reader::new(b);
@@ -957,10 +961,7 @@ impl<C: Comm> Part<C> {
                 w.u64(p.kind[i].is_held() as u64);
             }
         }
-        for b in &mut self.sbuf {
-            b.clone_from(&mine);
-        }
-        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
+        self.tell_every_rank(&mine);
         let mut gone: Vec<(u64, usize, f64, bool)> = Vec::new();
         for b in &self.rbuf {
             let mut r = Reader::new(b);

@@ -47,8 +47,9 @@ pub fn on_ranks(a: &BenchArgs, case: Case, sweep: &Sweep, model: Model) -> Resul
         .steps
         .unwrap_or_else(|| dem2d_bench::default_steps(case, a.particles))
         .max(2);
-    let what = (case, model, steps, a.threads, ranks);
-    match measure(Distributed::new(comm, world), what) {
+    let timed = Distributed::new(comm, world)
+        .and_then(|d| measure(d, case, model, steps, a.threads, ranks));
+    match timed {
         Ok(Some(report)) => {
             println!("{report}");
             Ok(())
@@ -63,10 +64,13 @@ pub fn on_ranks(a: &BenchArgs, case: Case, sweep: &Sweep, model: Model) -> Resul
 /// Steps the distributed world: one untimed step, `steps − 1` timed, the last with the
 /// summary on rank 0. Returns rank 0's report (`None` on the other ranks).
 fn measure<C: Comm>(
-    d: Result<Distributed<C>, Failure>,
-    (case, model, steps, threads, ranks): (Case, Model, u64, usize, usize),
+    mut d: Distributed<C>,
+    case: Case,
+    model: Model,
+    steps: u64,
+    threads: usize,
+    ranks: usize,
 ) -> Result<Option<BenchReport>, Failure> {
-    let mut d = d?;
     d.step()?;
     let cpu_start = dem2d_bench::cpu_seconds();
     let started = Instant::now();
