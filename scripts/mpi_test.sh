@@ -5,10 +5,11 @@
 # and the cascade (an inlet inserting discs: sources) cut to 2 s, the chute (periodic along x)
 # cut to 0.025 s, the Lees–Edwards shear benchmark of 1e4 discs for 3000 steps (81 builds),
 # the bed pressed by a servo lid cut to 0.2 s and the plane shear cell's rough servo plate (a
-# lid driving discs) cut to 0.02 s (both on 2 and 3 ranks); and the collapse checkpointed
+# lid driving discs) cut to 0.02 s (both on 2 and 3 ranks), the collapse on 2D grids of
+# ranks (2 × 2 on 4, 3 × 2 on 6 ranks); and the collapse checkpointed
 # on 3 ranks and resumed on 2 must end as the straight run. With DEM2D (`dem2d` built with
 # --features mpi): `mpirun -np 2` and `-np 3 dem2d run … --out DIR` write the serial run's
-# folder byte for byte (the collapse; the chute and a Lees–Edwards shear, pairs across seams),
+# folder byte for byte (the collapse, also on 4 ranks with `mpi.grid = [2, 2]`; the chute and a Lees–Edwards shear, pairs across seams),
 # and a SIGTERM to one rank stops every rank at one step with a checkpoint that resumes on 3
 # ranks to the same folder; `dem2d bench --ranks 2` and `3` give the serial bench's hash.
 #
@@ -49,6 +50,11 @@ NPS="2 3" check "servo lid to 0.2 s" run scenarios/press.toml --set time.end=0.2
 # 2.5 ms): the force on its discs summed over the ranks in the serial order.
 NPS="2 3" check "rough servo plate to 0.02 s" run scenarios/plane_shear.toml --set time.end=0.02 \
     --set 'walls[0].motion.servo.pressure=1000'
+# 2D grids of ranks ("auto" cuts the tall tower into slabs and the settling bed on 4 ranks
+# into 2 × 2): the tower on 2 × 2 and on a staggered 3 × 2 (6 ranks, each slab's columns cut
+# for its own discs).
+NPS=4 check "collapse to 1 s on a 2x2 grid" run scenarios/collapse.toml --set time.end=1 --grid 2x2
+NPS=6 check "collapse to 0.5 s on a 3x2 grid" run scenarios/collapse.toml --set time.end=0.5 --grid 3x2
 # Checkpointed on 3 ranks at 0.5 s, resumed from the file on 2 ranks to 1 s: the straight run.
 ckpt=$(mktemp -d)
 "${mpirun[@]}" -np 3 "$bin" run scenarios/collapse.toml --set time.end=0.5 --checkpoint "$ckpt" >/dev/null
@@ -85,6 +91,8 @@ if [ -n "$dem2d" ]; then
     for np in 2 3; do
         same_folder "collapse to 0.3 s" "$np" "${run[@]}"
     done
+    # On a 2 × 2 grid of ranks (`[mpi] grid`).
+    same_folder "collapse to 0.3 s on a 2x2 grid" 4 "${run[@]}" --set 'mpi.grid=[2, 2]'
     # Pairs across a periodic seam (their last forces gathered for the outputs).
     same_folder "chute (periodic x) to 0.05 s" 2 run scenarios/chute.toml --set time.end=0.05 --quiet
     same_folder "Lees-Edwards shear to 0.02 s" 3 run scenarios/shear.toml --set time.end=0.02 --quiet

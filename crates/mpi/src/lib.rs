@@ -38,6 +38,7 @@
 
 pub mod codec;
 pub mod comm;
+pub mod cut;
 mod migrate;
 #[cfg(feature = "mpi")]
 pub mod mpi_comm;
@@ -45,6 +46,8 @@ pub mod stepper;
 
 use codec::{assemble, assemble_images, read_discs, write_disc, Reader, Records, Writer};
 use comm::Comm;
+pub use cut::Grid;
+use cut::{choose_cuts, choose_shape, part_of, Cuts};
 use dem2d_engine::broad_phase::CellLayout;
 use dem2d_engine::world::CHUNK_DISCS;
 use dem2d_engine::{Boundary, BroadPhase, DiscKind, EngineError, Params, Vec2, WallMotion, World};
@@ -60,10 +63,13 @@ pub struct Part<C: Comm> {
     gid: Vec<u64>,
     /// Whether this rank owns each local disc.
     owned: Vec<bool>,
-    /// The cell layout rows are counted in, and the first row of each rank (len size + 1).
+    /// The cell layout rows and columns are counted in, and the cut of its cells among the
+    /// ranks (slabs of rows, each cut into column blocks).
     layout: CellLayout,
-    cuts: Vec<usize>,
-    /// Ghost rows on either side of a slab.
+    cuts: Cuts,
+    /// How the cells are shared among the ranks (`[mpi] grid`).
+    grid: Grid,
+    /// Ghost rows (and columns) on either side of a rank's cells.
     band: usize,
     skin: f64,
     /// Whether the skin is the default, 0.2 R_max of the whole world (re-pinned at every
@@ -93,9 +99,11 @@ pub struct Part<C: Comm> {
     /// Every how many builds the slabs are cut anew (`[mpi] rebalance_every`; `None`: at the
     /// serial reorderings, [`Part::set_rebalance_every`]).
     rebalance_every: Option<u64>,
-    /// The height (m) of each rank's lower slab boundary when the slabs were last cut (rank
-    /// 0's unused): where a reordering that does not cut them anew puts them back.
+    /// The height (m) of each slab's lower boundary when the cells were last cut (slab 0's
+    /// unused), and per slab the abscissa (m) of each column block's left boundary and of
+    /// the slab's right end: where a reordering that does not cut them anew puts them back.
     cut_y: Vec<f64>,
+    cut_x: Vec<f64>,
     /// The gids of the local discs when `send` and `recv` were made: while the local discs
     /// start with them, the lists still say which ranks hold each disc (sinks renumber);
     /// `None` when the lists were dropped (the held discs numbered last).
@@ -236,40 +244,19 @@ struct Seams {
     needed: Vec<bool>,
 }
 
-/// The rank owning row `row`: the last r with cuts[r] ≤ row.
-fn owner_of(cuts: &[usize], row: usize) -> usize {
-    let r = cuts.partition_point(|&c| c <= row);
-    r.saturating_sub(1).min(cuts.len() - 2)
-}
-
-/// Slab boundaries over `counts` (discs per row) for `ranks` ranks: rank r starts at the first
-/// row where the running count reaches r/ranks of the total.
-fn choose_cuts(counts: &[f64], ranks: usize) -> Vec<usize> {
-    let total: f64 = counts.iter().sum();
-    let mut cuts = vec![0usize; ranks + 1];
-    cuts[ranks] = counts.len();
-    let mut run = 0.0;
-    let mut r = 1;
-    for (row, &c) in counts.iter().enumerate() {
-        while r < ranks && run >= total * r as f64 / ranks as f64 {
-            cuts[r] = row;
-            r += 1;
-        }
-        run += c;
-    }
-    while r < ranks {
-        cuts[r] = counts.len();
-        r += 1;
-    }
-    cuts
-}
-
 impl<C: Comm> Part<C> {
     /// Splits `full`, the whole world as every rank built it (from the scenario or a
     /// checkpoint, identically), keeping this rank's part; its external forces, if any, are
-    /// kept by every part ([`Part::set_external_forces_by_id`]). Fails on a world whose
-    /// positions are not finite, or whose part the engine refuses.
-    pub fn new(comm: C, mut full: World) -> Result<Self, PartError> {
+    /// kept by every part ([`Part::set_external_forces_by_id`]). The cells are shared by
+    /// [`Grid::Auto`]. Fails on a world whose positions are not finite, or whose part the
+    /// engine refuses.
+    pub fn new(comm: C, full: World) -> Result<Self, PartError> {
+        Self::with_grid(comm, full, Grid::Auto)
+    }
+
+    /// [`Part::new`] with the cells shared by `grid`; refused when a shape given does not
+    /// make the rank count or cuts the columns of a cell periodic in x.
+    pub fn with_grid(comm: C, mut full: World, grid: Grid) -> Result<Self, PartError> {
         let params = full.params().clone();
         let default_skin = matches!(params.broad_phase, BroadPhase::VerletCells { skin: None });
         let skin = full.make_part();
@@ -282,12 +269,8 @@ impl<C: Comm> Part<C> {
         let xb = full.build_positions().to_vec();
         let (lo, hi) = CellLayout::bounds(&xb);
         let layout = Self::layout_for(lo, hi, n, r_max, skin)?;
-        let mut counts = vec![0.0; layout.ny];
-        for x in &xb {
-            counts[layout.coords(*x).1] += 1.0;
-        }
-        let cuts = choose_cuts(&counts, comm.size());
         let size = comm.size();
+        let cuts = Cuts::slabs(vec![0, layout.ny], layout.nx);
         let boundary = full.boundary().copied();
         let servo: Vec<bool> = (full.walls().walls.iter())
             .map(|w| matches!(w.motion, WallMotion::Servo(_)))
@@ -306,6 +289,7 @@ impl<C: Comm> Part<C> {
             owned: vec![true; n],
             layout,
             cuts,
+            grid,
             band: 0,
             skin,
             default_skin,
@@ -320,10 +304,13 @@ impl<C: Comm> Part<C> {
             balance: Balance::Count,
             rebalance_every: None,
             cut_y: Vec::new(),
+            cut_x: Vec::new(),
             listed: None,
             step_since_cut: 0.0,
         };
-        part.cut_y = part.cut_heights();
+        // The first cut, by disc count: every rank counts every disc.
+        let every: Vec<(Vec2, f64)> = xb.iter().map(|&x| (x, 1.0)).collect();
+        part.cut_anew(&every, false)?;
         part.band = part.band_rows();
         // Every rank holds every disc: the ghost rows need no reduction.
         part.set_seams(xb.iter().copied(), false);
@@ -371,24 +358,83 @@ impl<C: Comm> Part<C> {
     /// The owner of a disc at `x`; `out` is set to the ranks that hold it (owner and ghosts),
     /// ascending.
     fn holders(&self, x: Vec2, out: &mut Vec<usize>) -> usize {
-        out.clear();
-        let row = self.layout.coords(x).1;
-        let owner = owner_of(&self.cuts, row);
-        let size = self.cuts.len() - 1;
+        let (col, row) = self.layout.coords(x);
         if self.seams.n > 0 {
-            let (g, n) = (self.seam_row(x), self.seams.n);
-            out.extend((0..size).filter(|&r| r == owner || self.seams.needed[r * n + g]));
+            out.clear();
+            let owner = self.cuts.owner(col, row);
+            let (g, n, band) = (self.seam_row(x), self.seams.n, self.band);
+            let size = self.comm.size();
+            out.extend((0..size).filter(|&r| {
+                r == owner || (self.seams.needed[r * n + g] && self.cuts.near_columns(r, col, band))
+            }));
             return owner;
         }
-        let (mut lo, mut hi) = (owner, owner);
-        while lo > 0 && row < self.cuts[lo] + self.band {
-            lo -= 1;
+        self.cuts.holders(col, row, self.band, out)
+    }
+
+    /// Cuts the cells anew: the shape by [`Part::grid`] for the present layout, the rows into
+    /// slabs of equal weight, then each slab's columns into blocks of equal weight, from
+    /// `discs` (position (m), weight) — those counted here; with `reduce` every rank's are
+    /// summed (a collective call). Refused when the shape asked for does not fit.
+    fn cut_anew(&mut self, discs: &[(Vec2, f64)], reduce: bool) -> Result<(), PartError> {
+        let (size, l) = (self.comm.size(), &self.layout);
+        let periodic_x = self.boundary.is_some_and(|b| b.px);
+        let current = (self.cut_y.len() == self.cuts.slab_count())
+            .then_some((self.cuts.columns, self.cuts.slab_count()));
+        let (columns, slabs) = choose_shape(self.grid, size, l.nx, l.ny, periodic_x, current)
+            .map_err(PartError::Unsupported)?;
+        let mut rows = vec![0.0; l.ny];
+        for &(x, w) in discs {
+            rows[l.coords(x).1] += w;
         }
-        while hi + 1 < size && row + self.band >= self.cuts[hi + 1] {
-            hi += 1;
+        if reduce {
+            self.comm.all_sum(&mut rows);
         }
-        out.extend(lo..=hi);
-        owner
+        let row_cuts = choose_cuts(&rows, slabs);
+        self.cuts = if columns == 1 {
+            Cuts::slabs(row_cuts, l.nx)
+        } else {
+            let nx = l.nx;
+            let mut cols = vec![0.0; slabs * nx];
+            for &(x, w) in discs {
+                let (c, r) = l.coords(x);
+                cols[part_of(&row_cuts, r) * nx + c] += w;
+            }
+            if reduce {
+                self.comm.all_sum(&mut cols);
+            }
+            let cuts = (0..slabs).flat_map(|s| choose_cuts(&cols[s * nx..(s + 1) * nx], columns));
+            Cuts {
+                columns,
+                cols: cuts.collect(),
+                rows: row_cuts,
+            }
+        };
+        self.cut_y = self.cut_heights();
+        self.cut_x = self.column_cut_abscissae();
+        Ok(())
+    }
+
+    /// After a new layout at a reordering that does not cut the cells anew: each slab and
+    /// block boundary at the row or column edge of the new layout nearest to where it was
+    /// last cut (not to the last edge: no drift).
+    fn keep_cuts_in_place(&mut self) {
+        let (new, (nx, ny)) = (&self.layout, (self.layout.nx, self.layout.ny));
+        let edge = |at: f64, origin: f64, n: usize| {
+            (((at - origin) / new.cell).round().max(0.0) as usize).min(n)
+        };
+        let slabs = self.cuts.slab_count();
+        for (c, &y) in self.cuts.rows[1..slabs].iter_mut().zip(&self.cut_y[1..]) {
+            *c = edge(y, new.origin.y, ny);
+        }
+        self.cuts.rows[slabs] = ny;
+        let w = self.cuts.columns + 1;
+        for s in 0..slabs {
+            for b in 1..w - 1 {
+                self.cuts.cols[s * w + b] = edge(self.cut_x[s * w + b], new.origin.x, nx);
+            }
+            self.cuts.cols[s * w + w - 1] = nx;
+        }
     }
 
     /// The row of [`Seams`] of a disc at `x` (m), brought back into the cell first.
@@ -420,7 +466,7 @@ impl<C: Comm> Part<C> {
         };
         let mut occupied = vec![0.0; size * n];
         for x in owned {
-            let owner = owner_of(&self.cuts, self.layout.coords(x).1);
+            let owner = self.cuts.owner_at(&self.layout, x);
             occupied[owner * n + self.seam_row(x)] = 1.0;
         }
         if reduce {
@@ -568,22 +614,42 @@ impl<C: Comm> Part<C> {
         self.rebalance_every = every;
     }
 
-    /// The slabs: the first cell row of each rank's slab, and one past the last row.
+    /// The slabs: the first cell row of each slab, and one past the last row (with one
+    /// column block per slab, a slab per rank).
     pub fn cuts(&self) -> &[usize] {
-        &self.cuts
+        &self.cuts.rows
     }
 
-    /// The side (m) of the cell rows the slabs are cut in.
+    /// The grid's shape: (column blocks per slab, slabs).
+    pub fn grid_shape(&self) -> (usize, usize) {
+        (self.cuts.columns, self.cuts.slab_count())
+    }
+
+    /// Per slab, the first cell column of each block and one past the last (slabs × (columns
+    /// + 1) entries; rank s × columns + b owns block b of slab s).
+    pub fn column_cuts(&self) -> &[usize] {
+        &self.cuts.cols
+    }
+
+    /// [`Part::column_cuts`] as abscissae (m) in the present cell layout.
+    pub fn column_cut_abscissae(&self) -> Vec<f64> {
+        let l = &self.layout;
+        (self.cuts.cols.iter())
+            .map(|&c| l.origin.x + c as f64 * l.cell)
+            .collect()
+    }
+
+    /// The side (m) of the cell rows (and columns) the cells are cut in.
     pub fn row_height(&self) -> f64 {
         self.layout.cell
     }
 
-    /// The height (m) of each rank's lower slab boundary (rank 0's: the bottom of the cell
+    /// The height (m) of each slab's lower boundary (slab 0's: the bottom of the cell
     /// layout).
     pub fn cut_heights(&self) -> Vec<f64> {
-        let (l, size) = (&self.layout, self.cuts.len() - 1);
-        (0..size)
-            .map(|r| l.origin.y + self.cuts[r] as f64 * l.cell)
+        let (l, rows) = (&self.layout, &self.cuts.rows);
+        (0..self.cuts.slab_count())
+            .map(|s| l.origin.y + rows[s] as f64 * l.cell)
             .collect()
     }
 
@@ -1002,7 +1068,7 @@ impl<C: Comm> Part<C> {
         let n = self.world.insert_from_sources(
             |marks| comm.all_max(marks),
             |x| {
-                let k = owner_of(cuts, layout.coords(x).1) == me;
+                let k = cuts.owner_at(layout, x) == me;
                 kept.push(k);
                 k
             },
@@ -1119,31 +1185,21 @@ impl<C: Comm> Part<C> {
             };
             self.layout = Self::layout_for(lo, hi, self.n_global, self.r_max, self.skin)?;
             if !recut {
-                // The slabs keep their place: each boundary at the row edge of the new layout
-                // nearest to its height at the last cut (not to the last row edge: no drift).
-                let (new, ny) = (&self.layout, self.layout.ny);
-                for (c, &y) in self.cuts[1..size].iter_mut().zip(&self.cut_y[1..]) {
-                    *c = (((y - new.origin.y) / new.cell).round().max(0.0) as usize).min(ny);
-                }
-                self.cuts[size] = ny;
+                self.keep_cuts_in_place();
             }
         }
         if recut {
-            let mut counts = vec![0.0; self.layout.ny];
-            for (i, x) in positions.iter().enumerate() {
-                if self.owned[i] {
-                    counts[self.layout.coords(*x).1] += self.weight(i);
-                }
-            }
+            let mut discs: Vec<(Vec2, f64)> = (positions.iter().enumerate())
+                .filter(|(i, _)| self.owned[*i])
+                .map(|(i, &x)| (x, self.weight(i)))
+                .collect();
             // Measured time per unit of modelled work (`Balance::Time`; 1 otherwise).
-            let factor = self.time_factor(counts.iter().sum());
+            let factor = self.time_factor(discs.iter().map(|d| d.1).sum());
             if factor != 1.0 {
-                counts.iter_mut().for_each(|c| *c *= factor);
+                discs.iter_mut().for_each(|d| d.1 *= factor);
             }
             self.step_since_cut = 0.0;
-            self.comm.all_sum(&mut counts);
-            self.cuts = choose_cuts(&counts, size);
-            self.cut_y = self.cut_heights();
+            self.cut_anew(&discs, true)?;
             self.timing.recuts += 1;
         }
         self.band = self.band_rows();
@@ -1239,25 +1295,34 @@ impl<C: Comm> Part<C> {
     }
 
     /// The serial reordering's numbers of this rank's owned discs, given their keys (held
-    /// last, cell, old gid) sorted (a collective call): a contiguous run of each of the two
-    /// ranges, free discs first, after those of the ranks before this one.
+    /// last, cell, old gid) sorted (a collective call). The serial order is free discs before
+    /// held ones, then by cell row, then along the row — through the column blocks of the
+    /// row's slab from left to right — then by old gid: so every rank counts its discs per
+    /// (held, row) in its block's place, one sum over the ranks gives each (held, row, block)
+    /// its count, and the counts before a rank's place are the number of its first disc there.
+    /// With slabs (one block per slab) a rank's discs are one run of each kind.
     fn number_owned(&self, mine: &[(bool, u64, u64)]) -> Vec<u64> {
-        let (me, size) = (self.comm.rank(), self.comm.size());
-        let held_here = mine.iter().filter(|k| k.0).count();
-        let mut counts = vec![0.0; 2 * size];
-        counts[2 * me] = (mine.len() - held_here) as f64;
-        counts[2 * me + 1] = held_here as f64;
+        let (columns, nx, ny) = (self.cuts.columns, self.layout.nx as u64, self.layout.ny);
+        let block = self.comm.rank() % columns;
+        let place = |k: &(bool, u64, u64)| {
+            let row = (k.1 / nx) as usize;
+            ((k.0 as usize) * ny + row) * columns + block
+        };
+        let mut counts = vec![0.0; 2 * ny * columns];
+        for k in mine {
+            counts[place(k)] += 1.0;
+        }
         self.comm.all_sum(&mut counts);
-        let free_total: f64 = (0..size).map(|r| counts[2 * r]).sum();
-        let free_before: f64 = (0..me).map(|r| counts[2 * r]).sum();
-        let held_before: f64 = (0..me).map(|r| counts[2 * r + 1]).sum();
-        let (mut next_free, mut next_held) =
-            (free_before as u64, (free_total + held_before) as u64);
+        // Exclusive prefix sums: the discs before each place.
+        let mut before = 0.0;
+        for c in &mut counts {
+            (*c, before) = (before, before + *c);
+        }
         (mine.iter())
             .map(|k| {
-                let slot = if k.0 { &mut next_held } else { &mut next_free };
-                *slot += 1;
-                *slot - 1
+                let slot = &mut counts[place(k)];
+                *slot += 1.0;
+                *slot as u64 - 1
             })
             .collect()
     }

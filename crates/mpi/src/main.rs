@@ -4,8 +4,9 @@
 //! ```text
 //! dem2d-mpi run SCENARIO [--set KEY=VALUE]… [--threads N] [--checkpoint DIR] [--from FILE]
 //! dem2d-mpi bench --case dense|settling|flowing|shear --particles N [--steps S] [--threads N]
-//! (either with --serial; either with --balance count|work|time and --rebalance-every N, for a run
-//! over `[mpi] balance` and `[mpi] rebalance_every`)
+//! (either with --serial; either with --balance count|work|time, --rebalance-every N and
+//! --grid auto|slabs|CxR, for a run over `[mpi] balance`, `[mpi] rebalance_every` and
+//! `[mpi] grid`)
 //! ```
 //!
 //! `--serial` runs the same steps on the undivided world without any decomposition: the
@@ -40,6 +41,7 @@ struct Args {
     serial: bool,
     balance: Option<dem2d_mpi::Balance>,
     rebalance_every: Option<u64>,
+    grid: Option<dem2d_mpi::Grid>,
 }
 
 fn parse() -> Result<Args, String> {
@@ -60,6 +62,7 @@ fn parse() -> Result<Args, String> {
         serial: false,
         balance: None,
         rebalance_every: None,
+        grid: None,
     };
     while let Some(x) = it.next() {
         let mut value = |what: &str| it.next().ok_or(format!("{x}: give {what}"));
@@ -99,6 +102,7 @@ fn parse() -> Result<Args, String> {
                     format!("--rebalance-every: {e}; give a whole number ≥ 0 (0: never)")
                 })?)
             }
+            "--grid" => a.grid = Some(value("auto, slabs or COLUMNSxROWS")?.parse()?),
             "--quiet" | "--force" => {}
             "--out" | "--resume" => {
                 return Err(format!(
@@ -183,10 +187,12 @@ fn finish<C: Comm>(
     // Every rank's phases (wall seconds over the timed steps), in one write so that the
     // ranks' lines do not interleave.
     let line = format!(
-        "dem2d-mpi: rank {} of {size}: engine steps {:.3} s, reductions {:.3} s (waiting \
-         included), ghost exchange {:.3} s, redistribution {:.3} s at {} rebuilds ({} disc \
-         records, {} cuts)\n",
+        "dem2d-mpi: rank {} of {size} ({}): {owned} discs owned, {} ghosts; engine steps {:.3} \
+         s, reductions {:.3} s (waiting included), ghost exchange {:.3} s, redistribution {:.3} \
+         s at {} rebuilds ({} disc records, {} cuts)\n",
         part.rank(),
+        grid_name(part.grid_shape()),
+        local - owned,
         t.step,
         t.reduce,
         t.ghosts,
@@ -205,6 +211,15 @@ fn finish<C: Comm>(
         report(&whole, steps, seconds, &how, ckpt)?;
     }
     Ok(())
+}
+
+/// A grid's shape as the report names it: "slabs" or "C×R grid".
+fn grid_name((columns, rows): (usize, usize)) -> String {
+    if columns == 1 {
+        format!("{rows} slabs")
+    } else {
+        format!("{columns}×{rows} grid")
+    }
 }
 
 /// The reference: the same steps on the undivided world, without any rank (`--serial`).
@@ -264,7 +279,8 @@ fn run<C: Comm>(comm: C, a: &Args) -> Result<(), Fail> {
     if a.serial {
         return serial(world, 0, steps, a.checkpoint.as_ref());
     }
-    let mut part = Part::new(comm, world).map_err(engine)?;
+    let grid = a.grid.unwrap_or(scenario.mpi_grid.into());
+    let mut part = Part::with_grid(comm, world, grid).map_err(engine)?;
     part.set_balance(a.balance.unwrap_or(scenario.mpi_balance.into()));
     part.set_rebalance_every(a.rebalance_every.or(scenario.mpi_rebalance_every));
     let started = Instant::now();
@@ -281,7 +297,7 @@ fn bench<C: Comm>(comm: C, a: &Args) -> Result<(), Fail> {
     if a.serial {
         return serial(world, 1, steps, None);
     }
-    let mut part = Part::new(comm, world).map_err(engine)?;
+    let mut part = Part::with_grid(comm, world, a.grid.unwrap_or_default()).map_err(engine)?;
     part.set_balance(a.balance.unwrap_or_default());
     part.set_rebalance_every(a.rebalance_every);
     // As `dem2d bench`: the first step (the first build) is not timed.

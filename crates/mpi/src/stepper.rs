@@ -80,7 +80,12 @@ impl<C: Comm> Distributed<C> {
         world: World,
         scenario: &dem2d_scenario::Scenario,
     ) -> Result<Self, Failure> {
-        let mut d = Self::new(comm, world)?;
+        let mut d = Self {
+            part: Part::with_grid(comm, world, scenario.mpi_grid.into()).map_err(part_failure)?,
+            whole: None,
+            whole_at: None,
+            pending: None,
+        };
         d.part.set_balance(scenario.mpi_balance.into());
         d.part.set_rebalance_every(scenario.mpi_rebalance_every);
         Ok(d)

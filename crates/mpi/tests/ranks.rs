@@ -5,7 +5,7 @@
 
 use dem2d_engine::{DiscInit, DiscKind, MassModel, Params, Rng, Vec2, Wall, World};
 use dem2d_mpi::comm::{Comm, ThreadComm};
-use dem2d_mpi::{Balance, Part};
+use dem2d_mpi::{Balance, Grid, Part};
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
@@ -17,11 +17,12 @@ fn split_run(
     make: impl Fn() -> World + Sync,
     check: impl Fn(u64, &Part<ThreadComm>) + Sync,
 ) -> World {
-    split_run_balanced(ranks, steps, Balance::Count, make, check)
+    split_run_balanced(Grid::Auto, ranks, steps, Balance::Count, make, check)
 }
 
-/// [`split_run`] with the slabs cut by `balance`.
+/// [`split_run`] with the cells shared by `grid` and cut by `balance`.
 fn split_run_balanced(
+    grid: Grid,
     ranks: usize,
     steps: u64,
     balance: Balance,
@@ -29,6 +30,7 @@ fn split_run_balanced(
     check: impl Fn(u64, &Part<ThreadComm>) + Sync,
 ) -> World {
     split_run_with(
+        grid,
         ranks,
         steps,
         |p| p.set_balance(balance),
@@ -38,9 +40,10 @@ fn split_run_balanced(
     )
 }
 
-/// [`split_run`] with `setup` applied to every rank's part after the split and
-/// `before(step, part)` on every rank before every step.
+/// [`split_run`] with the cells shared by `grid`, `setup` applied to every rank's part after
+/// the split and `before(step, part)` on every rank before every step.
 fn split_run_with(
+    grid: Grid,
     ranks: usize,
     steps: u64,
     setup: impl Fn(&mut Part<ThreadComm>) + Sync,
@@ -54,7 +57,7 @@ fn split_run_with(
             .map(|comm| {
                 let (make, before, check, setup) = (&make, &before, &check, &setup);
                 s.spawn(move || {
-                    let mut part = Part::new(comm, make()).expect("split");
+                    let mut part = Part::with_grid(comm, make(), grid).expect("split");
                     setup(&mut part);
                     for n in 0..steps {
                         before(n, &mut part);
@@ -156,7 +159,7 @@ fn work_balanced_slabs_keep_the_serial_bits_and_move_the_cut() {
     let reference = serial(steps, make);
     let owned = |balance| {
         let low = std::sync::Mutex::new(Vec::new());
-        let whole = split_run_balanced(2, steps, balance, make, |n, part| {
+        let whole = split_run_balanced(Grid::Slabs, 2, steps, balance, make, |n, part| {
             if part.rank() == 0 && n % 500 == 499 {
                 low.lock().unwrap().push(part.owned_count());
             }
@@ -196,7 +199,7 @@ fn time_balanced_slabs_give_the_slower_rank_less() {
                 p.charge_step_time(2e-3);
             }
         };
-        let whole = split_run_with(2, steps, setup, bed, slow, |n, part| {
+        let whole = split_run_with(Grid::Slabs, 2, steps, setup, bed, slow, |n, part| {
             if part.rank() == 0 && n % 500 == 499 {
                 low.lock().unwrap().push(part.owned_count());
             }
@@ -252,6 +255,7 @@ fn settling_cuts(every: Option<u64>, steps: u64) -> (World, CutLog) {
         }
     };
     let whole = split_run_with(
+        Grid::Slabs,
         2,
         steps,
         setup,
@@ -808,6 +812,7 @@ fn driven_contacts(part: &Part<ThreadComm>) -> usize {
 /// Returns the serial world and, per rank count, how many ranks owned touching contacts with
 /// driven discs at the end ([`driven_contacts`]).
 fn servo_plate_matches_serial(
+    grid: Grid,
     ranks: &[usize],
     steps: u64,
     make: impl Fn() -> World + Sync,
@@ -833,6 +838,7 @@ fn servo_plate_matches_serial(
             }
         };
         let whole = split_run_with(
+            grid,
             k,
             steps,
             |_| {},
@@ -868,7 +874,7 @@ fn servo_plate_matches_serial(
 #[test]
 fn rough_servo_plate_matches_serial() {
     let make = || scenario_world("plane_shear.toml", &["walls[0].motion.servo.pressure=1000"]);
-    let (reference, _) = servo_plate_matches_serial(&[2, 3, 4], 8000, make);
+    let (reference, _) = servo_plate_matches_serial(Grid::Auto, &[2, 3, 4], 8000, make);
     let carried = reference.driven_forces().0[0];
     assert_eq!(
         reference.walls().force[0],
@@ -898,7 +904,7 @@ fn rough_servo_piston_across_slabs_matches_serial() {
     let set = ["fills[0].region=[[0.012, 0.0], [0.2, 0.08]]"];
     let scenario = scenario_with("press.toml", piston, &set);
     let make = || dem2d_scenario::build_world(&scenario).expect("press with a piston");
-    let (reference, carrying) = servo_plate_matches_serial(&[2, 3, 4], 10_000, make);
+    let (reference, carrying) = servo_plate_matches_serial(Grid::Slabs, &[2, 3, 4], 10_000, make);
     let carried = reference.driven_forces().0[1];
     assert!(
         carried.x < -0.2,
@@ -967,7 +973,7 @@ fn held_discs_without_reordering_match_serial() {
         first.particles().kind[0].is_held(),
         "the plates come first in the file"
     );
-    let (reference, _) = servo_plate_matches_serial(&[2, 3], 1500, make);
+    let (reference, _) = servo_plate_matches_serial(Grid::Auto, &[2, 3], 1500, make);
     let n = reference.particles().len();
     assert!((reference.particles().kind[n - 80..].iter()).all(|k| k.is_held()));
 }
@@ -1028,7 +1034,15 @@ fn external_forces_match_serial() {
                 part.set_external_forces_by_id(f, t).expect("forces");
             }
         };
-        let whole = split_run_with(ranks, steps, |_| {}, make, change_forces, |_, _| {});
+        let whole = split_run_with(
+            Grid::Auto,
+            ranks,
+            steps,
+            |_| {},
+            make,
+            change_forces,
+            |_, _| {},
+        );
         assert_eq!(
             format!("{:016x}", whole.state_hash()),
             format!("{:016x}", reference.state_hash()),
@@ -1040,4 +1054,259 @@ fn external_forces_match_serial() {
             reference.external_forces_by_id()
         );
     }
+}
+
+/// A world's name, steps, maker, the grid it is cut by and the rank count.
+type Case = (&'static str, u64, fn() -> World, Grid, usize);
+
+/// A 2D grid of ranks: the tower (tall, so "auto" would cut slabs) on a 2 × 2 grid and the
+/// settling bed on 2 × 1 (two column blocks) and 2 × 2 give the serial state hash and builds,
+/// with contacts across the block boundaries; the grid's shape is the one asked for.
+#[test]
+fn grids_of_ranks_match_serial() {
+    let two_by_two = Grid::Shape {
+        columns: 2,
+        rows: 2,
+    };
+    let two_by_one = Grid::Shape {
+        columns: 2,
+        rows: 1,
+    };
+    let cases: [Case; 3] = [
+        ("tower", 10_000, collapse, two_by_two, 4),
+        ("bed", 15_000, bed, two_by_one, 2),
+        ("bed", 15_000, bed, two_by_two, 4),
+    ];
+    for (name, steps, make, grid, ranks) in cases {
+        let reference = serial(steps, make);
+        let across = AtomicUsize::new(0);
+        let Grid::Shape { columns, rows } = grid else {
+            unreachable!()
+        };
+        let whole = split_run_balanced(grid, ranks, steps, Balance::Count, make, |n, part| {
+            assert_eq!(part.grid_shape(), (columns, rows), "{name}");
+            if n % 100 == 99 {
+                across.fetch_max(part.boundary_contacts(), Relaxed);
+            }
+        });
+        assert_eq!(
+            format!("{:016x}", whole.state_hash()),
+            format!("{:016x}", reference.state_hash()),
+            "{name} on {grid}"
+        );
+        assert_eq!(whole.builds(), reference.builds(), "{name} on {grid}");
+        let across = across.into_inner();
+        assert!(across >= 15, "{name} on {grid}: {across} contacts across");
+    }
+}
+
+/// The hot gas on a staggered grid of 3 × 2 ranks (each slab's columns cut for its own discs)
+/// and on the 2 × 2 grid "auto" picks for its square box: every disc owned exactly once and
+/// the momentum's serial bits at every step, the serial hash at the end.
+#[test]
+fn hot_gas_on_grids_loses_and_duplicates_nothing() {
+    let steps = 600;
+    let mut w = gas();
+    let mut serial_p = Vec::new();
+    for _ in 0..steps {
+        w.step().expect("serial");
+        serial_p.push(momentum(&w));
+    }
+    let three_by_two = Grid::Shape {
+        columns: 3,
+        rows: 2,
+    };
+    for (grid, ranks, shape) in [(three_by_two, 6, (3, 2)), (Grid::Auto, 4, (2, 2))] {
+        let staggered = AtomicUsize::new(0);
+        let whole = split_run_balanced(grid, ranks, steps, Balance::Count, gas, |n, part| {
+            assert_eq!(part.grid_shape(), shape);
+            let c = part.column_cuts();
+            if shape.0 > 1 && c[1] != c[shape.0 + 2] {
+                staggered.fetch_add(1, Relaxed);
+            }
+            let total = owned_momentum(part, n);
+            if let Some(total) = total {
+                assert_eq!(
+                    total, serial_p[n as usize],
+                    "{grid}: step {n}: momentum bits"
+                );
+            }
+        });
+        assert_eq!(whole.state_hash(), w.state_hash(), "{grid}");
+        assert!(
+            staggered.into_inner() > 0,
+            "{grid}: the slabs' column cuts never differed"
+        );
+    }
+}
+
+/// On rank 0: the owned discs of every rank, checked to be each of the gas's discs exactly
+/// once at step `n`, and their momentum summed in the serial order (kg m/s); `None` on the
+/// other ranks. A collective call.
+fn owned_momentum(part: &Part<ThreadComm>, n: u64) -> Option<Vec2> {
+    let comm = part.comm();
+    let (gid, owned) = part.local_discs();
+    let p = part.world().particles();
+    let mut mine = Vec::new();
+    for i in (0..gid.len()).filter(|&i| owned[i]) {
+        let m = p.mass[i] * p.velocity[i];
+        for x in [gid[i] as f64, m.x, m.y] {
+            mine.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+    let mut send = vec![Vec::new(); comm.size()];
+    send[0] = mine;
+    let mut recv = vec![Vec::new(); comm.size()];
+    comm.exchange(&mut send, &mut recv);
+    if comm.rank() != 0 {
+        return None;
+    }
+    let mut all: Vec<(u64, Vec2)> = Vec::new();
+    for b in &recv {
+        let f: Vec<f64> = b
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+            .collect();
+        all.extend(
+            f.chunks_exact(3)
+                .map(|t| (t[0] as u64, Vec2::new(t[1], t[2]))),
+        );
+    }
+    all.sort_by_key(|e| e.0);
+    assert_eq!(all.len(), GAS_DISCS, "step {n}: discs owned");
+    assert!(
+        all.iter().enumerate().all(|(k, e)| e.0 == k as u64),
+        "step {n}: each serial index owned exactly once"
+    );
+    Some(all.iter().fold(Vec2::ZERO, |s, e| s + e.1))
+}
+
+/// What a grid saves: on the dense benchmark packing of 10 000 discs (a square) on 4 ranks,
+/// the ghosts summed over the ranks after the first step are fewer on 2 × 2 than on 4 slabs
+/// — three cuts of the width against two cuts of half of it each way, about 2/3 — with the
+/// serial hash on both.
+#[test]
+fn a_grid_holds_fewer_ghosts_than_slabs() {
+    let make = || dem2d_bench::build(dem2d_bench::Case::Dense, 10_000, 1, 1).expect("dense");
+    let steps = 50;
+    let reference = serial(steps, make);
+    let ghosts = |grid| {
+        let total = AtomicUsize::new(0);
+        let whole = split_run_balanced(grid, 4, steps, Balance::Count, make, |n, part| {
+            if n == 0 {
+                let local = part.world().particles().len();
+                total.fetch_add(local - part.owned_count(), Relaxed);
+            }
+        });
+        assert_eq!(whole.state_hash(), reference.state_hash(), "{grid}");
+        total.into_inner()
+    };
+    let (slabs, grid) = (ghosts(Grid::Slabs), ghosts(Grid::Auto));
+    println!("ghosts over 4 ranks: {slabs} on slabs, {grid} on 2 × 2");
+    assert!(
+        (grid as f64) < 0.8 * slabs as f64 && (grid as f64) > 0.5 * slabs as f64,
+        "2 × 2 should hold about 2/3 of the slabs' ghosts: {grid} against {slabs}"
+    );
+}
+
+/// Periodic in y only (the cooling gas with `domain.periodic = ["y"]` between two walls at
+/// x = 0 and x = 0.25 m): on a 2 × 2 grid the ranks at the y seam hold the discs across it
+/// within their columns, with the serial bits.
+#[test]
+fn a_grid_across_a_y_seam_matches_serial() {
+    let walls = "[[walls]]\nname = \"left\"\np = [0.0, 0.0]\nq = [0.0, 0.25]\n\
+                 material = \"grain\"\n[[walls]]\nname = \"right\"\np = [0.25, 0.25]\n\
+                 q = [0.25, 0.0]\nmaterial = \"grain\"\n";
+    let scenario = scenario_with("cooling.toml", walls, &["domain.periodic=[\"y\"]"]);
+    let make = || dem2d_scenario::build_world(&scenario).expect("cooling between walls");
+    let steps = 6000;
+    let reference = serial(steps, make);
+    let grid = Grid::Shape {
+        columns: 2,
+        rows: 2,
+    };
+    let seam = AtomicUsize::new(0);
+    let whole = split_run_balanced(grid, 4, steps, Balance::Count, make, |n, part| {
+        if n % 50 == 49 {
+            seam.fetch_max(part.seam_contacts().1, Relaxed);
+        }
+    });
+    assert_eq!(
+        format!("{:016x}", whole.state_hash()),
+        format!("{:016x}", reference.state_hash())
+    );
+    assert_eq!(whole.images().len(), reference.images().len());
+    assert!(
+        seam.into_inner() >= 1,
+        "no contact across the seam with a ghost"
+    );
+}
+
+/// `[mpi] rebalance_every = 0` on two column blocks: the block boundary stays within one cell
+/// column of its first abscissa through every reordering, with the serial bits.
+#[test]
+fn column_cuts_stay_put_with_rebalance_every_0() {
+    let steps = 8000;
+    let reference = serial(steps, bed);
+    let grid = Grid::Shape {
+        columns: 2,
+        rows: 1,
+    };
+    let (first, drift) = (std::sync::Mutex::new(None), std::sync::Mutex::new(0.0f64));
+    let whole = split_run_with(
+        grid,
+        2,
+        steps,
+        |p| p.set_rebalance_every(Some(0)),
+        bed,
+        |_, _| {},
+        |_, part| {
+            if part.rank() != 0 {
+                return;
+            }
+            let x = part.column_cut_abscissae()[1];
+            let x0 = *first.lock().unwrap().get_or_insert(x);
+            let mut d = drift.lock().unwrap();
+            *d = d.max((x - x0).abs() / part.row_height());
+        },
+    );
+    assert_eq!(whole.state_hash(), reference.state_hash());
+    let drift = drift.into_inner().unwrap();
+    assert!(drift <= 1.0, "the column cut drifted {drift} cells");
+}
+
+/// A shape that does not make the rank count, or cuts the columns of a cell periodic in x, is
+/// refused on every rank with the reason.
+#[test]
+fn a_grid_that_does_not_fit_is_refused() {
+    let refusal = |grid: Grid, ranks: usize, make: fn() -> World| {
+        std::thread::scope(|s| {
+            let handles: Vec<_> = (ThreadComm::group(ranks).into_iter())
+                .map(|comm| s.spawn(move || Part::with_grid(comm, make(), grid).err()))
+                .collect();
+            let errors: Vec<String> = (handles.into_iter())
+                .map(|h| h.join().unwrap().expect("refused").to_string())
+                .collect();
+            assert!(errors.windows(2).all(|w| w[0] == w[1]), "{errors:?}");
+            errors[0].clone()
+        })
+    };
+    let e = refusal(
+        Grid::Shape {
+            columns: 2,
+            rows: 2,
+        },
+        3,
+        bed,
+    );
+    assert!(e.contains("makes 4 ranks, but the run has 3"), "{e}");
+    let e = refusal(
+        Grid::Shape {
+            columns: 2,
+            rows: 1,
+        },
+        2,
+        || scenario_world("chute.toml", &[]),
+    );
+    assert!(e.contains("periodic in x"), "{e}");
 }

@@ -50,7 +50,7 @@ pub mod validate;
 pub use build::{build_world, resolved_toml};
 pub use error::{Origin, ScenarioError};
 pub use progress::SetupProgress;
-pub use schema::{MpiBalanceFile, ScenarioFile};
+pub use schema::{MpiBalanceFile, MpiGridFile, ScenarioFile};
 pub use validate::{
     read_final_state, FieldsSettings, FinalState, OutputSettings, Scenario, OVERLAP_TOLERANCE,
 };

@@ -424,6 +424,73 @@ pub struct MpiFile {
     /// never after the first cut). Default: at the serial run's reorderings by cell.
     #[serde(default, deserialize_with = "whole::opt_u64")]
     pub rebalance_every: Option<u64>,
+    /// How the ranks share the domain: `"auto"` (default: the grid of least ghost area),
+    /// `"slabs"` (whole cell rows) or `[columns, rows]` (a grid of that shape).
+    pub grid: Option<MpiGridFile>,
+}
+
+/// `[mpi] grid`: `"auto"`, `"slabs"` or `[columns, rows]` (whole numbers ≥ 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MpiGridFile {
+    /// The shape of least ghost area for the rank count.
+    #[default]
+    Auto,
+    /// Slabs of whole cell rows.
+    Slabs,
+    /// `[columns, rows]`.
+    Shape([u64; 2]),
+}
+
+impl Serialize for MpiGridFile {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            MpiGridFile::Auto => s.serialize_str("auto"),
+            MpiGridFile::Slabs => s.serialize_str("slabs"),
+            MpiGridFile::Shape(shape) => shape.serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for MpiGridFile {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::{self, SeqAccess, Visitor};
+        struct GridVisitor;
+        const EXPECTED: &str =
+            "\"auto\", \"slabs\" or [columns, rows] (two whole numbers ≥ 1, e.g. [2, 3])";
+        impl<'de> Visitor<'de> for GridVisitor {
+            type Value = MpiGridFile;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(EXPECTED)
+            }
+
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                match v {
+                    "auto" => Ok(MpiGridFile::Auto),
+                    "slabs" => Ok(MpiGridFile::Slabs),
+                    _ => Err(E::invalid_value(de::Unexpected::Str(v), &self)),
+                }
+            }
+
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+                let mut shape = [0u64; 2];
+                for (k, slot) in shape.iter_mut().enumerate() {
+                    let v: i64 = seq
+                        .next_element()?
+                        .ok_or_else(|| de::Error::invalid_length(k, &self))?;
+                    if v < 1 {
+                        return Err(de::Error::invalid_value(de::Unexpected::Signed(v), &self));
+                    }
+                    *slot = v as u64;
+                }
+                if seq.next_element::<de::IgnoredAny>()?.is_some() {
+                    return Err(de::Error::invalid_length(3, &self));
+                }
+                Ok(MpiGridFile::Shape(shape))
+            }
+        }
+        d.deserialize_any(GridVisitor)
+    }
 }
 
 /// `[mpi] balance`.

@@ -132,6 +132,8 @@ pub struct Scenario {
     /// (`[mpi] rebalance_every`; 0 never after the first cut; `None`: at the serial run's
     /// reorderings by cell).
     pub mpi_rebalance_every: Option<u64>,
+    /// How a run under `mpirun` shares the domain among the ranks (`[mpi] grid`).
+    pub mpi_grid: MpiGridFile,
     /// The file with every default filled in (what `run.toml` holds).
     pub resolved: ScenarioFile,
     pub(crate) ctx: Context,
@@ -1625,9 +1627,11 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
     drop(v);
     let mpi_balance = raw.mpi.as_ref().and_then(|m| m.balance).unwrap_or_default();
     let mpi_rebalance_every = raw.mpi.as_ref().and_then(|m| m.rebalance_every);
+    let mpi_grid = raw.mpi.as_ref().and_then(|m| m.grid).unwrap_or_default();
     res.mpi = Some(MpiFile {
         balance: Some(mpi_balance),
         rebalance_every: mpi_rebalance_every,
+        grid: Some(mpi_grid),
     });
     Ok(Scenario {
         params,
@@ -1649,6 +1653,7 @@ pub fn validate(raw: &ScenarioFile, ctx: Context) -> Result<Scenario, ScenarioEr
         fields,
         mpi_balance,
         mpi_rebalance_every,
+        mpi_grid,
         resolved: res,
         ctx,
     })

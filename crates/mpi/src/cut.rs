@@ -1,0 +1,402 @@
+//! Which rank owns which cells: the serial run's cell rows cut into slabs, and each slab's
+//! columns cut into blocks — a grid of `columns × rows` ranks whose blocks need not line up
+//! from one slab to the next (each slab's columns are cut for its own discs). Rank
+//! `s × columns + b` owns block `b` of slab `s`, so the ranks are numbered as the serial cell
+//! order visits their cells: rows first, then columns within a row. A rank holds, besides the
+//! discs it owns, every disc within `band` cells (rows and columns) of one of its cells.
+
+use dem2d_engine::broad_phase::CellLayout;
+use dem2d_engine::Vec2;
+
+/// How the ranks share the domain (`[mpi] grid`). The results are the serial run's bits
+/// whatever the shape: only which rank computes what changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Grid {
+    /// The shape of least ghost area among the factorisations `columns × rows` of the rank
+    /// count (the cells within the ghost band of a cut, [`ghost_area`]), chosen anew whenever
+    /// the domain is cut anew, with hysteresis (a shape is kept until another needs less than
+    /// 80 % of its ghost area); ties go to fewer columns. Slabs in a cell periodic in x.
+    #[default]
+    Auto,
+    /// Slabs of whole cell rows: one column block per slab.
+    Slabs,
+    /// `columns` blocks in each of `rows` slabs; `columns × rows` must be the rank count.
+    Shape {
+        /// Column blocks per slab (≥ 1).
+        columns: usize,
+        /// Slabs of cell rows (≥ 1).
+        rows: usize,
+    },
+}
+
+impl std::fmt::Display for Grid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Grid::Auto => write!(f, "\"auto\""),
+            Grid::Slabs => write!(f, "\"slabs\""),
+            Grid::Shape { columns, rows } => write!(f, "[{columns}, {rows}]"),
+        }
+    }
+}
+
+impl std::str::FromStr for Grid {
+    type Err = String;
+
+    /// `auto`, `slabs` or `CxR` (columns × rows, e.g. `2x3`), as command lines give it.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("grid '{s}': give auto, slabs or COLUMNSxROWS (e.g. 2x2)");
+        match s {
+            "auto" => Ok(Grid::Auto),
+            "slabs" => Ok(Grid::Slabs),
+            _ => {
+                let (c, r) = s.split_once('x').ok_or_else(bad)?;
+                let whole = |v: &str| v.parse::<usize>().ok().filter(|&n| n >= 1);
+                match (whole(c), whole(r)) {
+                    (Some(columns), Some(rows)) => Ok(Grid::Shape { columns, rows }),
+                    _ => Err(bad()),
+                }
+            }
+        }
+    }
+}
+
+impl From<dem2d_scenario::MpiGridFile> for Grid {
+    fn from(g: dem2d_scenario::MpiGridFile) -> Self {
+        match g {
+            dem2d_scenario::MpiGridFile::Auto => Grid::Auto,
+            dem2d_scenario::MpiGridFile::Slabs => Grid::Slabs,
+            dem2d_scenario::MpiGridFile::Shape([columns, rows]) => Grid::Shape {
+                columns: columns as usize,
+                rows: rows as usize,
+            },
+        }
+    }
+}
+
+/// The cells within the ghost band of every cut of a `columns × rows` grid over `nx × ny`
+/// cells, per band width: (columns − 1) cuts of height ny and (rows − 1) of width nx.
+pub fn ghost_area(columns: usize, rows: usize, nx: usize, ny: usize) -> usize {
+    (columns - 1) * ny + (rows - 1) * nx
+}
+
+/// The grid's shape (columns, rows) for `size` ranks over `nx × ny` cells, given the one in use
+/// (`current`, for [`Grid::Auto`]'s hysteresis); refused with the reason when `grid` names a
+/// shape that does not make `size` ranks or cuts the columns of a cell periodic in x.
+pub fn choose_shape(
+    grid: Grid,
+    size: usize,
+    nx: usize,
+    ny: usize,
+    periodic_x: bool,
+    current: Option<(usize, usize)>,
+) -> Result<(usize, usize), String> {
+    match grid {
+        Grid::Slabs => Ok((1, size)),
+        Grid::Shape { columns, rows } => {
+            if columns == 0 || rows == 0 || columns * rows != size {
+                return Err(format!(
+                    "[mpi] grid = [{columns}, {rows}] makes {} ranks, but the run has {size}: \
+                     give [columns, rows] with columns × rows = {size}, \"slabs\" or \"auto\"",
+                    columns * rows
+                ));
+            }
+            if periodic_x && columns > 1 {
+                return Err(format!(
+                    "[mpi] grid = [{columns}, {rows}]: a cell periodic in x is not cut into \
+                     columns (each rank finds the images across the x seam in its own rows); \
+                     give [1, {size}], \"slabs\" or \"auto\""
+                ));
+            }
+            Ok((columns, rows))
+        }
+        Grid::Auto if periodic_x => Ok((1, size)),
+        Grid::Auto => {
+            let best = (1..=size)
+                .filter(|c| size.is_multiple_of(*c))
+                .map(|c| (c, size / c))
+                .min_by_key(|&(c, r)| (ghost_area(c, r, nx, ny), c))
+                .unwrap_or((1, size));
+            Ok(match current {
+                Some((c, r))
+                    if c * r == size
+                        && 5 * ghost_area(best.0, best.1, nx, ny)
+                            >= 4 * ghost_area(c, r, nx, ny) =>
+                {
+                    (c, r)
+                }
+                _ => best,
+            })
+        }
+    }
+}
+
+/// Boundaries over `counts` (weight per row or column) for `parts` parts: part p starts at the
+/// first index where the running weight reaches p/parts of the total.
+pub fn choose_cuts(counts: &[f64], parts: usize) -> Vec<usize> {
+    let total: f64 = counts.iter().sum();
+    let mut cuts = vec![0usize; parts + 1];
+    cuts[parts] = counts.len();
+    let mut run = 0.0;
+    let mut r = 1;
+    for (row, &c) in counts.iter().enumerate() {
+        while r < parts && run >= total * r as f64 / parts as f64 {
+            cuts[r] = row;
+            r += 1;
+        }
+        run += c;
+    }
+    while r < parts {
+        cuts[r] = counts.len();
+        r += 1;
+    }
+    cuts
+}
+
+/// The part holding index `i` of cuts `cuts` (first index of each part, and one past the last):
+/// the last p with cuts[p] ≤ i.
+pub fn part_of(cuts: &[usize], i: usize) -> usize {
+    let p = cuts.partition_point(|&c| c <= i);
+    p.saturating_sub(1).min(cuts.len() - 2)
+}
+
+/// The cut of the cells among the ranks.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Cuts {
+    /// Column blocks per slab.
+    pub columns: usize,
+    /// The first cell row of each slab, and one past the last (slabs + 1 entries).
+    pub rows: Vec<usize>,
+    /// Per slab, the first cell column of each block and one past the last (slabs × (columns +
+    /// 1) entries).
+    pub cols: Vec<usize>,
+}
+
+impl Cuts {
+    /// Slabs of `rows` (first row of each, and one past the last) spanning `nx` columns.
+    pub fn slabs(rows: Vec<usize>, nx: usize) -> Self {
+        let cols = (0..rows.len() - 1).flat_map(|_| [0, nx]).collect();
+        Cuts {
+            columns: 1,
+            rows,
+            cols,
+        }
+    }
+
+    /// The number of slabs.
+    pub fn slab_count(&self) -> usize {
+        self.rows.len() - 1
+    }
+
+    /// Slab `s`'s column boundaries (columns + 1 entries).
+    pub fn block_cols(&self, s: usize) -> &[usize] {
+        let w = self.columns + 1;
+        &self.cols[s * w..(s + 1) * w]
+    }
+
+    /// The rank owning the cell at (`col`, `row`).
+    pub fn owner(&self, col: usize, row: usize) -> usize {
+        let s = part_of(&self.rows, row);
+        s * self.columns + part_of(self.block_cols(s), col)
+    }
+
+    /// The rank owning the cell of `x` (m) in `layout`.
+    pub fn owner_at(&self, layout: &CellLayout, x: Vec2) -> usize {
+        let (col, row) = layout.coords(x);
+        self.owner(col, row)
+    }
+
+    /// Whether rank `r`'s columns come within `band` columns of `col` (one with no column
+    /// never does).
+    pub fn near_columns(&self, r: usize, col: usize, band: usize) -> bool {
+        let cc = self.block_cols(r / self.columns);
+        let (lo, hi) = (cc[r % self.columns], cc[r % self.columns + 1]);
+        lo < hi && lo <= col + band && col < hi + band
+    }
+
+    /// The owner of the cell at (`col`, `row`); `out` is set to the ranks holding its discs,
+    /// ascending: the owner and every rank with a cell within `band` rows and `band` columns
+    /// of it. Along the rows, the slabs within the band are those of the serial slabs' walk
+    /// (an empty slab between two within reach is counted too).
+    pub fn holders(&self, col: usize, row: usize, band: usize, out: &mut Vec<usize>) -> usize {
+        out.clear();
+        let s = part_of(&self.rows, row);
+        let owner = s * self.columns + part_of(self.block_cols(s), col);
+        let (mut lo, mut hi) = (s, s);
+        while lo > 0 && row < self.rows[lo] + band {
+            lo -= 1;
+        }
+        while hi + 1 < self.slab_count() && row + band >= self.rows[hi + 1] {
+            hi += 1;
+        }
+        for t in lo..=hi {
+            let base = t * self.columns;
+            if self.columns == 1 {
+                out.push(base);
+                continue;
+            }
+            let cc = self.block_cols(t);
+            let first = part_of(cc, col.saturating_sub(band));
+            let last = part_of(cc, col + band);
+            out.extend(
+                (first..=last)
+                    .map(|b| base + b)
+                    .filter(|&r| r == owner || self.near_columns(r, col, band)),
+            );
+        }
+        owner
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 2 × 2 grid over 10 × 10 cells whose slabs meet at row 5 and whose blocks meet at
+    /// column 4 below and 6 above.
+    fn two_by_two() -> Cuts {
+        Cuts {
+            columns: 2,
+            rows: vec![0, 5, 10],
+            cols: vec![0, 4, 10, 0, 6, 10],
+        }
+    }
+
+    #[test]
+    fn owners_follow_rows_then_columns() {
+        let c = two_by_two();
+        assert_eq!(c.owner(0, 0), 0);
+        assert_eq!(c.owner(3, 4), 0);
+        assert_eq!(c.owner(4, 4), 1);
+        assert_eq!(c.owner(5, 5), 2);
+        assert_eq!(c.owner(6, 5), 3);
+        assert_eq!(c.owner(9, 9), 3);
+    }
+
+    /// A cell at a corner is held by the blocks around it within the band (the upper slab's
+    /// column cut lies two columns to the right of the lower one's); one a band away from
+    /// every cut only by its owner; one beside a column cut by the two blocks of its slab.
+    #[test]
+    fn a_corner_cell_is_held_by_every_block_around_it() {
+        let (c, mut out) = (two_by_two(), Vec::new());
+        assert_eq!(c.holders(4, 4, 1, &mut out), 1);
+        assert_eq!(out, vec![0, 1, 2]);
+        assert_eq!(c.holders(5, 4, 1, &mut out), 1);
+        assert_eq!(out, vec![1, 2, 3]);
+        assert_eq!(c.holders(4, 4, 2, &mut out), 1);
+        assert_eq!(out, vec![0, 1, 2, 3]);
+        assert_eq!(c.holders(1, 1, 1, &mut out), 0);
+        assert_eq!(out, vec![0]);
+        // Row 8, column 6: rank 3's; rank 2's columns end at 5, one column away.
+        assert_eq!(c.holders(6, 8, 1, &mut out), 3);
+        assert_eq!(out, vec![2, 3]);
+        // Row 6, column 8: two rows from the lower slab with a band of 1, but not with 2.
+        assert_eq!(c.holders(8, 6, 1, &mut out), 3);
+        assert_eq!(out, vec![3]);
+        assert_eq!(c.holders(8, 6, 2, &mut out), 3);
+        assert_eq!(out, vec![1, 3]);
+    }
+
+    /// Slabs hold as the slab walk did: the slabs within `band` rows, every one of them whole.
+    #[test]
+    fn slabs_hold_whole_rows() {
+        let (c, mut out) = (Cuts::slabs(vec![0, 3, 6, 9], 7), Vec::new());
+        assert_eq!(c.holders(6, 3, 1, &mut out), 1);
+        assert_eq!(out, vec![0, 1]);
+        assert_eq!(c.holders(0, 4, 2, &mut out), 1);
+        assert_eq!(out, vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn the_automatic_shape_has_the_least_ghost_area() {
+        // A square of cells: 2 ranks tie (slabs), 4 make 2 × 2, 6 make 2 × 3.
+        assert_eq!(
+            choose_shape(Grid::Auto, 2, 100, 100, false, None),
+            Ok((1, 2))
+        );
+        assert_eq!(
+            choose_shape(Grid::Auto, 4, 100, 100, false, None),
+            Ok((2, 2))
+        );
+        assert_eq!(
+            choose_shape(Grid::Auto, 6, 100, 100, false, None),
+            Ok((2, 3))
+        );
+        // A wide bed: columns; a tall tower: slabs; periodic in x: slabs.
+        assert_eq!(
+            choose_shape(Grid::Auto, 4, 400, 50, false, None),
+            Ok((4, 1))
+        );
+        assert_eq!(
+            choose_shape(Grid::Auto, 4, 30, 400, false, None),
+            Ok((1, 4))
+        );
+        assert_eq!(choose_shape(Grid::Auto, 4, 400, 50, true, None), Ok((1, 4)));
+        // Hysteresis: 2 × 2 kept over 4 × 1 until 4 × 1 needs under 80 % of its area.
+        let kept = Some((2, 2));
+        assert_eq!(
+            choose_shape(Grid::Auto, 4, 110, 100, false, kept),
+            Ok((2, 2))
+        );
+        assert_eq!(
+            choose_shape(Grid::Auto, 4, 400, 50, false, kept),
+            Ok((4, 1))
+        );
+    }
+
+    #[test]
+    fn command_lines_name_a_grid() {
+        assert_eq!("auto".parse(), Ok(Grid::Auto));
+        assert_eq!("slabs".parse(), Ok(Grid::Slabs));
+        let shape = Grid::Shape {
+            columns: 2,
+            rows: 3,
+        };
+        assert_eq!("2x3".parse(), Ok(shape));
+        for bad in ["2x0", "2", "x3", "2x3x4", "tiles"] {
+            assert!(
+                bad.parse::<Grid>().unwrap_err().contains("COLUMNSxROWS"),
+                "{bad}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_shape_that_does_not_fit_is_refused() {
+        let e = choose_shape(
+            Grid::Shape {
+                columns: 2,
+                rows: 3,
+            },
+            4,
+            9,
+            9,
+            false,
+            None,
+        );
+        assert!(e.unwrap_err().contains("makes 6 ranks, but the run has 4"));
+        let e = choose_shape(
+            Grid::Shape {
+                columns: 2,
+                rows: 2,
+            },
+            4,
+            9,
+            9,
+            true,
+            None,
+        );
+        assert!(e.unwrap_err().contains("periodic in x"));
+        let ok = choose_shape(
+            Grid::Shape {
+                columns: 1,
+                rows: 4,
+            },
+            4,
+            9,
+            9,
+            true,
+            None,
+        );
+        assert_eq!(ok, Ok((1, 4)));
+    }
+}
