@@ -3,7 +3,8 @@
 //! from one slab to the next (each slab's columns are cut for its own discs). Rank
 //! `s × columns + b` owns block `b` of slab `s`, so the ranks are numbered as the serial cell
 //! order visits their cells: rows first, then columns within a row. A rank holds, besides the
-//! discs it owns, every disc within `band` cells (rows and columns) of one of its cells.
+//! discs it owns, every disc within `band` cells (rows and columns) of one of its cells —
+//! counted across the x seam too in a cell periodic in x ([`XSeam`]).
 
 use dem2d_engine::broad_phase::CellLayout;
 use dem2d_engine::Vec2;
@@ -15,7 +16,7 @@ pub enum Grid {
     /// The shape of least ghost area among the factorisations `columns × rows` of the rank
     /// count (the cells within the ghost band of a cut, [`ghost_area`]), chosen anew whenever
     /// the domain is cut anew, with hysteresis (a shape is kept until another needs less than
-    /// 80 % of its ghost area); ties go to fewer columns. Slabs in a cell periodic in x.
+    /// 80 % of its ghost area); ties go to fewer columns. Slabs in a Lees–Edwards cell.
     #[default]
     Auto,
     /// Slabs of whole cell rows: one column block per slab.
@@ -81,13 +82,13 @@ pub fn ghost_area(columns: usize, rows: usize, nx: usize, ny: usize) -> usize {
 
 /// The grid's shape (columns, rows) for `size` ranks over `nx × ny` cells, given the one in use
 /// (`current`, for [`Grid::Auto`]'s hysteresis); refused with the reason when `grid` names a
-/// shape that does not make `size` ranks or cuts the columns of a cell periodic in x.
+/// shape that does not make `size` ranks or cuts the columns of a sheared (Lees–Edwards) cell.
 pub fn choose_shape(
     grid: Grid,
     size: usize,
     nx: usize,
     ny: usize,
-    periodic_x: bool,
+    sheared: bool,
     current: Option<(usize, usize)>,
 ) -> Result<(usize, usize), String> {
     match grid {
@@ -100,16 +101,16 @@ pub fn choose_shape(
                     columns * rows
                 ));
             }
-            if periodic_x && columns > 1 {
+            if sheared && columns > 1 {
                 return Err(format!(
-                    "[mpi] grid = [{columns}, {rows}]: a cell periodic in x is not cut into \
-                     columns (each rank finds the images across the x seam in its own rows); \
-                     give [1, {size}], \"slabs\" or \"auto\""
+                    "[mpi] grid = [{columns}, {rows}]: a Lees–Edwards cell is not cut into \
+                     columns (the images across its y seam move along x with the shear); give \
+                     [1, {size}], \"slabs\" or \"auto\""
                 ));
             }
             Ok((columns, rows))
         }
-        Grid::Auto if periodic_x => Ok((1, size)),
+        Grid::Auto if sheared => Ok((1, size)),
         Grid::Auto => {
             let best = (1..=size)
                 .filter(|c| size.is_multiple_of(*c))
@@ -157,6 +158,20 @@ pub fn choose_cuts(counts: &[f64], parts: usize) -> Vec<usize> {
 pub fn part_of(cuts: &[usize], i: usize) -> usize {
     let p = cuts.partition_point(|&c| c <= i);
     p.saturating_sub(1).min(cuts.len() - 2)
+}
+
+/// A cell periodic in x, in the column units of the cell layout (the layout's cell side):
+/// where the cell starts (from the layout's origin), its length, and how far beyond it a disc
+/// may stand between builds (the builds bring every disc back into the cell).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct XSeam {
+    /// The cell's lower end, (lo.x − origin.x) / C.
+    pub lo: f64,
+    /// The cell's length L_x / C.
+    pub length: f64,
+    /// How far a disc may be outside the cell (in columns): the skin, twice the most a disc
+    /// moves between builds.
+    pub margin: f64,
 }
 
 /// The cut of the cells among the ranks.
@@ -213,11 +228,55 @@ impl Cuts {
         lo < hi && lo <= col + band && col < hi + band
     }
 
+    /// With x periodic: whether a disc at column coordinate `u` ((x − origin.x) / C, not
+    /// clamped) comes within `band` columns of rank `r`'s discs across the x seam, its image
+    /// at u ± L_x/C against the rank's columns — the edge blocks reaching to the ends of the
+    /// cell (the layout clamps the discs beyond it into them) and `seam.margin` beyond.
+    pub fn near_across(&self, r: usize, u: f64, band: usize, seam: &XSeam) -> bool {
+        let (cc, b) = (self.block_cols(r / self.columns), r % self.columns);
+        let (lo, hi) = (cc[b], cc[b + 1]);
+        if lo >= hi {
+            return false;
+        }
+        let a = if lo == 0 {
+            f64::NEG_INFINITY
+        } else {
+            lo as f64
+        };
+        let z = if hi == cc[self.columns] {
+            f64::INFINITY
+        } else {
+            hi as f64
+        };
+        let (a, z) = (
+            a.max(seam.lo - seam.margin),
+            z.min(seam.lo + seam.length + seam.margin),
+        );
+        [u - seam.length, u + seam.length]
+            .iter()
+            .any(|&v| (a - v).max(v - z) < band as f64)
+    }
+
+    /// Whether rank `r` holds a disc of column `col` (at column coordinate `u` across an x
+    /// seam, if any, [`Cuts::near_across`]) by its columns.
+    pub fn near(&self, r: usize, col: usize, band: usize, across: Option<(f64, &XSeam)>) -> bool {
+        self.near_columns(r, col, band)
+            || across.is_some_and(|(u, seam)| self.near_across(r, u, band, seam))
+    }
+
     /// The owner of the cell at (`col`, `row`); `out` is set to the ranks holding its discs,
     /// ascending: the owner and every rank with a cell within `band` rows and `band` columns
-    /// of it. Along the rows, the slabs within the band are those of the serial slabs' walk
+    /// of it (with `across`, the disc's column coordinate and the x seam, counted across it
+    /// too). Along the rows, the slabs within the band are those of the serial slabs' walk
     /// (an empty slab between two within reach is counted too).
-    pub fn holders(&self, col: usize, row: usize, band: usize, out: &mut Vec<usize>) -> usize {
+    pub fn holders(
+        &self,
+        col: usize,
+        row: usize,
+        band: usize,
+        across: Option<(f64, &XSeam)>,
+        out: &mut Vec<usize>,
+    ) -> usize {
         out.clear();
         let s = part_of(&self.rows, row);
         let owner = s * self.columns + part_of(self.block_cols(s), col);
@@ -235,12 +294,17 @@ impl Cuts {
                 continue;
             }
             let cc = self.block_cols(t);
-            let first = part_of(cc, col.saturating_sub(band));
-            let last = part_of(cc, col + band);
+            let (first, last) = match across {
+                Some(_) => (0, self.columns - 1),
+                None => (
+                    part_of(cc, col.saturating_sub(band)),
+                    part_of(cc, col + band),
+                ),
+            };
             out.extend(
                 (first..=last)
                     .map(|b| base + b)
-                    .filter(|&r| r == owner || self.near_columns(r, col, band)),
+                    .filter(|&r| r == owner || self.near(r, col, band, across)),
             );
         }
         owner
@@ -278,21 +342,21 @@ mod tests {
     #[test]
     fn a_corner_cell_is_held_by_every_block_around_it() {
         let (c, mut out) = (two_by_two(), Vec::new());
-        assert_eq!(c.holders(4, 4, 1, &mut out), 1);
+        assert_eq!(c.holders(4, 4, 1, None, &mut out), 1);
         assert_eq!(out, vec![0, 1, 2]);
-        assert_eq!(c.holders(5, 4, 1, &mut out), 1);
+        assert_eq!(c.holders(5, 4, 1, None, &mut out), 1);
         assert_eq!(out, vec![1, 2, 3]);
-        assert_eq!(c.holders(4, 4, 2, &mut out), 1);
+        assert_eq!(c.holders(4, 4, 2, None, &mut out), 1);
         assert_eq!(out, vec![0, 1, 2, 3]);
-        assert_eq!(c.holders(1, 1, 1, &mut out), 0);
+        assert_eq!(c.holders(1, 1, 1, None, &mut out), 0);
         assert_eq!(out, vec![0]);
         // Row 8, column 6: rank 3's; rank 2's columns end at 5, one column away.
-        assert_eq!(c.holders(6, 8, 1, &mut out), 3);
+        assert_eq!(c.holders(6, 8, 1, None, &mut out), 3);
         assert_eq!(out, vec![2, 3]);
         // Row 6, column 8: two rows from the lower slab with a band of 1, but not with 2.
-        assert_eq!(c.holders(8, 6, 1, &mut out), 3);
+        assert_eq!(c.holders(8, 6, 1, None, &mut out), 3);
         assert_eq!(out, vec![3]);
-        assert_eq!(c.holders(8, 6, 2, &mut out), 3);
+        assert_eq!(c.holders(8, 6, 2, None, &mut out), 3);
         assert_eq!(out, vec![1, 3]);
     }
 
@@ -300,9 +364,9 @@ mod tests {
     #[test]
     fn slabs_hold_whole_rows() {
         let (c, mut out) = (Cuts::slabs(vec![0, 3, 6, 9], 7), Vec::new());
-        assert_eq!(c.holders(6, 3, 1, &mut out), 1);
+        assert_eq!(c.holders(6, 3, 1, None, &mut out), 1);
         assert_eq!(out, vec![0, 1]);
-        assert_eq!(c.holders(0, 4, 2, &mut out), 1);
+        assert_eq!(c.holders(0, 4, 2, None, &mut out), 1);
         assert_eq!(out, vec![0, 1, 2]);
     }
 
@@ -321,7 +385,7 @@ mod tests {
             choose_shape(Grid::Auto, 6, 100, 100, false, None),
             Ok((2, 3))
         );
-        // A wide bed: columns; a tall tower: slabs; periodic in x: slabs.
+        // A wide bed: columns; a tall tower: slabs; a Lees–Edwards cell: slabs.
         assert_eq!(
             choose_shape(Grid::Auto, 4, 400, 50, false, None),
             Ok((4, 1))
@@ -341,6 +405,41 @@ mod tests {
             choose_shape(Grid::Auto, 4, 400, 50, false, kept),
             Ok((4, 1))
         );
+    }
+
+    /// Across the x seam of a cell 10 columns long starting at the layout's origin: a disc in
+    /// column 9 is held by the block of columns 0–3 (its image at −0.5 is within a column of
+    /// it) but a disc in column 5 is not; the layout's edge blocks reach to the cell's ends.
+    #[test]
+    fn the_x_seam_is_crossed_by_the_band() {
+        let c = Cuts {
+            columns: 3,
+            rows: vec![0, 10],
+            cols: vec![0, 4, 7, 10],
+        };
+        let seam = XSeam {
+            lo: 0.0,
+            length: 10.0,
+            margin: 0.2,
+        };
+        let mut out = Vec::new();
+        assert_eq!(c.holders(9, 0, 1, Some((9.5, &seam)), &mut out), 2);
+        assert_eq!(out, vec![0, 2]);
+        assert_eq!(c.holders(5, 0, 1, Some((5.5, &seam)), &mut out), 1);
+        assert_eq!(out, vec![1]);
+        assert_eq!(c.holders(0, 0, 1, Some((0.1, &seam)), &mut out), 0);
+        assert_eq!(out, vec![0, 2]);
+        // A layout narrower than the cell (the cell runs from −2 to 12 columns): a disc at
+        // 11.5, clamped into column 9, is within a column of the cell's start across the seam.
+        let wide = XSeam {
+            lo: -2.0,
+            length: 14.0,
+            margin: 0.2,
+        };
+        assert_eq!(c.holders(9, 0, 1, Some((11.5, &wide)), &mut out), 2);
+        assert_eq!(out, vec![0, 2]);
+        assert_eq!(c.holders(9, 0, 1, Some((9.5, &wide)), &mut out), 2);
+        assert_eq!(out, vec![2]);
     }
 
     #[test]
@@ -385,7 +484,7 @@ mod tests {
             true,
             None,
         );
-        assert!(e.unwrap_err().contains("periodic in x"));
+        assert!(e.unwrap_err().contains("Lees–Edwards"));
         let ok = choose_shape(
             Grid::Shape {
                 columns: 1,

@@ -47,7 +47,7 @@ pub mod stepper;
 use codec::{assemble, assemble_images, read_discs, write_disc, Reader, Records, Writer};
 use comm::Comm;
 pub use cut::Grid;
-use cut::{choose_cuts, choose_shape, part_of, Cuts};
+use cut::{choose_cuts, choose_shape, part_of, Cuts, XSeam};
 use dem2d_engine::broad_phase::CellLayout;
 use dem2d_engine::world::CHUNK_DISCS;
 use dem2d_engine::{Boundary, BroadPhase, DiscKind, EngineError, Params, Vec2, WallMotion, World};
@@ -359,17 +359,32 @@ impl<C: Comm> Part<C> {
     /// ascending.
     fn holders(&self, x: Vec2, out: &mut Vec<usize>) -> usize {
         let (col, row) = self.layout.coords(x);
+        let seam = self.x_seam();
+        let across = (seam.as_ref()).map(|s| ((x.x - self.layout.origin.x) / self.layout.cell, s));
         if self.seams.n > 0 {
             out.clear();
             let owner = self.cuts.owner(col, row);
             let (g, n, band) = (self.seam_row(x), self.seams.n, self.band);
             let size = self.comm.size();
             out.extend((0..size).filter(|&r| {
-                r == owner || (self.seams.needed[r * n + g] && self.cuts.near_columns(r, col, band))
+                r == owner || (self.seams.needed[r * n + g] && self.cuts.near(r, col, band, across))
             }));
             return owner;
         }
-        self.cuts.holders(col, row, self.band, out)
+        self.cuts.holders(col, row, self.band, across, out)
+    }
+
+    /// With x periodic and columns cut, the cell in the layout's column units ([`XSeam`]):
+    /// the band then reaches across the x seam. `None` otherwise (with one block per slab,
+    /// every rank spans the whole width and finds the images across the seam itself).
+    fn x_seam(&self) -> Option<XSeam> {
+        let b = self.boundary.filter(|b| b.px && self.cuts.columns > 1)?;
+        let c = self.layout.cell;
+        Some(XSeam {
+            lo: (b.lo.x - self.layout.origin.x) / c,
+            length: b.l.x / c,
+            margin: self.skin / c,
+        })
     }
 
     /// Cuts the cells anew: the shape by [`Part::grid`] for the present layout, the rows into
@@ -378,10 +393,10 @@ impl<C: Comm> Part<C> {
     /// summed (a collective call). Refused when the shape asked for does not fit.
     fn cut_anew(&mut self, discs: &[(Vec2, f64)], reduce: bool) -> Result<(), PartError> {
         let (size, l) = (self.comm.size(), &self.layout);
-        let periodic_x = self.boundary.is_some_and(|b| b.px);
+        let sheared = self.boundary.is_some_and(|b| b.sheared());
         let current = (self.cut_y.len() == self.cuts.slab_count())
             .then_some((self.cuts.columns, self.cuts.slab_count()));
-        let (columns, slabs) = choose_shape(self.grid, size, l.nx, l.ny, periodic_x, current)
+        let (columns, slabs) = choose_shape(self.grid, size, l.nx, l.ny, sheared, current)
             .map_err(PartError::Unsupported)?;
         let mut rows = vec![0.0; l.ny];
         for &(x, w) in discs {

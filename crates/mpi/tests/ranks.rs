@@ -1275,7 +1275,7 @@ fn column_cuts_stay_put_with_rebalance_every_0() {
     assert!(drift <= 1.0, "the column cut drifted {drift} cells");
 }
 
-/// A shape that does not make the rank count, or cuts the columns of a cell periodic in x, is
+/// A shape that does not make the rank count, or cuts the columns of a Lees–Edwards cell, is
 /// refused on every rank with the reason.
 #[test]
 fn a_grid_that_does_not_fit_is_refused() {
@@ -1306,7 +1306,41 @@ fn a_grid_that_does_not_fit_is_refused() {
             rows: 1,
         },
         2,
-        || scenario_world("chute.toml", &[]),
+        || scenario_world("shear.toml", &[]),
     );
-    assert!(e.contains("periodic in x"), "{e}");
+    assert!(e.contains("Lees–Edwards"), "{e}");
+}
+
+/// Column blocks across a periodic x seam: the chute (periodic along x, a floor of glued grains
+/// touching across the seam from the start) on 2 × 1 and 3 × 1 for 0.05 s, and the doubly
+/// periodic cooling gas on 2 × 2 for 10 000 steps: the serial hash, builds and seam pairs,
+/// with contacts across a seam between a disc and a ghost of it on another rank.
+#[test]
+fn column_blocks_across_a_periodic_x_seam_match_serial() {
+    let chute = || scenario_world("chute.toml", &[]);
+    let cooling = || scenario_world("cooling.toml", &[]);
+    let shape = |columns, rows| Grid::Shape { columns, rows };
+    let cases: [Case; 3] = [
+        ("chute", 20_000, chute, shape(2, 1), 2),
+        ("chute", 20_000, chute, shape(3, 1), 3),
+        ("cooling", 10_000, cooling, shape(2, 2), 4),
+    ];
+    for (name, steps, make, grid, ranks) in cases {
+        let reference = serial(steps, make);
+        let seam = AtomicUsize::new(0);
+        let whole = split_run_balanced(grid, ranks, steps, Balance::Count, make, |n, part| {
+            if n % 50 == 49 {
+                seam.fetch_max(part.seam_contacts().1, Relaxed);
+            }
+        });
+        assert_eq!(
+            format!("{:016x}", whole.state_hash()),
+            format!("{:016x}", reference.state_hash()),
+            "{name} on {grid}"
+        );
+        assert_eq!(whole.builds(), reference.builds(), "{name} on {grid}");
+        assert_eq!(whole.images().len(), reference.images().len(), "{name}");
+        let seam = seam.into_inner();
+        assert!(seam >= 1, "{name} on {grid}: no seam contact with a ghost");
+    }
 }
