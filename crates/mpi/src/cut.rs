@@ -16,7 +16,7 @@ pub enum Grid {
     /// The shape of least ghost area among the factorisations `columns × rows` of the rank
     /// count (the cells within the ghost band of a cut, [`ghost_area`]), chosen anew whenever
     /// the domain is cut anew, with hysteresis (a shape is kept until another needs less than
-    /// 80 % of its ghost area); ties go to fewer columns. Slabs in a Lees–Edwards cell.
+    /// 80 % of its ghost area); ties go to fewer columns.
     #[default]
     Auto,
     /// Slabs of whole cell rows: one column block per slab.
@@ -82,13 +82,12 @@ pub fn ghost_area(columns: usize, rows: usize, nx: usize, ny: usize) -> usize {
 
 /// The grid's shape (columns, rows) for `size` ranks over `nx × ny` cells, given the one in use
 /// (`current`, for [`Grid::Auto`]'s hysteresis); refused with the reason when `grid` names a
-/// shape that does not make `size` ranks or cuts the columns of a sheared (Lees–Edwards) cell.
+/// shape that does not make `size` ranks.
 pub fn choose_shape(
     grid: Grid,
     size: usize,
     nx: usize,
     ny: usize,
-    sheared: bool,
     current: Option<(usize, usize)>,
 ) -> Result<(usize, usize), String> {
     match grid {
@@ -101,16 +100,8 @@ pub fn choose_shape(
                     columns * rows
                 ));
             }
-            if sheared && columns > 1 {
-                return Err(format!(
-                    "[mpi] grid = [{columns}, {rows}]: a Lees–Edwards cell is not cut into \
-                     columns (the images across its y seam move along x with the shear); give \
-                     [1, {size}], \"slabs\" or \"auto\""
-                ));
-            }
             Ok((columns, rows))
         }
-        Grid::Auto if sheared => Ok((1, size)),
         Grid::Auto => {
             let best = (1..=size)
                 .filter(|c| size.is_multiple_of(*c))
@@ -172,6 +163,9 @@ pub struct XSeam {
     /// How far a disc may be outside the cell (in columns): the skin, twice the most a disc
     /// moves between builds.
     pub margin: f64,
+    /// In a Lees–Edwards cell, for a disc near the y seam: the offset s / C of the images
+    /// across it at the coming build (their partners there sit at x ± s); 0 otherwise.
+    pub shift: f64,
 }
 
 /// The cut of the cells among the ranks.
@@ -231,7 +225,8 @@ impl Cuts {
     /// With x periodic: whether a disc at column coordinate `u` ((x − origin.x) / C, not
     /// clamped) comes within `band` columns of rank `r`'s discs across the x seam, its image
     /// at u ± L_x/C against the rank's columns — the edge blocks reaching to the ends of the
-    /// cell (the layout clamps the discs beyond it into them) and `seam.margin` beyond.
+    /// cell (the layout clamps the discs beyond it into them) and `seam.margin` beyond — and,
+    /// with a Lees–Edwards `shift`, its images across the y seam at u ± s/C (± L_x/C).
     pub fn near_across(&self, r: usize, u: f64, band: usize, seam: &XSeam) -> bool {
         let (cc, b) = (self.block_cols(r / self.columns), r % self.columns);
         let (lo, hi) = (cc[b], cc[b + 1]);
@@ -252,9 +247,14 @@ impl Cuts {
             a.max(seam.lo - seam.margin),
             z.min(seam.lo + seam.length + seam.margin),
         );
-        [u - seam.length, u + seam.length]
-            .iter()
-            .any(|&v| (a - v).max(v - z) < band as f64)
+        let near = |v: f64| (a - v).max(v - z) < band as f64;
+        let (l, t) = (seam.length, seam.shift);
+        near(u - l)
+            || near(u + l)
+            || (t != 0.0
+                && [t, -t]
+                    .iter()
+                    .any(|&d| near(u + d) || near(u + d - l) || near(u + d + l)))
     }
 
     /// Whether rank `r` holds a disc of column `col` (at column coordinate `u` across an x
@@ -373,38 +373,16 @@ mod tests {
     #[test]
     fn the_automatic_shape_has_the_least_ghost_area() {
         // A square of cells: 2 ranks tie (slabs), 4 make 2 × 2, 6 make 2 × 3.
-        assert_eq!(
-            choose_shape(Grid::Auto, 2, 100, 100, false, None),
-            Ok((1, 2))
-        );
-        assert_eq!(
-            choose_shape(Grid::Auto, 4, 100, 100, false, None),
-            Ok((2, 2))
-        );
-        assert_eq!(
-            choose_shape(Grid::Auto, 6, 100, 100, false, None),
-            Ok((2, 3))
-        );
-        // A wide bed: columns; a tall tower: slabs; a Lees–Edwards cell: slabs.
-        assert_eq!(
-            choose_shape(Grid::Auto, 4, 400, 50, false, None),
-            Ok((4, 1))
-        );
-        assert_eq!(
-            choose_shape(Grid::Auto, 4, 30, 400, false, None),
-            Ok((1, 4))
-        );
-        assert_eq!(choose_shape(Grid::Auto, 4, 400, 50, true, None), Ok((1, 4)));
+        assert_eq!(choose_shape(Grid::Auto, 2, 100, 100, None), Ok((1, 2)));
+        assert_eq!(choose_shape(Grid::Auto, 4, 100, 100, None), Ok((2, 2)));
+        assert_eq!(choose_shape(Grid::Auto, 6, 100, 100, None), Ok((2, 3)));
+        // A wide bed: columns; a tall tower: slabs.
+        assert_eq!(choose_shape(Grid::Auto, 4, 400, 50, None), Ok((4, 1)));
+        assert_eq!(choose_shape(Grid::Auto, 4, 30, 400, None), Ok((1, 4)));
         // Hysteresis: 2 × 2 kept over 4 × 1 until 4 × 1 needs under 80 % of its area.
         let kept = Some((2, 2));
-        assert_eq!(
-            choose_shape(Grid::Auto, 4, 110, 100, false, kept),
-            Ok((2, 2))
-        );
-        assert_eq!(
-            choose_shape(Grid::Auto, 4, 400, 50, false, kept),
-            Ok((4, 1))
-        );
+        assert_eq!(choose_shape(Grid::Auto, 4, 110, 100, kept), Ok((2, 2)));
+        assert_eq!(choose_shape(Grid::Auto, 4, 400, 50, kept), Ok((4, 1)));
     }
 
     /// Across the x seam of a cell 10 columns long starting at the layout's origin: a disc in
@@ -421,6 +399,7 @@ mod tests {
             lo: 0.0,
             length: 10.0,
             margin: 0.2,
+            shift: 0.0,
         };
         let mut out = Vec::new();
         assert_eq!(c.holders(9, 0, 1, Some((9.5, &seam)), &mut out), 2);
@@ -435,11 +414,23 @@ mod tests {
             lo: -2.0,
             length: 14.0,
             margin: 0.2,
+            shift: 0.0,
         };
         assert_eq!(c.holders(9, 0, 1, Some((11.5, &wide)), &mut out), 2);
         assert_eq!(out, vec![0, 2]);
         assert_eq!(c.holders(9, 0, 1, Some((9.5, &wide)), &mut out), 2);
         assert_eq!(out, vec![2]);
+        // A disc at 2.5 is rank 0's alone; sheared by 5.5 columns (near the y seam of a
+        // Lees–Edwards cell), its partners across the y seam sit at 8 (rank 2's columns) and
+        // at −3 ≡ 7 (rank 1's upper edge, within the band of 1).
+        assert_eq!(c.holders(2, 0, 1, Some((2.5, &seam)), &mut out), 0);
+        assert_eq!(out, vec![0]);
+        let sheared = XSeam { shift: 5.5, ..seam };
+        assert_eq!(c.holders(2, 0, 1, Some((2.5, &sheared)), &mut out), 0);
+        assert_eq!(out, vec![0, 1, 2]);
+        let slightly = XSeam { shift: 1.0, ..seam };
+        assert_eq!(c.holders(2, 0, 1, Some((2.5, &slightly)), &mut out), 0);
+        assert_eq!(out, vec![0, 1]);
     }
 
     #[test]
@@ -461,41 +452,10 @@ mod tests {
 
     #[test]
     fn a_shape_that_does_not_fit_is_refused() {
-        let e = choose_shape(
-            Grid::Shape {
-                columns: 2,
-                rows: 3,
-            },
-            4,
-            9,
-            9,
-            false,
-            None,
-        );
+        let shape = |columns, rows| Grid::Shape { columns, rows };
+        let e = choose_shape(shape(2, 3), 4, 9, 9, None);
         assert!(e.unwrap_err().contains("makes 6 ranks, but the run has 4"));
-        let e = choose_shape(
-            Grid::Shape {
-                columns: 2,
-                rows: 2,
-            },
-            4,
-            9,
-            9,
-            true,
-            None,
-        );
-        assert!(e.unwrap_err().contains("Lees–Edwards"));
-        let ok = choose_shape(
-            Grid::Shape {
-                columns: 1,
-                rows: 4,
-            },
-            4,
-            9,
-            9,
-            true,
-            None,
-        );
-        assert_eq!(ok, Ok((1, 4)));
+        assert_eq!(choose_shape(shape(2, 2), 4, 9, 9, None), Ok((2, 2)));
+        assert_eq!(choose_shape(shape(1, 4), 4, 9, 9, None), Ok((1, 4)));
     }
 }

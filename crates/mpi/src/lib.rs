@@ -359,7 +359,15 @@ impl<C: Comm> Part<C> {
     /// ascending.
     fn holders(&self, x: Vec2, out: &mut Vec<usize>) -> usize {
         let (col, row) = self.layout.coords(x);
-        let seam = self.x_seam();
+        let mut seam = self.x_seam();
+        if self.seams.n > 0 {
+            let (g, n) = (self.seam_row(x), self.seams.n);
+            // Within three seam rows of the y seam of a Lees–Edwards cell, the partners across
+            // it sit at x ± s (the rows' two to spare for rounding, and one for the wrap).
+            if let Some(seam) = seam.as_mut().filter(|_| g < 3 || g + 3 >= n) {
+                seam.shift = self.seams.s / self.layout.cell;
+            }
+        }
         let across = (seam.as_ref()).map(|s| ((x.x - self.layout.origin.x) / self.layout.cell, s));
         if self.seams.n > 0 {
             out.clear();
@@ -384,6 +392,7 @@ impl<C: Comm> Part<C> {
             lo: (b.lo.x - self.layout.origin.x) / c,
             length: b.l.x / c,
             margin: self.skin / c,
+            shift: 0.0,
         })
     }
 
@@ -393,11 +402,10 @@ impl<C: Comm> Part<C> {
     /// summed (a collective call). Refused when the shape asked for does not fit.
     fn cut_anew(&mut self, discs: &[(Vec2, f64)], reduce: bool) -> Result<(), PartError> {
         let (size, l) = (self.comm.size(), &self.layout);
-        let sheared = self.boundary.is_some_and(|b| b.sheared());
         let current = (self.cut_y.len() == self.cuts.slab_count())
             .then_some((self.cuts.columns, self.cuts.slab_count()));
-        let (columns, slabs) = choose_shape(self.grid, size, l.nx, l.ny, sheared, current)
-            .map_err(PartError::Unsupported)?;
+        let (columns, slabs) =
+            choose_shape(self.grid, size, l.nx, l.ny, current).map_err(PartError::Unsupported)?;
         let mut rows = vec![0.0; l.ny];
         for &(x, w) in discs {
             rows[l.coords(x).1] += w;

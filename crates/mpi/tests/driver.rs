@@ -274,8 +274,8 @@ fn the_energy_watch_on_rank_0_stops_every_rank() {
 }
 
 /// A diagnosis of the engine (a runaway overlap of soft discs under a fast impact), found by
-/// the rank owning the disc — rank 0, owning the floor, and with gravity upwards the last
-/// rank, owning the lid: every rank stops at the serial step with the serial message (rank 0
+/// the rank owning the disc — on slabs (`mpi.grid = "slabs"`) rank 0, owning the floor, and
+/// with gravity upwards the last rank, owning the lid: every rank stops at the serial step with the serial message (rank 0
 /// prints it), and the rows written up to the stop are the serial run's.
 #[test]
 fn a_diagnosis_on_any_rank_stops_every_rank() {
@@ -288,6 +288,7 @@ fn a_diagnosis_on_any_rank_stops_every_rank() {
                 "materials[0].k_n=1",
                 "materials[0].k_s=1",
                 "time.dt=1e-4",
+                "mpi.grid=\"slabs\"",
                 &gravity,
             ],
         );

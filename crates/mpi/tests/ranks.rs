@@ -1275,8 +1275,7 @@ fn column_cuts_stay_put_with_rebalance_every_0() {
     assert!(drift <= 1.0, "the column cut drifted {drift} cells");
 }
 
-/// A shape that does not make the rank count, or cuts the columns of a Lees–Edwards cell, is
-/// refused on every rank with the reason.
+/// A shape that does not make the rank count is refused on every rank with the reason.
 #[test]
 fn a_grid_that_does_not_fit_is_refused() {
     let refusal = |grid: Grid, ranks: usize, make: fn() -> World| {
@@ -1300,30 +1299,26 @@ fn a_grid_that_does_not_fit_is_refused() {
         bed,
     );
     assert!(e.contains("makes 4 ranks, but the run has 3"), "{e}");
-    let e = refusal(
-        Grid::Shape {
-            columns: 2,
-            rows: 1,
-        },
-        2,
-        || scenario_world("shear.toml", &[]),
-    );
-    assert!(e.contains("Lees–Edwards"), "{e}");
 }
 
 /// Column blocks across a periodic x seam: the chute (periodic along x, a floor of glued grains
-/// touching across the seam from the start) on 2 × 1 and 3 × 1 for 0.05 s, and the doubly
-/// periodic cooling gas on 2 × 2 for 10 000 steps: the serial hash, builds and seam pairs,
-/// with contacts across a seam between a disc and a ghost of it on another rank.
+/// touching across the seam from the start) on 2 × 1 and 3 × 1 for 0.05 s, the doubly
+/// periodic cooling gas on 2 × 2 for 10 000 steps, and the Lees–Edwards shear cell (strain 2
+/// in 10 000 steps: the images across the y seam move by 9 m/s along x) on 2 × 1 and 2 × 2:
+/// the serial hash, builds and seam pairs, with contacts across a seam between a disc and a
+/// ghost of it on another rank.
 #[test]
 fn column_blocks_across_a_periodic_x_seam_match_serial() {
     let chute = || scenario_world("chute.toml", &[]);
     let cooling = || scenario_world("cooling.toml", &[]);
+    let shear = || scenario_world("shear.toml", &[]);
     let shape = |columns, rows| Grid::Shape { columns, rows };
-    let cases: [Case; 3] = [
+    let cases: [Case; 5] = [
         ("chute", 20_000, chute, shape(2, 1), 2),
         ("chute", 20_000, chute, shape(3, 1), 3),
         ("cooling", 10_000, cooling, shape(2, 2), 4),
+        ("shear", 10_000, shear, shape(2, 1), 2),
+        ("shear", 10_000, shear, shape(2, 2), 4),
     ];
     for (name, steps, make, grid, ranks) in cases {
         let reference = serial(steps, make);
