@@ -20,6 +20,21 @@ pub trait Comm {
     /// swapped into `recv[rank()]`, and `send[rank()]` is left empty (with the old receive
     /// buffer's room); the other send buffers are left as they were.
     fn exchange(&self, send: &mut [Vec<u8>], recv: &mut [Vec<u8>]);
+
+    /// Point to point with the neighbours only, when both sides know the sizes: `send[d]`
+    /// goes to each rank `d` of `to`, and `recv[s]` is replaced by the `len` bytes from each
+    /// `(s, len)` of `from`; the other buffers are left as they were. Every pair of ranks must
+    /// agree (rank a lists b in `to` with `send[b].len()` bytes exactly when b lists (a, that
+    /// length) in `from`); neither list holds the rank itself. No count is exchanged: the
+    /// ghost lists fix who sends what to whom, so a step's refresh costs O(neighbours) per
+    /// rank rather than an all-to-all over every rank.
+    fn exchange_known(
+        &self,
+        send: &[Vec<u8>],
+        recv: &mut [Vec<u8>],
+        to: &[usize],
+        from: &[(usize, usize)],
+    );
     /// Element-wise maximum over the ranks, in place (every rank passes the same length).
     fn all_max(&self, x: &mut [f64]);
     /// Element-wise sum over the ranks, in place; exact for integers below 2^53 (counts).
@@ -114,6 +129,23 @@ impl Comm for ThreadComm {
         }
         std::mem::swap(&mut send[self.rank], &mut recv[self.rank]);
         send[self.rank].clear();
+    }
+
+    fn exchange_known(
+        &self,
+        send: &[Vec<u8>],
+        recv: &mut [Vec<u8>],
+        to: &[usize],
+        from: &[(usize, usize)],
+    ) {
+        for &d in to {
+            // The receiver outlives every collective call of a well-formed program.
+            let _ = self.to[d].send((self.rank, send[d].clone()));
+        }
+        for &(s, len) in from {
+            recv[s] = self.receive_from(s);
+            assert_eq!(recv[s].len(), len, "rank {}: from rank {s}", self.rank);
+        }
     }
 
     fn all_max(&self, x: &mut [f64]) {

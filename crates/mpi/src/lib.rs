@@ -148,6 +148,10 @@ impl From<dem2d_scenario::MpiBalanceFile> for Balance {
     }
 }
 
+/// The bytes of a ghost's kinematics in the refresh of every step: position, velocity, angle
+/// and spin, as [`Part::refresh_ghosts`] writes them.
+const GHOST_BYTES: usize = 48;
+
 /// The cost of a disc in [`Balance::Work`] (units of a candidate pair that does not touch).
 pub const WORK_DISC: f64 = 5.0;
 /// The extra cost of a touching pair in [`Balance::Work`].
@@ -1143,8 +1147,19 @@ impl<C: Comm> Part<C> {
                 w.f64(p.omega[i]);
             }
         }
+        // Who sends what to whom is fixed by the ghost lists of the last build, so the bytes
+        // go to the neighbours alone, without counts (48 bytes a ghost).
+        let me = self.comm.rank();
+        let to: Vec<usize> = (0..self.send.len())
+            .filter(|&d| d != me && !self.send[d].is_empty())
+            .collect();
+        let from: Vec<(usize, usize)> = (0..self.recv.len())
+            .filter(|&s| s != me && !self.recv[s].is_empty())
+            .map(|s| (s, self.recv[s].len() * GHOST_BYTES))
+            .collect();
         let t0 = std::time::Instant::now();
-        self.comm.exchange(&mut self.sbuf, &mut self.rbuf);
+        self.comm
+            .exchange_known(&self.sbuf, &mut self.rbuf, &to, &from);
         self.timing.ghosts += t0.elapsed().as_secs_f64();
         let k = self.world.kinematics_mut();
         for (s, list) in self.recv.iter().enumerate() {

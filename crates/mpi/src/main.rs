@@ -216,7 +216,7 @@ fn finish<C: Comm>(
 /// A grid's shape as the report names it: "slabs" or "C×R grid".
 fn grid_name((columns, rows): (usize, usize)) -> String {
     if columns == 1 {
-        format!("{rows} slabs")
+        format!("{rows} slab{}", if rows == 1 { "" } else { "s" })
     } else {
         format!("{columns}×{rows} grid")
     }

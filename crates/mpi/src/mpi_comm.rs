@@ -1,5 +1,6 @@
 //! [`Comm`] over MPI (rsmpi on the system's Open MPI): `MPI_Alltoall` of the byte counts then
-//! `MPI_Alltoallv` of the bytes, `MPI_Allreduce` for maxima and sums, `MPI_Allgather`, and
+//! `MPI_Alltoallv` of the bytes, `MPI_Isend`/`MPI_Irecv` with the neighbours for the ghost
+//! refresh of every step, `MPI_Allreduce` for maxima and sums, `MPI_Allgather`, and
 //! `MPI_Abort`.
 
 use crate::comm::Comm;
@@ -28,6 +29,10 @@ impl MpiComm {
         })
     }
 }
+
+/// The tag of the ghost refresh's messages ([`Comm::exchange_known`]): MPI keeps the order of
+/// the messages of one tag between two ranks, so each step's refresh meets its own.
+const GHOST_TAG: mpi::Tag = 7;
 
 fn offsets(counts: &[Count]) -> Vec<Count> {
     counts
@@ -80,6 +85,41 @@ impl Comm for MpiComm {
         }
         std::mem::swap(&mut send[me], &mut recv[me]);
         send[me].clear();
+    }
+
+    fn exchange_known(
+        &self,
+        send: &[Vec<u8>],
+        recv: &mut [Vec<u8>],
+        to: &[usize],
+        from: &[(usize, usize)],
+    ) {
+        for &(s, len) in from {
+            recv[s].resize(len, 0);
+        }
+        let mut wanted = vec![false; recv.len()];
+        for &(s, _) in from {
+            wanted[s] = true;
+        }
+        mpi::request::scope(|scope| {
+            let mut receives = Vec::with_capacity(from.len());
+            for (s, buf) in recv.iter_mut().enumerate().filter(|(s, _)| wanted[*s]) {
+                let p = self.world.process_at_rank(s as i32);
+                receives.push(p.immediate_receive_into_with_tag(scope, &mut buf[..], GHOST_TAG));
+            }
+            let sends: Vec<_> = (to.iter())
+                .map(|&d| {
+                    let p = self.world.process_at_rank(d as i32);
+                    p.immediate_send_with_tag(scope, &send[d][..], GHOST_TAG)
+                })
+                .collect();
+            for r in receives {
+                r.wait();
+            }
+            for r in sends {
+                r.wait();
+            }
+        });
     }
 
     fn all_max(&self, x: &mut [f64]) {
