@@ -259,7 +259,7 @@ impl<C: Comm> Part<C> {
     }
 
     /// [`Part::new`] with the cells shared by `grid`; refused when a shape given does not
-    /// make the rank count or cuts the columns of a cell periodic in x.
+    /// make the rank count.
     pub fn with_grid(comm: C, mut full: World, grid: Grid) -> Result<Self, PartError> {
         let params = full.params().clone();
         let default_skin = matches!(params.broad_phase, BroadPhase::VerletCells { skin: None });
@@ -364,26 +364,25 @@ impl<C: Comm> Part<C> {
     fn holders(&self, x: Vec2, out: &mut Vec<usize>) -> usize {
         let (col, row) = self.layout.coords(x);
         let mut seam = self.x_seam();
+        let u = (x.x - self.layout.origin.x) / self.layout.cell;
         if self.seams.n > 0 {
-            let (g, n) = (self.seam_row(x), self.seams.n);
+            let (g, n, band) = (self.seam_row(x), self.seams.n, self.band);
             // Within three seam rows of the y seam of a Lees–Edwards cell, the partners across
             // it sit at x ± s (the rows' two to spare for rounding, and one for the wrap).
             if let Some(seam) = seam.as_mut().filter(|_| g < 3 || g + 3 >= n) {
                 seam.shift = self.seams.s / self.layout.cell;
             }
-        }
-        let across = (seam.as_ref()).map(|s| ((x.x - self.layout.origin.x) / self.layout.cell, s));
-        if self.seams.n > 0 {
+            let across = seam.as_ref().map(|s| (u, s));
             out.clear();
             let owner = self.cuts.owner(col, row);
-            let (g, n, band) = (self.seam_row(x), self.seams.n, self.band);
             let size = self.comm.size();
             out.extend((0..size).filter(|&r| {
                 r == owner || (self.seams.needed[r * n + g] && self.cuts.near(r, col, band, across))
             }));
             return owner;
         }
-        self.cuts.holders(col, row, self.band, across, out)
+        self.cuts
+            .holders(col, row, self.band, seam.as_ref().map(|s| (u, s)), out)
     }
 
     /// With x periodic and columns cut, the cell in the layout's column units ([`XSeam`]):
