@@ -253,6 +253,10 @@ pub struct BenchArgs {
     /// over ranks × threads; the hashes are the serial run's.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub ranks: Option<u32>,
+    /// With --ranks: how the cells are shared among the ranks, as `[mpi] grid` (docs/mpi.md):
+    /// auto (the shape of fewest ghosts, default), slabs, or COLUMNSxROWS (e.g. 2x2).
+    #[arg(long, value_name = "auto|slabs|CxR")]
+    pub grid: Option<String>,
 }
 
 /// `--model` of `dem2d bench`.

@@ -380,6 +380,14 @@ fn bench_prints_the_rate_last() {
     assert_eq!(bad.status.code(), Some(2));
     let none = dem2d(&["bench", "--particles", "1e3", "--ranks", "0"]);
     assert_eq!(none.status.code(), Some(2), "{}", text(&none));
+    // A grid of ranks without ranks: refused, saying what it needs.
+    let alone = dem2d(&["bench", "--particles", "1e3", "--grid", "2x2"]);
+    assert_eq!(alone.status.code(), Some(2), "{}", text(&alone));
+    assert!(
+        String::from_utf8_lossy(&alone.stderr).contains("give --ranks K"),
+        "{}",
+        text(&alone)
+    );
     if !cfg!(feature = "mpi") {
         // Ranks need the MPI build: refused, saying how to make one.
         let o = dem2d(&["bench", "--particles", "1e3", "--ranks", "2"]);

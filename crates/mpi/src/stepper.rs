@@ -66,8 +66,13 @@ impl<C: Comm> Distributed<C> {
     /// Splits `world`, the whole world as every rank built it, keeping this rank's part
     /// ([`Part::new`]; refusals are input errors, the same on every rank).
     pub fn new(comm: C, world: World) -> Result<Self, Failure> {
+        Self::with_grid(comm, world, crate::Grid::Auto)
+    }
+
+    /// [`Distributed::new`] with the cells shared by `grid` ([`Part::with_grid`]).
+    pub fn with_grid(comm: C, world: World, grid: crate::Grid) -> Result<Self, Failure> {
         Ok(Self {
-            part: Part::new(comm, world).map_err(part_failure)?,
+            part: Part::with_grid(comm, world, grid).map_err(part_failure)?,
             whole: None,
             whole_at: None,
             pending: None,
@@ -80,12 +85,7 @@ impl<C: Comm> Distributed<C> {
         world: World,
         scenario: &dem2d_scenario::Scenario,
     ) -> Result<Self, Failure> {
-        let mut d = Self {
-            part: Part::with_grid(comm, world, scenario.mpi_grid.into()).map_err(part_failure)?,
-            whole: None,
-            whole_at: None,
-            pending: None,
-        };
+        let mut d = Self::with_grid(comm, world, scenario.mpi_grid.into())?;
         d.part.set_balance(scenario.mpi_balance.into());
         d.part.set_rebalance_every(scenario.mpi_rebalance_every);
         Ok(d)

@@ -61,6 +61,15 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
     if dem2d_mpi::stepper::under_mpirun() {
         return super::bench_mpi::on_ranks(a, case, &sweep, model);
     }
+    if a.grid.is_some() && a.ranks.is_none_or(|k| k < 2) {
+        return Err(Failure::new(
+            ExitCode::Input,
+            anyhow::anyhow!(
+                "--grid shares the cells among MPI ranks: give --ranks K (K ≥ 2) with it, in a \
+                 dem2d built with --features mpi"
+            ),
+        ));
+    }
     if let Some(k) = a.ranks.filter(|&k| k > 1) {
         return launch(k);
     }

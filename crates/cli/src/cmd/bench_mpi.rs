@@ -41,13 +41,19 @@ pub fn on_ranks(a: &BenchArgs, case: Case, sweep: &Sweep, model: Model) -> Resul
         ));
     }
     let input = |e: String| Failure::new(ExitCode::Input, anyhow::anyhow!(e));
+    let grid: dem2d_mpi::Grid = match &a.grid {
+        Some(g) => g
+            .parse()
+            .map_err(|e: String| input(format!("--grid: {e}")))?,
+        None => dem2d_mpi::Grid::Auto,
+    };
     let world =
         dem2d_bench::world_for(case, a.particles, a.threads, sweep, model).map_err(input)?;
     let steps = a
         .steps
         .unwrap_or_else(|| dem2d_bench::default_steps(case, a.particles))
         .max(2);
-    let timed = Distributed::new(comm, world)
+    let timed = Distributed::with_grid(comm, world, grid)
         .and_then(|d| measure(d, case, model, steps, a.threads, ranks));
     match timed {
         Ok(Some(report)) => {
