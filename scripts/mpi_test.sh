@@ -11,7 +11,8 @@
 # --features mpi): `mpirun -np 2` and `-np 3 dem2d run … --out DIR` write the serial run's
 # folder byte for byte (the collapse, also on 4 ranks with `mpi.grid = [2, 2]`; the chute and a Lees–Edwards shear, pairs across seams),
 # and a SIGTERM to one rank stops every rank at one step with a checkpoint that resumes on 3
-# ranks to the same folder; `dem2d bench --ranks 2` and `3` give the serial bench's hash.
+# ranks to the same folder; `dem2d bench --ranks 2`, `3` and `4 --grid 2x2` give the serial
+# bench's hash.
 #
 #   bash scripts/mpi_test.sh [BIN [DEM2D]]   (BIN: a dem2d-mpi built with --features mpi;
 #                                             default target/release/dem2d-mpi)
@@ -119,12 +120,14 @@ if [ -n "$dem2d" ]; then
     # `dem2d bench --ranks K` (it starts mpirun itself): the serial bench's state hash, and the
     # rate per core over the ranks.
     ref=$("$dem2d" bench --case settling --particles 10000 --steps 300 | grep '^state_hash:')
-    for np in 2 3; do
-        got=$("$dem2d" bench --case settling --particles 10000 --steps 300 --ranks "$np" | grep '^state_hash:\|^ranks:' | tr '\n' ' ' || true)
+    for ranks in 2 3 "4 --grid 2x2"; do
+        np=${ranks%% *}
+        # shellcheck disable=SC2086 # "4 --grid 2x2": the rank count and the grid's option
+        got=$("$dem2d" bench --case settling --particles 10000 --steps 300 --ranks $ranks | grep '^state_hash:\|^ranks:' | tr '\n' ' ' || true)
         if [ "$got" = "ranks: $np $ref " ]; then
-            echo "dem2d bench --ranks $np: $ref"
+            echo "dem2d bench --ranks $ranks: $ref"
         else
-            echo "dem2d bench --ranks $np gave '${got:-nothing}', serial '$ref'" >&2
+            echo "dem2d bench --ranks $ranks gave '${got:-nothing}', serial '$ref'" >&2
             failed=1
         fi
     done
