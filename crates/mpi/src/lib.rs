@@ -11,12 +11,12 @@
 //!   rows first, then its own row), so an owned disc, all of whose partners are present, gets
 //!   exactly the serial sum and ends the step with the serial bits. Ghosts are stepped too but
 //!   their (incomplete) result is overwritten from their owners after every step.
-//! - Ownership: slabs of whole cell rows of the serial run's cell layout, the boundaries chosen
-//!   for equal disc counts (or equal modelled work, [`Balance`]) at every reordering (every
-//!   `reorder_interval` builds). Rows are
-//!   numbered in the serial cell order, so the discs a rank owns are a contiguous range of the
-//!   serial reordering and their new gids are an offset (the counts of the ranks before it)
-//!   plus their order on the rank.
+//! - Ownership: a grid of ranks over the serial run's cell layout ([`cut`], [`Grid`]): slabs of
+//!   whole cell rows, each cut into blocks of columns, the boundaries chosen for equal disc
+//!   counts (or equal modelled work or measured time, [`Balance`]) at every reordering (every
+//!   `reorder_interval` builds). The serial reordering numbers the cells row by row, so in
+//!   each row a rank's discs are a contiguous run of it, and their new gids follow from one
+//!   sum over the ranks of the counts per (held, row, block) (`Part::number_owned`).
 //! - Rebuilds happen at the serial steps: the skin test compares the largest displacement of
 //!   any owned disc over every rank. At a rebuild the discs move to their new owner and the
 //!   ghost sets are made anew, each disc carrying the history of the candidates it heads
