@@ -15,8 +15,9 @@ use dem2d_engine::Vec2;
 pub enum Grid {
     /// The shape of least ghost area among the factorisations `columns × rows` of the rank
     /// count (the cells within the ghost band of a cut, [`ghost_area`]), chosen anew whenever
-    /// the domain is cut anew, with hysteresis (a shape is kept until another needs less than
-    /// 80 % of its ghost area); ties go to fewer columns.
+    /// the domain is cut anew, with hysteresis: a shape is kept until another needs less than
+    /// 80 % of its ghost area, and the first cut starts from slabs (so a domain about as wide
+    /// as tall runs on slabs at 2 ranks, on 2 × 2 at 4); ties go to fewer columns.
     #[default]
     Auto,
     /// Slabs of whole cell rows: one column block per slab.
@@ -108,16 +109,9 @@ pub fn choose_shape(
                 .map(|c| (c, size / c))
                 .min_by_key(|&(c, r)| (ghost_area(c, r, nx, ny), c))
                 .unwrap_or((1, size));
-            Ok(match current {
-                Some((c, r))
-                    if c * r == size
-                        && 5 * ghost_area(best.0, best.1, nx, ny)
-                            >= 4 * ghost_area(c, r, nx, ny) =>
-                {
-                    (c, r)
-                }
-                _ => best,
-            })
+            let (c, r) = current.filter(|(c, r)| c * r == size).unwrap_or((1, size));
+            let keep = 5 * ghost_area(best.0, best.1, nx, ny) >= 4 * ghost_area(c, r, nx, ny);
+            Ok(if keep { (c, r) } else { best })
         }
     }
 }
@@ -372,7 +366,10 @@ mod tests {
 
     #[test]
     fn the_automatic_shape_has_the_least_ghost_area() {
-        // A square of cells: 2 ranks tie (slabs), 4 make 2 × 2, 6 make 2 × 3.
+        // A square of cells: 2 ranks tie (slabs), 4 make 2 × 2, 6 make 2 × 3; a little wider
+        // than tall, still slabs at 2 ranks (columns save under 20 %), columns when wider.
+        assert_eq!(choose_shape(Grid::Auto, 2, 110, 100, None), Ok((1, 2)));
+        assert_eq!(choose_shape(Grid::Auto, 2, 130, 100, None), Ok((2, 1)));
         assert_eq!(choose_shape(Grid::Auto, 2, 100, 100, None), Ok((1, 2)));
         assert_eq!(choose_shape(Grid::Auto, 4, 100, 100, None), Ok((2, 2)));
         assert_eq!(choose_shape(Grid::Auto, 6, 100, 100, None), Ok((2, 3)));
