@@ -227,22 +227,32 @@ pub(crate) fn chunk_work(first: &[u32], j: &[u32], x: &[Vec2], radius: &[f64]) -
     work
 }
 
-/// Cuts `n` discs into at most `blocks` blocks of whole chunks with about equal work (`work`,
-/// from [`chunk_work`]), and finds each block's first row with a cross pair.
+/// Cuts `n` discs into at most `blocks` blocks of whole chunks, block b (from 0) taking a share
+/// of the work (`work`, from [`chunk_work`]) proportional to `shrink`^b — about equal shares
+/// with `shrink` = 1, each block smaller than the one before below 1 — and finds each block's
+/// first row with a cross pair. Threads take the blocks in order, so with shrinking blocks the
+/// last ones taken are the smallest: a thread the host slowed down leaves the other less to
+/// wait for at the end (guided self-scheduling), for the same number of cuts.
 pub(crate) fn plan_blocks(
     first: &[u32],
     j: &[u32],
     n: usize,
     blocks: usize,
+    shrink: f64,
     work: &[u64],
 ) -> Vec<BlockPlan> {
     let chunks = n.div_ceil(DISC_CHUNK);
     let blocks = blocks.clamp(1, chunks.max(1));
     let work = |c: usize| work[c] as usize;
     let total = work(chunks);
+    // The work before block b's start, as a fraction of the total.
+    let weights: Vec<f64> = (0..blocks).map(|b| shrink.powi(b as i32)).collect();
+    let all: f64 = weights.iter().sum();
+    let mut before = 0.0;
     let mut cuts = vec![0usize];
-    for b in 1..blocks {
-        let target = total * b / blocks;
+    for w in &weights[..blocks - 1] {
+        before += w;
+        let target = (total as f64 * (before / all)) as usize;
         // First chunk boundary at or past the target, after the previous cut.
         let prev = *cuts.last().unwrap_or(&0);
         let c = (prev + 1..chunks)
@@ -1199,7 +1209,7 @@ mod tests {
         let x: Vec<Vec2> = (0..n).map(|i| Vec2::new(i as f64, 0.0)).collect();
         let work = chunk_work(&first, &j, &x, &vec![0.6; n]);
         for blocks in [1, 2, 3, 7, 64] {
-            let plan = plan_blocks(&first, &j, n, blocks, &work);
+            let plan = plan_blocks(&first, &j, n, blocks, 1.0, &work);
             assert!(plan.len() <= blocks.min(11));
             assert_eq!(plan[0].discs.start, 0);
             assert_eq!(plan.last().unwrap().discs.end, n);
@@ -1216,10 +1226,39 @@ mod tests {
             }
         }
         // Two blocks split the work about evenly.
-        let plan = plan_blocks(&first, &j, n, 2, &work);
+        let plan = plan_blocks(&first, &j, n, 2, 1.0, &work);
         assert_eq!(plan.len(), 2);
         let (a, b) = (plan[0].discs.len(), plan[1].discs.len());
         assert!(a.abs_diff(b) <= DISC_CHUNK, "{a} vs {b}");
+    }
+
+    #[test]
+    fn shrinking_blocks_take_geometric_shares_of_the_work() {
+        // 100 chunks of equal work (no pair touches): with 8 blocks and shrink 0.7, block b
+        // takes 0.7^b / Σ_k 0.7^k of it (31.8 % down to 2.6 %), cut at whole chunks.
+        let n = 100 * DISC_CHUNK;
+        let (first, j) = list(n, 1500);
+        let x: Vec<Vec2> = (0..n).map(|i| Vec2::new(2.0 * i as f64, 0.0)).collect();
+        let work = chunk_work(&first, &j, &x, &vec![0.6; n]);
+        let plan = plan_blocks(&first, &j, n, 8, 0.7, &work);
+        assert_eq!(plan.len(), 8, "{plan:?}");
+        let all: f64 = (0..8).map(|b| 0.7f64.powi(b)).sum();
+        let mut before = 0.0;
+        for (b, p) in plan.iter().enumerate() {
+            // The cut is the first chunk boundary at or past the target: at most a chunk late.
+            let start = (before / all * 100.0f64).ceil() as usize * DISC_CHUNK;
+            assert_eq!(p.discs.start, start, "block {b}: {plan:?}");
+            before += 0.7f64.powi(b as i32);
+        }
+        let len = |b: usize| plan[b].discs.len() / DISC_CHUNK;
+        assert_eq!((len(0), len(7)), (32, 2), "{plan:?}");
+        assert!(plan
+            .windows(2)
+            .all(|w| w[1].discs.len() <= w[0].discs.len()));
+        // Shrink 1 cuts as equal shares.
+        let equal = plan_blocks(&first, &j, n, 4, 1.0, &work);
+        let starts: Vec<usize> = equal.iter().map(|b| b.discs.start / DISC_CHUNK).collect();
+        assert_eq!(starts, [0, 25, 50, 75]);
     }
 
     #[test]
@@ -1246,7 +1285,7 @@ mod tests {
         assert!((per_disc(40) - (d + 2.0)).abs() < 1e-9, "{}", per_disc(40));
         // Half the work lies in fewer than half the discs: the first block is shorter, cut at
         // the first chunk boundary at or past half the work.
-        let plan = plan_blocks(&first, &j, n, 2, &work);
+        let plan = plan_blocks(&first, &j, n, 2, 1.0, &work);
         assert_eq!(plan.len(), 2);
         assert!(plan[0].discs.len() < plan[1].discs.len(), "{plan:?}");
         let half = work[64] / 2;

@@ -67,6 +67,17 @@ const MIN_PARALLEL_CHUNKS: usize = 4;
 /// but the cross pairs cost twice as much).
 const BLOCKS_PER_THREAD: usize = 4;
 
+/// Each block of the fast sweep takes this fraction of the work of the block before it
+/// ([`plan_blocks`]): with 4 blocks per thread on two threads, 32 % of the work for the first
+/// down to 2.6 % for the last. The threads take the blocks in order, so what a thread slowed
+/// down by the host leaves for the other to wait for at the end is a small block, with the same
+/// seven cuts (and cross pairs) as equal blocks. Measured (2026-12-15, dense 1e5, 2 threads,
+/// under `chrt -f 10`; 2-thread worlds of each shape and a 1-thread world stepping in turn, 10
+/// steps each, 60 rounds): the time of 10 steps with equal blocks over that with 0.7, median
+/// per run, 1.016–1.106 in twelve runs (median 1.050; the same shape twice in one run read
+/// 0.989–1.066, median 1.013); 0.75 and 0.8 with 5, 6 or 8 blocks per thread gained less.
+const BLOCK_SHRINK: f64 = 0.7;
+
 /// Blocks of the general sweep per thread: its cross pairs still run on one thread, before the
 /// blocks, with the law read per contact, so each cut costs more than it balances.
 const BLOCKS_PER_THREAD_GENERAL: usize = 1;
@@ -1222,16 +1233,15 @@ impl World {
     /// when these change); returns the number of chunks.
     fn update_plan(&mut self, n: usize) -> usize {
         let n_chunks = n.div_ceil(DISC_CHUNK);
-        let blocks = match &self.pool {
+        let (blocks, shrink) = match &self.pool {
             Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => {
-                let per_thread = if self.general {
-                    BLOCKS_PER_THREAD_GENERAL
+                if self.general {
+                    (BLOCKS_PER_THREAD_GENERAL * pool.count(), 1.0)
                 } else {
-                    BLOCKS_PER_THREAD
-                };
-                per_thread * pool.count()
+                    (BLOCKS_PER_THREAD * pool.count(), BLOCK_SHRINK)
+                }
             }
-            _ => 1,
+            _ => (1, 1.0),
         };
         let key = (self.builds, n, blocks);
         if self.plan_key != Some(key) {
@@ -1242,7 +1252,7 @@ impl World {
             } else {
                 vec![0; n_chunks + 1]
             };
-            self.plan = plan_blocks(first, j, n, blocks, &work);
+            self.plan = plan_blocks(first, j, n, blocks, shrink, &work);
             self.plan_key = Some(key);
             let r_min = self
                 .particles
