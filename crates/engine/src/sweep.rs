@@ -15,11 +15,13 @@
 //! order, and their forces added to `acc[j]`; their first disc lies in an earlier block, so in
 //! row order they come before every contribution from j's own block. When each block's cross
 //! pairs reach only the next block (the usual case: a block is far longer than a row's reach),
-//! the blocks' cross pairs write disjoint accumulators and are computed in parallel, one task
-//! per block boundary; otherwise block by block on one thread. The blocks then sweep in
-//! parallel, taken one at a time by the threads, reading a cross pair's stored force instead of
-//! computing it. Every sum is thus made in the same order for any cut, one block being the
-//! serial sweep, and the results are bit-identical for any number of threads.
+//! the blocks' cross pairs write disjoint accumulators: each cut's are a task of the blocks'
+//! parallel region, and a block starts once the cuts on either side of it are done (the world's
+//! `pipelined_sweep`); otherwise they are computed first, block by block on one thread. The
+//! blocks sweep in parallel, taken one at a time by the threads (the later the smaller), reading
+//! a cross pair's stored force instead of computing it. Every sum is thus made in the same order
+//! for any cut, one block being the serial sweep, and the results are bit-identical for any
+//! number of threads.
 
 use std::ops::Range;
 
@@ -553,19 +555,28 @@ fn wall_law<const WANT: bool, const INC: bool>(
     Some((s.force, s.f_t))
 }
 
-/// The discs as the cross pairs read them (the state at the start of the step).
+/// The discs as the cross pairs read them (the state at the start of the step): their first
+/// discs in `x`, `v`, `omega` from disc `at` on, their second discs in `x_b`, `v_b`, `omega_b`
+/// from disc `at_b` on (the whole arrays from 0, or the two blocks' own views).
 pub(crate) struct CrossRead<'a> {
     pub x: &'a [Vec2],
     pub v: &'a [Vec2],
     pub omega: &'a [f64],
+    pub at: usize,
+    pub x_b: &'a [Vec2],
+    pub v_b: &'a [Vec2],
+    pub omega_b: &'a [f64],
+    pub at_b: usize,
 }
 
 /// What one block's cross pairs write: the states of its cross rows' pairs, the accumulators
 /// of the discs they reach, and their overlaps.
 pub(crate) struct CrossBlock<'a> {
     pub plan: &'a BlockPlan,
-    /// Pair states from the first pair of row `plan.cross_from` on.
+    /// Pair states from pair `pair_at` on (at most the first pair of row `plan.cross_from`).
     pub pairs: &'a mut [ContactState],
+    /// The index in the pair list of `pairs[0]`.
+    pub pair_at: usize,
     /// Normal-force history from the same pair on (incremental mode), else empty.
     pub pair_f_n: &'a mut [f64],
     /// Accumulators from disc `plan.discs.end` on, at least to `plan.cross_reach`.
@@ -639,7 +650,7 @@ fn cross_rows<const INC: bool, const UNI: bool, const MONO: bool, const HELD: bo
 ) {
     let plan = b.plan;
     let end = plan.discs.end;
-    let p_base = inp.first[plan.cross_from] as usize;
+    let p_base = b.pair_at;
     let uni = inp.uniform.unwrap_or(NO_COEFFS);
     let mono = inp.mono.unwrap_or(NO_MONO);
     let (held_from, held_uni) = inp
@@ -656,9 +667,9 @@ fn cross_rows<const INC: bool, const UNI: bool, const MONO: bool, const HELD: bo
         }
         let r = if MONO { mono.r } else { inp.radius[i] };
         let a = Body {
-            x: d.x[i],
-            v: d.v[i],
-            w_r: d.omega[i] * r,
+            x: d.x[i - d.at],
+            v: d.v[i - d.at],
+            w_r: d.omega[i - d.at] * r,
             r,
             m: if MONO { mono.m } else { inp.mass[i] },
             inv_m: if UNI { 1.0 } else { inp.inv_mass[i] },
@@ -673,7 +684,8 @@ fn cross_rows<const INC: bool, const UNI: bool, const MONO: bool, const HELD: bo
             };
             let s = &mut b.pairs[p - p_base];
             let r_b = if MONO { mono.r } else { inp.radius[j] };
-            let (x_b, v_b, w_b) = (d.x[j], d.v[j], d.omega[j]);
+            let l = j - d.at_b;
+            let (x_b, v_b, w_b) = (d.x_b[l], d.v_b[l], d.omega_b[l]);
             let c = if HELD && j >= held_from {
                 &held_uni
             } else {
@@ -705,8 +717,8 @@ pub(crate) struct BlockMut<'a> {
     pub walls: &'a mut [ContactState],
     /// Normal-force history of the wall candidates (incremental mode), else empty.
     pub wall_f_n: &'a mut [f64],
-    /// The block's cross-pair overlaps, in row order.
-    pub cross_overlap: &'a [f64],
+    /// The block's cross-pair overlaps, in row order (written by [`cross_pairs`] first).
+    pub cross_overlap: &'a mut [f64],
     /// One entry per chunk of the block.
     pub stats: &'a mut [SweepStats],
 }

@@ -59,16 +59,22 @@ impl Threads {
             // Wait for the helpers without sleeping: a thread put to sleep in the scope's
             // blocking wait takes 100-200 µs to wake in a virtual machine, a few percent of a
             // step. Spin briefly, then yield the core in case there are more threads than cores.
-            let mut spins = 0u32;
-            while finished.load(Ordering::Acquire) < helpers {
-                if spins < 4096 {
-                    spins += 1;
-                    std::hint::spin_loop();
-                } else {
-                    std::thread::yield_now();
-                }
-            }
+            wait_until(|| finished.load(Ordering::Acquire) >= helpers);
         });
+    }
+}
+
+/// Returns once `ready()` is true: spins briefly, then yields the core between tries in case
+/// there are more threads than cores (the thread it waits for may need this one's core).
+pub(crate) fn wait_until(ready: impl Fn() -> bool) {
+    let mut spins = 0u32;
+    while !ready() {
+        if spins < 4096 {
+            spins += 1;
+            std::hint::spin_loop();
+        } else {
+            std::thread::yield_now();
+        }
     }
 }
 

@@ -39,10 +39,11 @@ use crate::sweep_general::{
     alike_bodies, cross_pairs_general, sweep_general_block, GeneralBlock, GeneralCross, PairClass,
 };
 use crate::sweep_images::{image_pairs, image_pairs_general, ImageInput};
-use crate::threads::Threads;
+use crate::threads::{wait_until, Threads};
 use crate::timestep::critical_time_step;
 use crate::tuner::{Lanes, Tuner};
 use crate::walls::{Wall, WallMotion, Walls};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -59,7 +60,7 @@ const MIN_PARALLEL_CHUNKS: usize = 4;
 /// that a virtual machine's host slows down in some step (on this project's 2-core test machine
 /// the two halves of a step's sweep differ by 11–25 % on average, at random from step to step:
 /// lag-1 correlation 0.05) takes fewer; each cut adds the cross pairs of one block boundary,
-/// computed before the blocks in parallel with the sweep's own compiled law. Measured
+/// computed with the sweep's own compiled law as a task of the blocks' region. Measured
 /// (2026-12-15, dense 1e5, 2 threads, under `chrt -f`): the threads' busy fraction 0.93–0.94
 /// with 4 blocks per thread against 0.86–0.88 with 1, the step 5–11 % shorter in three paired
 /// runs, 2t/1t median 1.70 against 1.65 over eight paired runs of `--example scaling`
@@ -102,6 +103,86 @@ fn sweep_frame<'a>(
         Some(_) => (x, eff.0, eff.1),
         None => (x, &walls.p, &walls.q),
     }
+}
+
+/// The fast sweep's blocks (`work`, in disc order) and the cross pairs of each cut between
+/// them, in one parallel region: the cross pairs of cut k (the pairs of block k's rows reaching
+/// block k + 1, which reach no further) are a task of their own, and block k starts once the
+/// cuts on either side of it are done (their pairs read its discs at the start of the step, the
+/// ones before it start its sums). The tasks are listed so that both are always taken before
+/// the block — cut 0, cut 1, block 0, cut 2, block 1, … — so a block waits at most for a cut
+/// another thread is computing, and the region needs no phase of its own for the cuts. The same
+/// operations on the same values as cuts first, then blocks: the same bits.
+fn pipelined_sweep(
+    pool: &Threads,
+    inp: &SweepInput,
+    work: Vec<BlockMut>,
+    want: bool,
+    kernels: Kernels,
+) {
+    let blocks = work.len();
+    let cuts = blocks - 1;
+    let mut tasks = Vec::with_capacity(blocks + cuts);
+    tasks.push(Task::Cut(0));
+    for k in 0..blocks {
+        if k + 1 < cuts {
+            tasks.push(Task::Cut(k + 1));
+        }
+        tasks.push(Task::Block(k));
+    }
+    let done: Vec<AtomicBool> = (0..cuts).map(|_| AtomicBool::new(false)).collect();
+    // A cut's task locks the two blocks it reads; a block's task waits for its cuts first, so
+    // it finds its lock free and takes the block out of its slot.
+    let slots: Vec<Mutex<Option<BlockMut>>> =
+        work.into_iter().map(|b| Mutex::new(Some(b))).collect();
+    pool.run(tasks.len(), |t| match tasks[t] {
+        Task::Cut(k) => {
+            if let (Ok(mut a), Ok(mut b)) = (slots[k].lock(), slots[k + 1].lock()) {
+                if let (Some(a), Some(b)) = (a.as_mut(), b.as_mut()) {
+                    let read = CrossRead {
+                        x: a.x,
+                        v: a.v,
+                        omega: a.omega,
+                        at: a.plan.discs.start,
+                        x_b: b.x,
+                        v_b: b.v,
+                        omega_b: b.omega,
+                        at_b: b.plan.discs.start,
+                    };
+                    let cut = CrossBlock {
+                        plan: &a.plan,
+                        pairs: a.pairs,
+                        pair_at: inp.first[a.plan.discs.start] as usize,
+                        pair_f_n: a.pair_f_n,
+                        acc: b.acc,
+                        overlap: a.cross_overlap,
+                    };
+                    cross_pairs(inp, &read, cut, kernels);
+                }
+            }
+            done[k].store(true, Ordering::Release);
+        }
+        Task::Block(k) => {
+            let before = k.checked_sub(1).map(|c| &done[c]);
+            let after = done.get(k);
+            wait_until(|| {
+                before.is_none_or(|c| c.load(Ordering::Acquire))
+                    && after.is_none_or(|c| c.load(Ordering::Acquire))
+            });
+            let block = slots[k].lock().ok().and_then(|mut b| b.take());
+            if let Some(b) = block {
+                sweep_block(inp, b, want, kernels);
+            }
+        }
+    });
+}
+
+/// A task of [`pipelined_sweep`]: the cross pairs of cut k (between blocks k and k + 1), or
+/// block k.
+#[derive(Clone, Copy)]
+enum Task {
+    Cut(usize),
+    Block(usize),
 }
 
 fn take_front<'a, T>(s: &mut &'a mut [T], n: usize) -> &'a mut [T] {
@@ -175,6 +256,8 @@ pub struct World {
     /// The cut of the discs into blocks, and the (builds, discs, blocks) it was made for.
     plan: Vec<BlockPlan>,
     plan_key: Option<(u64, usize, usize)>,
+    /// Sweeps whose cross pairs ran as tasks of the blocks' parallel region.
+    pipelined_sweeps: u64,
     /// The diagnosis limit × the smallest radius (m), computed with the plan.
     overlap_floor: f64,
     /// Overlaps of the cross pairs, and where each block's begin in that list.
@@ -317,6 +400,7 @@ impl World {
             acc: Vec::new(),
             plan: Vec::new(),
             plan_key: None,
+            pipelined_sweeps: 0,
             overlap_floor: 0.0,
             cross_overlap: Vec::new(),
             cross_general: Vec::new(),
@@ -670,6 +754,14 @@ impl World {
     /// the speed, for tests and benchmarks.
     pub fn set_lanes(&mut self, lanes: Lanes) {
         self.lanes = lanes;
+    }
+
+    /// How many sweeps so far computed the cross pairs of their blocks' cuts as tasks of the
+    /// blocks' parallel region (every fast sweep on more than one thread whose blocks' pairs
+    /// reach only the next block; the others compute them first, block by block). Either way
+    /// gives the same bits; this is for tests.
+    pub fn pipelined_sweeps(&self) -> u64 {
+        self.pipelined_sweeps
     }
 
     /// How many sweeps so far computed the law in lanes.
@@ -1364,8 +1456,9 @@ impl World {
                 &mut image_stats,
             );
         }
-        // The cross pairs of every block but the last; in parallel when each block's pairs reach
-        // only the next block (their accumulators are then disjoint), else in block order.
+        // The cross pairs of every block but the last. When each block's pairs reach only the
+        // next block (their accumulators are then disjoint), they are tasks of the blocks'
+        // parallel region (`pipelined_sweep`); else they are computed first, in block order.
         let cross_plan = &self.plan[..self.plan.len() - 1];
         self.cross_starts.clear();
         let mut n_cross = 0;
@@ -1375,65 +1468,41 @@ impl World {
         }
         self.cross_overlap.clear();
         self.cross_overlap.resize(n_cross, 0.0);
-        let read = CrossRead {
-            x: &p.position,
-            v: &p.velocity,
-            omega: &p.omega,
-        };
         let first = &self.pairs.first;
-        let pair_range = |b: &BlockPlan| first[b.cross_from] as usize..first[b.discs.end] as usize;
         let disjoint = self
             .plan
             .windows(2)
             .all(|w| w[0].cross_reach <= w[1].discs.end);
-        match &self.pool {
-            Some(pool) if cross_plan.len() > 1 && disjoint => {
-                let (mut pairs, mut f_n) = (&mut self.pairs.state[..], &mut self.pairs.f_n[..]);
-                let (mut acc, mut overlap) = (&mut self.acc[..], &mut self.cross_overlap[..]);
-                let (mut pair_at, mut acc_at) = (0, 0);
-                let mut slots = Vec::with_capacity(cross_plan.len());
-                for b in cross_plan {
-                    let r = pair_range(b);
-                    let (skip, len) = (r.start - pair_at, r.len());
-                    pair_at = r.end;
-                    take_front(&mut pairs, skip);
-                    let f_n_skip = if incremental { (skip, len) } else { (0, 0) };
-                    take_front(&mut f_n, f_n_skip.0);
-                    take_front(&mut acc, b.discs.end - acc_at);
-                    acc_at = b.cross_reach;
-                    slots.push(Mutex::new(Some(CrossBlock {
-                        plan: b,
-                        pairs: take_front(&mut pairs, len),
-                        pair_f_n: take_front(&mut f_n, f_n_skip.1),
-                        acc: take_front(&mut acc, b.cross_reach - b.discs.end),
-                        overlap: take_front(&mut overlap, b.cross_pairs),
-                    })));
-                }
-                // Each block is taken once, so its slot is full and its lock free.
-                pool.run(slots.len(), |k| {
-                    let block = slots[k].lock().ok().and_then(|mut b| b.take());
-                    if let Some(b) = block {
-                        cross_pairs(&inp, &read, b, kernels);
-                    }
-                });
-            }
-            _ => {
-                for (b, &at) in cross_plan.iter().zip(&self.cross_starts) {
-                    let r = pair_range(b);
-                    let f_n = if incremental {
-                        &mut self.pairs.f_n[r.clone()]
-                    } else {
-                        &mut []
-                    };
-                    let block = CrossBlock {
-                        plan: b,
-                        pairs: &mut self.pairs.state[r],
-                        pair_f_n: f_n,
-                        acc: &mut self.acc[b.discs.end..],
-                        overlap: &mut self.cross_overlap[at..at + b.cross_pairs],
-                    };
-                    cross_pairs(&inp, &read, block, kernels);
-                }
+        let pool = self.pool.as_ref().filter(|_| self.plan.len() > 1);
+        let pipelined = pool.is_some() && disjoint;
+        let started = Instant::now();
+        if !pipelined {
+            let read = CrossRead {
+                x: &p.position,
+                v: &p.velocity,
+                omega: &p.omega,
+                at: 0,
+                x_b: &p.position,
+                v_b: &p.velocity,
+                omega_b: &p.omega,
+                at_b: 0,
+            };
+            for (b, &at) in cross_plan.iter().zip(&self.cross_starts) {
+                let r = first[b.cross_from] as usize..first[b.discs.end] as usize;
+                let f_n = if incremental {
+                    &mut self.pairs.f_n[r.clone()]
+                } else {
+                    &mut []
+                };
+                let block = CrossBlock {
+                    plan: b,
+                    pair_at: r.start,
+                    pairs: &mut self.pairs.state[r],
+                    pair_f_n: f_n,
+                    acc: &mut self.acc[b.discs.end..],
+                    overlap: &mut self.cross_overlap[at..at + b.cross_pairs],
+                };
+                cross_pairs(&inp, &read, block, kernels);
             }
         }
         self.stats.clear();
@@ -1444,19 +1513,12 @@ impl World {
         let (mut pairs, mut pair_f_n) = (&mut self.pairs.state[..], &mut self.pairs.f_n[..]);
         let (mut walls, mut wall_f_n) = (&mut wc.state[..], &mut wc.f_n[..]);
         let mut stats = &mut self.stats[..];
+        let mut overlaps = &mut self.cross_overlap[..];
         let mut work = Vec::with_capacity(self.plan.len());
-        for (k, plan) in self.plan.iter().enumerate() {
+        for plan in &self.plan {
             let d = plan.discs.clone();
             let n_pairs = (inp.first[d.end] - inp.first[d.start]) as usize;
             let n_walls = (inp.wall_first[d.end] - inp.wall_first[d.start]) as usize;
-            let cross = self
-                .cross_starts
-                .get(k)
-                .map_or(self.cross_overlap.len(), |&s| s);
-            let cross_end = self
-                .cross_starts
-                .get(k + 1)
-                .map_or(self.cross_overlap.len(), |&s| s);
             work.push(BlockMut {
                 plan: plan.clone(),
                 x: take_front(&mut x, d.len()),
@@ -1468,13 +1530,16 @@ impl World {
                 pair_f_n: take_front(&mut pair_f_n, if incremental { n_pairs } else { 0 }),
                 walls: take_front(&mut walls, n_walls),
                 wall_f_n: take_front(&mut wall_f_n, if incremental { n_walls } else { 0 }),
-                cross_overlap: &self.cross_overlap[cross..cross_end],
+                cross_overlap: take_front(&mut overlaps, plan.cross_pairs),
                 stats: take_front(&mut stats, d.len().div_ceil(DISC_CHUNK)),
             });
         }
-        let started = Instant::now();
-        match &self.pool {
-            Some(pool) if work.len() > 1 => {
+        match pool {
+            Some(pool) if pipelined => {
+                pipelined_sweep(pool, &inp, work, want, kernels);
+                self.pipelined_sweeps += 1;
+            }
+            Some(pool) => {
                 // Each block is taken once, so its slot is full and its lock free.
                 let slots: Vec<Mutex<Option<BlockMut>>> =
                     work.into_iter().map(|b| Mutex::new(Some(b))).collect();
@@ -1485,7 +1550,7 @@ impl World {
                     }
                 });
             }
-            _ => work
+            None => work
                 .into_iter()
                 .for_each(|b| sweep_block(&inp, b, want, kernels)),
         }

@@ -113,8 +113,23 @@ fn big_run(
     .0
 }
 
+/// [`big_run`] that also returns how many sweeps ran their cross pairs as tasks of the blocks'
+/// parallel region ([`World::pipelined_sweeps`]).
+fn big_run_pipelined(threads: usize, nx: usize, ny: usize) -> ((StateBits, Vec<StepSummary>), u64) {
+    let (run, _, pipelined) = big_run_lanes(
+        threads,
+        nx,
+        ny,
+        Kernels::best(),
+        None,
+        Lanes::Auto,
+        NormalForceMode::Overlap,
+    );
+    (run, pipelined)
+}
+
 /// [`big_run`] with the law in AVX-512 lanes as `lanes` says; also returns the sweeps that
-/// ran in lanes.
+/// ran in lanes and those that ran their cross pairs in the blocks' region.
 fn big_run_lanes(
     threads: usize,
     nx: usize,
@@ -123,7 +138,7 @@ fn big_run_lanes(
     alike: Option<bool>,
     lanes: Lanes,
     normal_force: NormalForceMode,
-) -> ((StateBits, Vec<StepSummary>), u64) {
+) -> ((StateBits, Vec<StepSummary>), u64, u64) {
     let (r_min, r_max) = (if alike.is_some() { R } else { 0.92 * R }, R);
     let dt = 0.1 * critical_time_step(disc_mass(r_min), K_N);
     let params = Params {
@@ -185,12 +200,17 @@ fn big_run_lanes(
         ids.windows(2).any(|w| w[0] > w[1]),
         "the discs should have been reordered along the cells"
     );
-    ((state_bits(&world), summaries), world.lane_sweeps())
+    (
+        (state_bits(&world), summaries),
+        world.lane_sweeps(),
+        world.pipelined_sweeps(),
+    )
 }
 
 #[test]
 fn one_two_and_three_threads_are_bit_identical() {
-    let serial = big_run(1, 120, 100, Kernels::best(), None);
+    let (serial, none) = big_run_pipelined(1, 120, 100);
+    assert_eq!(none, 0, "one thread has no cross pairs");
     let last = serial.1.last().unwrap();
     println!(
         "{} discs, {} contacts and {} wall contacts at the last step",
@@ -198,7 +218,13 @@ fn one_two_and_three_threads_are_bit_identical() {
     );
     assert!(last.contacts > 10_000);
     for threads in [2, 3] {
-        let parallel = big_run(threads, 120, 100, Kernels::best(), None);
+        // Each block's pairs reach only the next block (rows of 120 discs): every sweep runs
+        // them as tasks of the blocks' region.
+        let (parallel, pipelined) = big_run_pipelined(threads, 120, 100);
+        assert_eq!(
+            pipelined, 200,
+            "sweeps with the cross pairs in the blocks' region"
+        );
         assert!(
             serial.1 == parallel.1,
             "summaries differ ({threads} threads)"
@@ -238,7 +264,11 @@ fn pairs_reaching_past_the_next_block_keep_results_bit_identical() {
     // Rows of 3000 discs: blocks of one or two chunks (1024 discs) are thinner than the reach
     // of a disc's pairs along the disc order.
     let serial = big_run(1, 3000, 4, Kernels::best(), None);
-    let parallel = big_run(7, 3000, 4, Kernels::best(), None);
+    let (parallel, pipelined) = big_run_pipelined(7, 3000, 4);
+    assert_eq!(
+        pipelined, 0,
+        "the cross pairs should run first, block by block"
+    );
     let contacts = serial.1.last().unwrap().contacts;
     println!("{contacts} contacts at the last step");
     assert!(contacts > 2000, "the discs should touch");
@@ -307,7 +337,7 @@ fn law_in_avx512_lanes_gives_the_pairwise_bits() {
     );
     assert_eq!(pairs.1, 0);
     for threads in [1, 2] {
-        let (lanes, ran) = big_run_lanes(
+        let (lanes, ran, _) = big_run_lanes(
             threads,
             120,
             100,
