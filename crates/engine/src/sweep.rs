@@ -15,11 +15,13 @@
 //! order, and their forces added to `acc[j]`; their first disc lies in an earlier block, so in
 //! row order they come before every contribution from j's own block. When each block's cross
 //! pairs reach only the next block (the usual case: a block is far longer than a row's reach),
-//! the blocks' cross pairs write disjoint accumulators and are computed in parallel, one task
-//! per block boundary; otherwise block by block on one thread. The blocks then sweep in
-//! parallel, taken one at a time by the threads, reading a cross pair's stored force instead of
-//! computing it. Every sum is thus made in the same order for any cut, one block being the
-//! serial sweep, and the results are bit-identical for any number of threads.
+//! the blocks' cross pairs write disjoint accumulators: each cut's are a task of the blocks'
+//! parallel region, and a block starts once the cuts on either side of it are done (the world's
+//! `pipelined_sweep`); otherwise they are computed first, block by block on one thread. The
+//! blocks sweep in parallel, taken one at a time by the threads (the later the smaller), reading
+//! a cross pair's stored force instead of computing it. Every sum is thus made in the same order
+//! for any cut, one block being the serial sweep, and the results are bit-identical for any
+//! number of threads.
 
 use std::ops::Range;
 
@@ -227,22 +229,32 @@ pub(crate) fn chunk_work(first: &[u32], j: &[u32], x: &[Vec2], radius: &[f64]) -
     work
 }
 
-/// Cuts `n` discs into at most `blocks` blocks of whole chunks with about equal work (`work`,
-/// from [`chunk_work`]), and finds each block's first row with a cross pair.
+/// Cuts `n` discs into at most `blocks` blocks of whole chunks, block b (from 0) taking a share
+/// of the work (`work`, from [`chunk_work`]) proportional to `shrink`^b — about equal shares
+/// with `shrink` = 1, each block smaller than the one before below 1 — and finds each block's
+/// first row with a cross pair. Threads take the blocks in order, so with shrinking blocks the
+/// last ones taken are the smallest: a thread the host slowed down leaves the other less to
+/// wait for at the end (guided self-scheduling), for the same number of cuts.
 pub(crate) fn plan_blocks(
     first: &[u32],
     j: &[u32],
     n: usize,
     blocks: usize,
+    shrink: f64,
     work: &[u64],
 ) -> Vec<BlockPlan> {
     let chunks = n.div_ceil(DISC_CHUNK);
     let blocks = blocks.clamp(1, chunks.max(1));
     let work = |c: usize| work[c] as usize;
     let total = work(chunks);
+    // The work before block b's start, as a fraction of the total.
+    let weights: Vec<f64> = (0..blocks).map(|b| shrink.powi(b as i32)).collect();
+    let all: f64 = weights.iter().sum();
+    let mut before = 0.0;
     let mut cuts = vec![0usize];
-    for b in 1..blocks {
-        let target = total * b / blocks;
+    for w in &weights[..blocks - 1] {
+        before += w;
+        let target = (total as f64 * (before / all)) as usize;
         // First chunk boundary at or past the target, after the previous cut.
         let prev = *cuts.last().unwrap_or(&0);
         let c = (prev + 1..chunks)
@@ -543,19 +555,28 @@ fn wall_law<const WANT: bool, const INC: bool>(
     Some((s.force, s.f_t))
 }
 
-/// The discs as the cross pairs read them (the state at the start of the step).
+/// The discs as the cross pairs read them (the state at the start of the step): their first
+/// discs in `x`, `v`, `omega` from disc `at` on, their second discs in `x_b`, `v_b`, `omega_b`
+/// from disc `at_b` on (the whole arrays from 0, or the two blocks' own views).
 pub(crate) struct CrossRead<'a> {
     pub x: &'a [Vec2],
     pub v: &'a [Vec2],
     pub omega: &'a [f64],
+    pub at: usize,
+    pub x_b: &'a [Vec2],
+    pub v_b: &'a [Vec2],
+    pub omega_b: &'a [f64],
+    pub at_b: usize,
 }
 
 /// What one block's cross pairs write: the states of its cross rows' pairs, the accumulators
 /// of the discs they reach, and their overlaps.
 pub(crate) struct CrossBlock<'a> {
     pub plan: &'a BlockPlan,
-    /// Pair states from the first pair of row `plan.cross_from` on.
+    /// Pair states from pair `pair_at` on (at most the first pair of row `plan.cross_from`).
     pub pairs: &'a mut [ContactState],
+    /// The index in the pair list of `pairs[0]`.
+    pub pair_at: usize,
     /// Normal-force history from the same pair on (incremental mode), else empty.
     pub pair_f_n: &'a mut [f64],
     /// Accumulators from disc `plan.discs.end` on, at least to `plan.cross_reach`.
@@ -629,7 +650,7 @@ fn cross_rows<const INC: bool, const UNI: bool, const MONO: bool, const HELD: bo
 ) {
     let plan = b.plan;
     let end = plan.discs.end;
-    let p_base = inp.first[plan.cross_from] as usize;
+    let p_base = b.pair_at;
     let uni = inp.uniform.unwrap_or(NO_COEFFS);
     let mono = inp.mono.unwrap_or(NO_MONO);
     let (held_from, held_uni) = inp
@@ -646,9 +667,9 @@ fn cross_rows<const INC: bool, const UNI: bool, const MONO: bool, const HELD: bo
         }
         let r = if MONO { mono.r } else { inp.radius[i] };
         let a = Body {
-            x: d.x[i],
-            v: d.v[i],
-            w_r: d.omega[i] * r,
+            x: d.x[i - d.at],
+            v: d.v[i - d.at],
+            w_r: d.omega[i - d.at] * r,
             r,
             m: if MONO { mono.m } else { inp.mass[i] },
             inv_m: if UNI { 1.0 } else { inp.inv_mass[i] },
@@ -663,7 +684,8 @@ fn cross_rows<const INC: bool, const UNI: bool, const MONO: bool, const HELD: bo
             };
             let s = &mut b.pairs[p - p_base];
             let r_b = if MONO { mono.r } else { inp.radius[j] };
-            let (x_b, v_b, w_b) = (d.x[j], d.v[j], d.omega[j]);
+            let l = j - d.at_b;
+            let (x_b, v_b, w_b) = (d.x_b[l], d.v_b[l], d.omega_b[l]);
             let c = if HELD && j >= held_from {
                 &held_uni
             } else {
@@ -695,8 +717,8 @@ pub(crate) struct BlockMut<'a> {
     pub walls: &'a mut [ContactState],
     /// Normal-force history of the wall candidates (incremental mode), else empty.
     pub wall_f_n: &'a mut [f64],
-    /// The block's cross-pair overlaps, in row order.
-    pub cross_overlap: &'a [f64],
+    /// The block's cross-pair overlaps, in row order (written by [`cross_pairs`] first).
+    pub cross_overlap: &'a mut [f64],
     /// One entry per chunk of the block.
     pub stats: &'a mut [SweepStats],
 }
@@ -1199,7 +1221,7 @@ mod tests {
         let x: Vec<Vec2> = (0..n).map(|i| Vec2::new(i as f64, 0.0)).collect();
         let work = chunk_work(&first, &j, &x, &vec![0.6; n]);
         for blocks in [1, 2, 3, 7, 64] {
-            let plan = plan_blocks(&first, &j, n, blocks, &work);
+            let plan = plan_blocks(&first, &j, n, blocks, 1.0, &work);
             assert!(plan.len() <= blocks.min(11));
             assert_eq!(plan[0].discs.start, 0);
             assert_eq!(plan.last().unwrap().discs.end, n);
@@ -1216,10 +1238,39 @@ mod tests {
             }
         }
         // Two blocks split the work about evenly.
-        let plan = plan_blocks(&first, &j, n, 2, &work);
+        let plan = plan_blocks(&first, &j, n, 2, 1.0, &work);
         assert_eq!(plan.len(), 2);
         let (a, b) = (plan[0].discs.len(), plan[1].discs.len());
         assert!(a.abs_diff(b) <= DISC_CHUNK, "{a} vs {b}");
+    }
+
+    #[test]
+    fn shrinking_blocks_take_geometric_shares_of_the_work() {
+        // 100 chunks of equal work (no pair touches): with 8 blocks and shrink 0.7, block b
+        // takes 0.7^b / Σ_k 0.7^k of it (31.8 % down to 2.6 %), cut at whole chunks.
+        let n = 100 * DISC_CHUNK;
+        let (first, j) = list(n, 1500);
+        let x: Vec<Vec2> = (0..n).map(|i| Vec2::new(2.0 * i as f64, 0.0)).collect();
+        let work = chunk_work(&first, &j, &x, &vec![0.6; n]);
+        let plan = plan_blocks(&first, &j, n, 8, 0.7, &work);
+        assert_eq!(plan.len(), 8, "{plan:?}");
+        let all: f64 = (0..8).map(|b| 0.7f64.powi(b)).sum();
+        let mut before = 0.0;
+        for (b, p) in plan.iter().enumerate() {
+            // The cut is the first chunk boundary at or past the target: at most a chunk late.
+            let start = (before / all * 100.0f64).ceil() as usize * DISC_CHUNK;
+            assert_eq!(p.discs.start, start, "block {b}: {plan:?}");
+            before += 0.7f64.powi(b as i32);
+        }
+        let len = |b: usize| plan[b].discs.len() / DISC_CHUNK;
+        assert_eq!((len(0), len(7)), (32, 2), "{plan:?}");
+        assert!(plan
+            .windows(2)
+            .all(|w| w[1].discs.len() <= w[0].discs.len()));
+        // Shrink 1 cuts as equal shares.
+        let equal = plan_blocks(&first, &j, n, 4, 1.0, &work);
+        let starts: Vec<usize> = equal.iter().map(|b| b.discs.start / DISC_CHUNK).collect();
+        assert_eq!(starts, [0, 25, 50, 75]);
     }
 
     #[test]
@@ -1246,7 +1297,7 @@ mod tests {
         assert!((per_disc(40) - (d + 2.0)).abs() < 1e-9, "{}", per_disc(40));
         // Half the work lies in fewer than half the discs: the first block is shorter, cut at
         // the first chunk boundary at or past half the work.
-        let plan = plan_blocks(&first, &j, n, 2, &work);
+        let plan = plan_blocks(&first, &j, n, 2, 1.0, &work);
         assert_eq!(plan.len(), 2);
         assert!(plan[0].discs.len() < plan[1].discs.len(), "{plan:?}");
         let half = work[64] / 2;
