@@ -405,8 +405,9 @@ impl<C: Comm> Part<C> {
     /// summed (a collective call). Refused when the shape asked for does not fit.
     fn cut_anew(&mut self, discs: &[(Vec2, f64)], reduce: bool) -> Result<(), PartError> {
         let (size, l) = (self.comm.size(), &self.layout);
-        let current = (self.cut_y.len() == self.cuts.slab_count())
-            .then_some((self.cuts.columns, self.cuts.slab_count()));
+        // The shape in use, from the second cut on (`cut_y` is set by every cut).
+        let current =
+            (!self.cut_y.is_empty()).then_some((self.cuts.columns, self.cuts.slab_count()));
         let (columns, slabs) =
             choose_shape(self.grid, size, l.nx, l.ny, current).map_err(PartError::Unsupported)?;
         let mut rows = vec![0.0; l.ny];

@@ -433,41 +433,9 @@ fn hot_gas_loses_and_duplicates_nothing() {
             "step {n}: rank {} owns {mine}",
             comm.rank()
         );
-        let (gid, owned) = part.local_discs();
-        let p = part.world().particles();
-        let mut mine = Vec::new();
-        for i in (0..gid.len()).filter(|&i| owned[i]) {
-            let m = p.mass[i] * p.velocity[i];
-            for x in [gid[i] as f64, m.x, m.y] {
-                mine.extend_from_slice(&x.to_le_bytes());
-            }
+        if let Some(total) = owned_momentum(part, n) {
+            assert_eq!(total, serial_p[n as usize], "step {n}: momentum bits");
         }
-        let mut send = vec![Vec::new(); comm.size()];
-        send[0] = mine;
-        let mut recv = vec![Vec::new(); comm.size()];
-        comm.exchange(&mut send, &mut recv);
-        if comm.rank() != 0 {
-            return;
-        }
-        let mut all: Vec<(u64, Vec2)> = Vec::new();
-        for b in &recv {
-            let f: Vec<f64> = b
-                .chunks_exact(8)
-                .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
-                .collect();
-            all.extend(
-                f.chunks_exact(3)
-                    .map(|t| (t[0] as u64, Vec2::new(t[1], t[2]))),
-            );
-        }
-        all.sort_by_key(|e| e.0);
-        assert_eq!(all.len(), GAS_DISCS, "step {n}: discs owned");
-        assert!(
-            all.iter().enumerate().all(|(k, e)| e.0 == k as u64),
-            "step {n}: each serial index owned exactly once"
-        );
-        let total = all.iter().fold(Vec2::ZERO, |s, e| s + e.1);
-        assert_eq!(total, serial_p[n as usize], "step {n}: momentum bits");
     });
     assert_eq!(whole.state_hash(), w.state_hash());
 }
@@ -1124,8 +1092,7 @@ fn hot_gas_on_grids_loses_and_duplicates_nothing() {
             if shape.0 > 1 && c[1] != c[shape.0 + 2] {
                 staggered.fetch_add(1, Relaxed);
             }
-            let total = owned_momentum(part, n);
-            if let Some(total) = total {
+            if let Some(total) = owned_momentum(part, n) {
                 assert_eq!(
                     total, serial_p[n as usize],
                     "{grid}: step {n}: momentum bits"
@@ -1242,37 +1209,50 @@ fn a_grid_across_a_y_seam_matches_serial() {
     );
 }
 
-/// `[mpi] rebalance_every = 0` on two column blocks: the block boundary stays within one cell
-/// column of its first abscissa through every reordering, with the serial bits.
+/// `[mpi] rebalance_every = 0` on two column blocks: discs of `scenarios/settle.toml` falling
+/// under gravity tilted towards −x pile up on the left, so by default (cut anew at every
+/// reordering, by count) the block boundary follows them leftwards by several columns, while
+/// with `rebalance_every = 0` it stays within one column of its first abscissa; the serial
+/// bits either way.
 #[test]
 fn column_cuts_stay_put_with_rebalance_every_0() {
-    let steps = 8000;
-    let reference = serial(steps, bed);
+    let steps = 20_000;
+    let make = || scenario_world("settle.toml", &["contact.gravity=[-8.0, -6.0]"]);
+    let reference = serial(steps, make);
     let grid = Grid::Shape {
         columns: 2,
         rows: 1,
     };
-    let (first, drift) = (std::sync::Mutex::new(None), std::sync::Mutex::new(0.0f64));
-    let whole = split_run_with(
-        grid,
-        2,
-        steps,
-        |p| p.set_rebalance_every(Some(0)),
-        bed,
-        |_, _| {},
-        |_, part| {
-            if part.rank() != 0 {
-                return;
-            }
-            let x = part.column_cut_abscissae()[1];
-            let x0 = *first.lock().unwrap().get_or_insert(x);
-            let mut d = drift.lock().unwrap();
-            *d = d.max((x - x0).abs() / part.row_height());
-        },
+    // The largest distance (in columns) of the block boundary from its first abscissa.
+    let drift = |every: Option<u64>| {
+        let (first, drift) = (std::sync::Mutex::new(None), std::sync::Mutex::new(0.0f64));
+        let whole = split_run_with(
+            grid,
+            2,
+            steps,
+            |p| p.set_rebalance_every(every),
+            make,
+            |_, _| {},
+            |_, part| {
+                if part.rank() != 0 {
+                    return;
+                }
+                let x = part.column_cut_abscissae()[1];
+                let x0 = *first.lock().unwrap().get_or_insert(x);
+                let mut d = drift.lock().unwrap();
+                *d = d.max((x - x0).abs() / part.row_height());
+            },
+        );
+        assert_eq!(whole.state_hash(), reference.state_hash(), "{every:?}");
+        drift.into_inner().unwrap()
+    };
+    let (fixed, default) = (drift(Some(0)), drift(None));
+    println!("column cut drift: {fixed} columns kept, {default} by default");
+    assert!(fixed <= 1.0, "the kept column cut drifted {fixed} columns");
+    assert!(
+        default >= 3.0,
+        "by default the cut should follow the pile: {default} columns"
     );
-    assert_eq!(whole.state_hash(), reference.state_hash());
-    let drift = drift.into_inner().unwrap();
-    assert!(drift <= 1.0, "the column cut drifted {drift} cells");
 }
 
 /// A shape that does not make the rank count is refused on every rank with the reason.
