@@ -258,6 +258,48 @@ impl Cuts {
             || across.is_some_and(|(u, seam)| self.near_across(r, u, band, seam))
     }
 
+    /// The slab of row `row` and the first and last slab within `band` rows of it (as the
+    /// serial slabs' walk finds them: an empty slab between two within reach is counted too).
+    fn slabs_within(&self, row: usize, band: usize) -> (usize, usize, usize) {
+        let s = part_of(&self.rows, row);
+        let (mut lo, mut hi) = (s, s);
+        while lo > 0 && row < self.rows[lo] + band {
+            lo -= 1;
+        }
+        while hi + 1 < self.slab_count() && row + band >= self.rows[hi + 1] {
+            hi += 1;
+        }
+        (s, lo, hi)
+    }
+
+    /// The columns of row `row` about `col` (first, last; inclusive) whose cells have the owner
+    /// and holders of `col`'s without an x seam ([`Cuts::holders`] with `across` = `None`):
+    /// between two of the column cuts of the slabs within `band` rows, each moved by ± `band`
+    /// (where a block comes within reach or goes out of it), and the cuts of the row's own slab
+    /// (where the owner changes); the whole row with one block per slab.
+    pub fn alike_columns(&self, col: usize, row: usize, band: usize) -> (usize, usize) {
+        if self.columns == 1 {
+            return (0, usize::MAX);
+        }
+        let (s, lo, hi) = self.slabs_within(row, band);
+        let (mut first, mut last) = (0, usize::MAX);
+        let mut at = |e: usize| {
+            if e <= col {
+                first = first.max(e);
+            } else {
+                last = last.min(e - 1);
+            }
+        };
+        for t in lo..=hi {
+            for &c in self.block_cols(t) {
+                at(c.saturating_sub(band));
+                at(c + band);
+            }
+        }
+        self.block_cols(s).iter().for_each(|&c| at(c));
+        (first, last)
+    }
+
     /// The owner of the cell at (`col`, `row`); `out` is set to the ranks holding its discs,
     /// ascending: the owner and every rank with a cell within `band` rows and `band` columns
     /// of it (with `across`, the disc's column coordinate and the x seam, counted across it
@@ -272,15 +314,8 @@ impl Cuts {
         out: &mut Vec<usize>,
     ) -> usize {
         out.clear();
-        let s = part_of(&self.rows, row);
+        let (s, lo, hi) = self.slabs_within(row, band);
         let owner = s * self.columns + part_of(self.block_cols(s), col);
-        let (mut lo, mut hi) = (s, s);
-        while lo > 0 && row < self.rows[lo] + band {
-            lo -= 1;
-        }
-        while hi + 1 < self.slab_count() && row + band >= self.rows[hi + 1] {
-            hi += 1;
-        }
         for t in lo..=hi {
             let base = t * self.columns;
             if self.columns == 1 {
@@ -316,6 +351,41 @@ mod tests {
             columns: 2,
             rows: vec![0, 5, 10],
             cols: vec![0, 4, 10, 0, 6, 10],
+        }
+    }
+
+    /// Every column in the range `alike_columns` gives has the owner and holders of the
+    /// column it was asked for, and the ranges end where the answer changes.
+    #[test]
+    fn alike_columns_share_owner_and_holders() {
+        let mut wide = two_by_two();
+        wide.cols = vec![0, 2, 10, 0, 6, 10];
+        let empty = Cuts {
+            columns: 3,
+            rows: vec![0, 3, 6, 10],
+            cols: vec![0, 3, 3, 10, 0, 5, 8, 10, 0, 1, 9, 10],
+        };
+        for c in [two_by_two(), wide, empty, Cuts::slabs(vec![0, 4, 10], 10)] {
+            for band in 0..4 {
+                for row in 0..10 {
+                    let answer = |col: usize| {
+                        let mut out = Vec::new();
+                        let owner = c.holders(col, row, band, None, &mut out);
+                        (owner, out)
+                    };
+                    for col in 0..10 {
+                        let (a, b) = c.alike_columns(col, row, band);
+                        assert!(a <= col && col <= b, "{a} {col} {b}");
+                        for k in a..=b.min(9) {
+                            assert_eq!(answer(k), answer(col), "{c:?} band {band} row {row}");
+                        }
+                        // One block per slab: the row's answer.
+                        if c.columns == 1 {
+                            assert_eq!((a, b), (0, usize::MAX));
+                        }
+                    }
+                }
+            }
         }
     }
 

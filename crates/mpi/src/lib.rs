@@ -230,6 +230,20 @@ pub fn run_steps(s: &dem2d_scenario::Scenario) -> u64 {
     steps + u64::from(last_record + half < s.end_time)
 }
 
+/// The ranks holding a disc, as [`Part::holders`] finds them, and the cells whose discs have
+/// the same answer: a cell row and a range of its columns ([`Cuts::alike_columns`]; `None`
+/// across a seam, where the answer depends on more than the cell). The discs of a pass come in
+/// cell order, so most take over the answer of the one before. Made anew for each pass over
+/// the discs: an answer holds for the cuts, band and seams it was found with.
+#[derive(Default)]
+pub(crate) struct Holders {
+    /// The ranks holding the disc, ascending (its owner among them).
+    pub ranks: Vec<usize>,
+    owner: usize,
+    /// (row, first column, last column).
+    cells: Option<(usize, usize, usize)>,
+}
+
 /// With y periodic, which ranks hold a disc: the cell's height is cut into `n` rows of side `h`
 /// ≥ 2 R_max + skin (+ the adhesive reach, [`Part::reach`]), a disc placed in them by its
 /// position brought back into the cell as the next build brings it ([`Boundary::wrap`] with
@@ -321,10 +335,10 @@ impl<C: Comm> Part<C> {
         // Keep this rank's discs: the records it would receive from itself.
         let me = part.comm.rank();
         let mut bytes = Vec::new();
-        let mut hold = Vec::new();
+        let mut hold = Holders::default();
         for (i, &x) in xb.iter().enumerate() {
             let owner = part.holders(x, &mut hold);
-            if hold.contains(&me) {
+            if hold.ranks.contains(&me) {
                 write_disc(&mut bytes, &part.world, &part.gid, i, owner == me, true);
             }
         }
@@ -359,11 +373,26 @@ impl<C: Comm> Part<C> {
         (self.reach() / self.layout.cell).floor() as usize + 1
     }
 
-    /// The owner of a disc at `x`; `out` is set to the ranks that hold it (owner and ghosts),
-    /// ascending.
-    fn holders(&self, x: Vec2, out: &mut Vec<usize>) -> usize {
+    /// The owner of a disc at `x`; `out.ranks` is set to the ranks that hold it (owner and
+    /// ghosts), ascending. Without seams the answer depends on the disc's cell alone (on its
+    /// row alone with one block per slab): for a disc in the cell of the one before, `out`'s
+    /// answer stands ([`Holders`]).
+    fn holders(&self, x: Vec2, out: &mut Holders) -> usize {
         let (col, row) = self.layout.coords(x);
         let mut seam = self.x_seam();
+        if self.seams.n == 0 && seam.is_none() {
+            if !out
+                .cells
+                .is_some_and(|(r, a, b)| r == row && a <= col && col <= b)
+            {
+                out.owner = (self.cuts).holders(col, row, self.band, None, &mut out.ranks);
+                let (a, b) = self.cuts.alike_columns(col, row, self.band);
+                out.cells = Some((row, a, b));
+            }
+            return out.owner;
+        }
+        out.cells = None;
+        let out = &mut out.ranks;
         let u = (x.x - self.layout.origin.x) / self.layout.cell;
         if self.seams.n > 0 {
             let (g, n, band) = (self.seam_row(x), self.seams.n, self.band);
@@ -573,11 +602,11 @@ impl<C: Comm> Part<C> {
             r.clear();
         }
         let me = self.comm.rank();
-        let mut hold = Vec::new();
+        let mut hold = Holders::default();
         for (i, &x) in at.iter().enumerate() {
             let owner = self.holders(x, &mut hold);
             if owned[i] {
-                for &d in hold.iter().filter(|&&d| d != me) {
+                for &d in hold.ranks.iter().filter(|&&d| d != me) {
                     self.send[d].push(i as u32);
                 }
             } else {
@@ -1260,14 +1289,14 @@ impl<C: Comm> Part<C> {
         for b in &mut self.sbuf {
             b.clear();
         }
-        let mut hold = Vec::new();
+        let mut hold = Holders::default();
         for (i, &x) in positions.iter().enumerate() {
             if !self.owned[i] {
                 continue;
             }
             let owner = self.holders(x, &mut hold);
-            self.timing.moved += hold.len() as u64;
-            for &d in &hold {
+            self.timing.moved += hold.ranks.len() as u64;
+            for &d in &hold.ranks {
                 write_disc(
                     &mut self.sbuf[d],
                     &self.world,
@@ -1309,12 +1338,13 @@ impl<C: Comm> Part<C> {
             .filter(|d| d.owned)
             .map(|d| (d.gid, d.x))
             .collect();
+        let mut hold = Holders::default();
         for &(g, x) in &owned_recs {
             self.holders(x, &mut hold);
             let ng = map
                 .binary_search_by_key(&g, |e| e.0)
                 .map_or(u64::MAX, |k| map[k].1);
-            for &d in hold.iter().filter(|&&d| d != me) {
+            for &d in hold.ranks.iter().filter(|&&d| d != me) {
                 let mut w = Writer(&mut self.sbuf[d]);
                 w.u64(g);
                 w.u64(ng);

@@ -20,7 +20,7 @@ use crate::codec::{
     write_loose, LooseFrom, Reader, Records, Writer,
 };
 use crate::comm::Comm;
-use crate::{Part, PartError};
+use crate::{Holders, Part, PartError};
 use dem2d_engine::contact::store::{ContactState, PairList, WallContactList};
 use dem2d_engine::{ImagePairs, ModelState, Particles};
 
@@ -82,7 +82,13 @@ impl<C: Comm> Part<C> {
             buf.append(recs);
         }
         let (pairs, images) = (self.world.pairs(), self.world.images());
-        for a in 0..pairs.discs() {
+        // Loose pairs go only with a disc that moves to a rank: none when none moves.
+        let moving = if plan.fresh.is_empty() {
+            0
+        } else {
+            pairs.discs()
+        };
+        for a in 0..moving {
             for q in pairs.row(a) {
                 let b = pairs.j[q] as usize;
                 if plan.fresh(b).is_empty() || !pair_has_history(pairs, q) {
@@ -102,7 +108,7 @@ impl<C: Comm> Part<C> {
                 }
             }
         }
-        for k in 0..images.len() {
+        for k in 0..if moving > 0 { images.len() } else { 0 } {
             let (a, b) = (images.i[k] as usize, images.j[k] as usize);
             if plan.fresh(b).is_empty() || !image_has_history(images, k) {
                 continue;
@@ -130,8 +136,7 @@ impl<C: Comm> Part<C> {
         let owned: Vec<bool> = (0..n).map(|i| plan.owner[i] as usize == me).collect();
         if recs.discs.is_empty() && keep.iter().all(|&k| k) {
             // The same discs: the world's own rebuild carries every list over.
-            let positions = self.world.particles().position.clone();
-            self.set_exchange_lists(&positions, &owned);
+            self.set_exchange_lists_from(&plan, &owned);
             self.owned = owned;
             self.listed = Some(self.gid.clone());
             return Ok(());
@@ -193,6 +198,25 @@ impl<C: Comm> Part<C> {
         Ok(())
     }
 
+    /// The ghost exchange lists from the plan's rows, for the discs it was made for (what
+    /// `set_exchange_lists` finds again from their positions).
+    fn set_exchange_lists_from(&mut self, plan: &Plan, owned: &[bool]) {
+        let me = self.comm.rank() as u32;
+        for list in self.send.iter_mut().chain(self.recv.iter_mut()) {
+            list.clear();
+        }
+        for (i, &owned) in owned.iter().enumerate() {
+            if owned {
+                let row = plan.first[i] as usize..plan.first[i + 1] as usize;
+                for &d in plan.rank[row].iter().filter(|&&d| d != me) {
+                    self.send[d as usize].push(i as u32);
+                }
+            } else {
+                self.recv[plan.owner[i] as usize].push(i as u32);
+            }
+        }
+    }
+
     /// Who holds each local disc after the coming build, and which ranks it is sent to.
     fn plan(&self) -> Plan {
         let me = self.comm.rank();
@@ -209,14 +233,14 @@ impl<C: Comm> Part<C> {
         plan.fresh_first.push(0);
         // Cursors into the ascending exchange lists: which ranks hold each owned disc now.
         let mut at = vec![0usize; self.send.len()];
-        let mut hold = Vec::new();
+        let mut hold = Holders::default();
         for (i, &xi) in x.iter().enumerate() {
             let owner = self.holders(xi, &mut hold);
             plan.owner.push(owner as u32);
-            plan.rank.extend(hold.iter().map(|&d| d as u32));
+            plan.rank.extend(hold.ranks.iter().map(|&d| d as u32));
             plan.first.push(plan.rank.len() as u32);
             if self.owned[i] {
-                for &d in hold.iter().filter(|&&d| d != me) {
+                for &d in hold.ranks.iter().filter(|&&d| d != me) {
                     let list = &self.send[d];
                     while at[d] < list.len() && (list[at[d]] as usize) < i {
                         at[d] += 1;
