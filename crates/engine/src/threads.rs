@@ -6,12 +6,25 @@
 //! and no worker is left idle beside the caller competing for a core. Which thread runs an item
 //! changes no result: every item writes its own output.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// How long a worker stays awake after a parallel region, waiting for the next one: a step's
+/// serial part between two regions takes tens of µs, and a worker put to sleep takes 10–30 µs
+/// to start on the next (on this project's 2-core virtual machine, 2026-12-15: the time from a
+/// region's start to the worker's first item, 10–30 µs a step at dense 1e5 on two threads).
+/// Kept short so that a world stepped now and then (between outputs, from Python) leaves the
+/// cores idle between its steps.
+const STAY_AWAKE: Duration = Duration::from_micros(500);
 
 /// A pool of worker threads that works beside the calling thread.
 #[derive(Debug)]
 pub struct Threads {
     pool: rayon::ThreadPool,
+    /// Counts the parallel regions: a worker kept awake after one ([`STAY_AWAKE`]) returns to
+    /// the pool as soon as the next starts.
+    regions: Arc<AtomicU64>,
 }
 
 impl Threads {
@@ -24,7 +37,12 @@ impl Threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads - 1)
             .build()
-            .map(|pool| Some(Self { pool }))
+            .map(|pool| {
+                Some(Self {
+                    pool,
+                    regions: Arc::new(AtomicU64::new(0)),
+                })
+            })
             .map_err(|e| format!("cannot start {threads} threads: {e}"))
     }
 
@@ -45,6 +63,8 @@ impl Threads {
             work(k);
         };
         let helpers = self.pool.current_num_threads().min(n.saturating_sub(1));
+        // Releases the workers kept awake after the last region.
+        self.regions.fetch_add(1, Ordering::Release);
         let finished = AtomicUsize::new(0);
         self.pool.in_place_scope(|scope| {
             for _ in 0..helpers {
@@ -61,6 +81,28 @@ impl Threads {
             // step. Spin briefly, then yield the core in case there are more threads than cores.
             wait_until(|| finished.load(Ordering::Acquire) >= helpers);
         });
+        // Keeps every worker awake a while for the next region, which then finds it running
+        // (a task on each worker that returns when the next region starts, or after
+        // STAY_AWAKE; it yields the core between checks once past a short spin, in case
+        // there are more threads than cores).
+        let region = self.regions.load(Ordering::Acquire);
+        for _ in 0..self.pool.current_num_threads() {
+            let regions = Arc::clone(&self.regions);
+            self.pool.spawn(move || {
+                let until = Instant::now() + STAY_AWAKE;
+                let mut spins = 0u32;
+                while regions.load(Ordering::Acquire) == region {
+                    if spins < 4096 {
+                        spins += 1;
+                        std::hint::spin_loop();
+                    } else if Instant::now() < until {
+                        std::thread::yield_now();
+                    } else {
+                        break;
+                    }
+                }
+            });
+        }
     }
 }
 
