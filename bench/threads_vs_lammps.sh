@@ -14,7 +14,7 @@ case_=${2:-dense}
 bin=${3:-$root/target/release/dem2d}
 [ -x "$bin" ] || { echo "no dem2d binary at $bin (cargo build --release)" >&2; exit 1; }
 rate() { grep '^particle-steps/s:' | awk '{print $2}'; }
-echo "# $(date -u +%FT%TZ) dem2d $(cd "$root" && git rev-parse --short HEAD), case $case_ 1e5, load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "# $(date -u +%FT%TZ) dem2d $(cd "$root" && git rev-parse --short HEAD) ($bin), case $case_ 1e5, load before: $(cut -d' ' -f1-3 /proc/loadavg)"
 d_all=(); l_all=()
 for r in $(seq 1 "$rounds"); do
     d1=$("$bin" bench --case "$case_" --particles 1e5 --threads 1 | rate)
