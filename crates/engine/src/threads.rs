@@ -128,3 +128,32 @@ impl Drop for Finished<'_> {
         self.0.fetch_add(1, Ordering::Release);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every item of every region runs exactly once, whether the next region comes at once
+    /// (the workers still awake from the last) or after they have gone back to sleep, and a
+    /// pool dropped while its workers are kept awake goes away.
+    #[test]
+    fn regions_back_to_back_and_apart_run_every_item_once() {
+        let pool = Threads::new(3).unwrap().unwrap();
+        assert_eq!(pool.count(), 3);
+        let runs: Vec<AtomicUsize> = (0..50).map(|_| AtomicUsize::new(0)).collect();
+        for region in 0..20 {
+            if region % 5 == 4 {
+                std::thread::sleep(STAY_AWAKE * 3);
+            }
+            pool.run(runs.len(), |k| {
+                runs[k].fetch_add(1, Ordering::Relaxed);
+            });
+            // Each region's items are done when `run` returns.
+            assert!(runs.iter().all(|r| r.load(Ordering::Relaxed) == region + 1));
+        }
+        pool.run(1, |k| assert_eq!(k, 0));
+        pool.run(0, |_| panic!("no item in an empty region"));
+        assert_eq!(pool.regions.load(Ordering::Relaxed), 22);
+        drop(pool);
+    }
+}
