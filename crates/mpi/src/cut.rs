@@ -355,7 +355,8 @@ mod tests {
     }
 
     /// Every column in the range `alike_columns` gives has the owner and holders of the
-    /// column it was asked for, and the ranges end where the answer changes.
+    /// column it was asked for (grids with column blocks, empty ones among them, and slabs,
+    /// whose range is the whole row).
     #[test]
     fn alike_columns_share_owner_and_holders() {
         let mut wide = two_by_two();

@@ -205,8 +205,8 @@ impl<C: Comm> Part<C> {
         for list in self.send.iter_mut().chain(self.recv.iter_mut()) {
             list.clear();
         }
-        for (i, &owned) in owned.iter().enumerate() {
-            if owned {
+        for (i, &mine) in owned.iter().enumerate() {
+            if mine {
                 let row = plan.first[i] as usize..plan.first[i + 1] as usize;
                 for &d in plan.rank[row].iter().filter(|&&d| d != me) {
                     self.send[d as usize].push(i as u32);
