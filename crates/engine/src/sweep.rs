@@ -35,6 +35,7 @@ use crate::lanes::LaneLaw;
 use crate::material::MaterialTable;
 use crate::math::{fmin, Vec2};
 use crate::stats::ChunkStats;
+use crate::threads::{map_items, Threads};
 
 /// Discs per chunk: the unit of the per-chunk sums and of the cut into blocks. Fixed, so that
 /// sums do not depend on the thread count.
@@ -206,24 +207,38 @@ const WORK_TOUCHING: u64 = 2;
 
 /// The work of the sweep up to each chunk (len = chunks + 1), from the candidates, the discs
 /// and which candidates touch now (`x`, `radius`): a block of touching discs costs several
-/// times a block of falling ones.
-pub(crate) fn chunk_work(first: &[u32], j: &[u32], x: &[Vec2], radius: &[f64]) -> Vec<u64> {
+/// times a block of falling ones. Each chunk's work on `pool`'s threads (whole numbers: the
+/// same sums whatever the thread count).
+pub(crate) fn chunk_work(
+    first: &[u32],
+    j: &[u32],
+    x: &[Vec2],
+    radius: &[f64],
+    pool: Option<&Threads>,
+) -> Vec<u64> {
     let n = x.len();
-    let mut work = Vec::with_capacity(n.div_ceil(DISC_CHUNK) + 1);
-    let mut sum = 0u64;
+    let chunks = n.div_ceil(DISC_CHUNK);
+    let one = |c: usize| -> u64 {
+        (c * DISC_CHUNK..((c + 1) * DISC_CHUNK).min(n))
+            .map(|i| {
+                let row = first[i] as usize..first[i + 1] as usize;
+                let touching = j[row.clone()]
+                    .iter()
+                    .filter(|&&b| {
+                        let touch = radius[i] + radius[b as usize];
+                        (x[b as usize] - x[i]).length_squared() < touch * touch
+                    })
+                    .count() as u64;
+                WORK_DISC + row.len() as u64 + WORK_TOUCHING * touching
+            })
+            .sum()
+    };
+    let sums = map_items(pool, chunks, one);
+    let mut work = Vec::with_capacity(chunks + 1);
     work.push(0);
-    for c0 in (0..n).step_by(DISC_CHUNK) {
-        for i in c0..(c0 + DISC_CHUNK).min(n) {
-            let row = first[i] as usize..first[i + 1] as usize;
-            let touching = j[row.clone()]
-                .iter()
-                .filter(|&&b| {
-                    let touch = radius[i] + radius[b as usize];
-                    (x[b as usize] - x[i]).length_squared() < touch * touch
-                })
-                .count() as u64;
-            sum += WORK_DISC + row.len() as u64 + WORK_TOUCHING * touching;
-        }
+    let mut sum = 0;
+    for s in sums {
+        sum += s;
         work.push(sum);
     }
     work
@@ -1219,7 +1234,7 @@ mod tests {
         let (first, j) = list(n, 1500);
         // Discs 1 m apart on a line, radius 0.6 m: i and i + 1 touch, i and i + 1500 do not.
         let x: Vec<Vec2> = (0..n).map(|i| Vec2::new(i as f64, 0.0)).collect();
-        let work = chunk_work(&first, &j, &x, &vec![0.6; n]);
+        let work = chunk_work(&first, &j, &x, &vec![0.6; n], None);
         for blocks in [1, 2, 3, 7, 64] {
             let plan = plan_blocks(&first, &j, n, blocks, 1.0, &work);
             assert!(plan.len() <= blocks.min(11));
@@ -1251,7 +1266,7 @@ mod tests {
         let n = 100 * DISC_CHUNK;
         let (first, j) = list(n, 1500);
         let x: Vec<Vec2> = (0..n).map(|i| Vec2::new(2.0 * i as f64, 0.0)).collect();
-        let work = chunk_work(&first, &j, &x, &vec![0.6; n]);
+        let work = chunk_work(&first, &j, &x, &vec![0.6; n], None);
         let plan = plan_blocks(&first, &j, n, 8, 0.7, &work);
         assert_eq!(plan.len(), 8, "{plan:?}");
         let all: f64 = (0..8).map(|b| 0.7f64.powi(b)).sum();
@@ -1285,7 +1300,7 @@ mod tests {
                 Vec2::new(i as f64 * s, 0.0)
             })
             .collect();
-        let work = chunk_work(&first, &j, &x, &vec![0.6; n]);
+        let work = chunk_work(&first, &j, &x, &vec![0.6; n], None);
         let per_disc = |c: usize| (work[c + 1] - work[c]) as f64 / DISC_CHUNK as f64;
         // A touching chunk: disc + 2 candidates + 1 touching; a falling one: disc + 2.
         let (d, t) = (WORK_DISC as f64, WORK_TOUCHING as f64);

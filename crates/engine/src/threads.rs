@@ -7,7 +7,7 @@
 //! changes no result: every item writes its own output.
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 /// How long a worker stays awake after a parallel region, waiting for the next one: a step's
@@ -103,6 +103,31 @@ impl Threads {
                 }
             });
         }
+    }
+}
+
+/// `f(k)` for every k in `0..n`, on `pool`'s threads where there is a pool and more than one
+/// item, in the order of k (which thread computes an item changes nothing).
+pub(crate) fn map_items<T: Send>(
+    pool: Option<&Threads>,
+    n: usize,
+    f: impl Fn(usize) -> T + Sync,
+) -> Vec<T> {
+    match pool {
+        Some(pool) if n > 1 => {
+            let slots: Vec<Mutex<Option<T>>> = (0..n).map(|_| Mutex::new(None)).collect();
+            pool.run(n, |k| {
+                let item = f(k);
+                if let Ok(mut slot) = slots[k].lock() {
+                    *slot = Some(item);
+                }
+            });
+            // A slot is empty only if its lock was poisoned (a panic elsewhere): redo it.
+            (slots.into_iter().enumerate())
+                .map(|(k, s)| s.into_inner().ok().flatten().unwrap_or_else(|| f(k)))
+                .collect()
+        }
+        _ => (0..n).map(f).collect(),
     }
 }
 

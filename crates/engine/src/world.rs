@@ -1128,6 +1128,7 @@ impl World {
             self.walls.any_arc.then_some(&self.walls.arc[..]),
             cut,
             &mut self.wall_contacts,
+            self.pool.as_ref(),
         );
         if self.held > 0 {
             // Held discs never touch each other or a wall: those candidates are dropped.
@@ -1340,7 +1341,7 @@ impl World {
             let p = &self.particles;
             let (first, j) = (&self.pairs.first, &self.pairs.j);
             let work = if blocks > 1 {
-                chunk_work(first, j, &p.position, &p.radius)
+                chunk_work(first, j, &p.position, &p.radius, self.pool.as_ref())
             } else {
                 vec![0; n_chunks + 1]
             };

@@ -231,3 +231,86 @@ fn a_disc_driven_by_a_drum_is_back_after_one_revolution() {
     let q = quarter.unwrap();
     assert!((q - (c + Vec2::new(0.0, rd))).length() < 1e-12 * rd, "{q}");
 }
+
+/// A drum full of discs (more than two chunks of the wall build, so that its rows are found on
+/// both threads) steps to the same bits on one and two threads, with the same wall candidates,
+/// sides and histories at every rebuild (the linked-list broad phase rebuilds every step).
+#[test]
+fn a_full_drum_is_the_same_on_one_and_two_threads() {
+    let (rd, dt) = (0.55, 2e-5);
+    let run = |threads: usize| {
+        let params = Params {
+            // Strong gravity: the lower half of the ring stays pressed against the rim.
+            gravity: Vec2::new(0.0, -1000.0),
+            threads,
+            ..free_params(dt)
+        };
+        let mut world = World::new(params, table(0.3, 0.5, 0.0)).unwrap();
+        world.add_wall(drum(Vec2::ZERO, rd, 2.0)).unwrap();
+        // A hexagonal lattice 1.1 d apart filling the drum, and a ring of discs against its
+        // rim pressed into it by 0.005 R (so that the turning wall drags them from the start),
+        // added among the lattice's so that every chunk of the wall build has candidates.
+        let a = 2.2 * R;
+        let rows = (2.0 * rd / (a * 0.866)) as i32;
+        let mut lattice = Vec::new();
+        for r in -rows / 2..=rows / 2 {
+            let y = r as f64 * a * 0.866;
+            let shift = if r % 2 == 0 { 0.0 } else { 0.5 * a };
+            for c in -(rd / a) as i32 - 1..=(rd / a) as i32 + 1 {
+                let x = c as f64 * a + shift;
+                if (x * x + y * y).sqrt() < rd - 3.5 * R {
+                    lattice.push(Vec2::new(x, y));
+                }
+            }
+        }
+        let ring = rd - 0.995 * R;
+        let k = (TAU * ring / a) as usize;
+        let mut rim = (0..k).map(|m| {
+            let phi = TAU * m as f64 / k as f64;
+            Vec2::new(ring * phi.cos(), ring * phi.sin())
+        });
+        let every = lattice.len() / k;
+        for (l, &x) in lattice.iter().enumerate() {
+            if l % every == 0 {
+                if let Some(x) = rim.next() {
+                    world.add_disc(disc(x, Vec2::ZERO, R)).unwrap();
+                }
+            }
+            world.add_disc(disc(x, Vec2::ZERO, R)).unwrap();
+        }
+        for x in rim {
+            world.add_disc(disc(x, Vec2::ZERO, R)).unwrap();
+        }
+        for _ in 0..300 {
+            world.step().unwrap();
+        }
+        let wc = world.wall_contacts();
+        let lists = (
+            wc.first.clone(),
+            wc.wall.clone(),
+            wc.disc.clone(),
+            wc.side.clone(),
+            wc.state.iter().map(|s| s.f_s.to_bits()).collect::<Vec<_>>(),
+        );
+        (
+            world.particles().len(),
+            state_bits(&world),
+            lists,
+            world.builds(),
+        )
+    };
+    let (n, bits_1, lists_1, builds) = run(1);
+    assert!(
+        n > 8192,
+        "{n} discs: the wall build must have more than two chunks"
+    );
+    assert!(builds >= 300, "{builds} builds");
+    let touching = lists_1.4.iter().filter(|&&f| f != 0).count();
+    assert!(touching > 50, "{touching} wall contacts with history");
+    let (_, bits_2, lists_2, _) = run(2);
+    assert!(bits_1 == bits_2, "the discs differ on two threads");
+    assert!(
+        lists_1 == lists_2,
+        "the wall candidates differ on two threads"
+    );
+}

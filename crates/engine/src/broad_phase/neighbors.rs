@@ -6,8 +6,8 @@ use crate::contact::geometry::{distance_squared_to_segment, ArcGeometry};
 use crate::contact::model::{ModelState, HISTORY_SLOTS};
 use crate::contact::store::{side_of, ContactState, PairList, WallContactList};
 use crate::math::Vec2;
-use crate::threads::Threads;
-use std::sync::Mutex;
+use crate::threads::{map_items, Threads};
+use std::ops::Range;
 
 /// Scratch space of the broad phase, kept between builds so that steady state allocates nothing.
 #[derive(Debug, Clone, Default)]
@@ -151,25 +151,7 @@ impl NeighborBuilder {
         };
         let n_chunks = n.div_ceil(BUILD_CHUNK);
         let rows = |k: usize| ctx.rows(k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n));
-        let parts: Vec<RowBlock> = match pool {
-            Some(pool) if n_chunks > 1 => {
-                let slots: Vec<Mutex<Option<RowBlock>>> =
-                    (0..n_chunks).map(|_| Mutex::new(None)).collect();
-                pool.run(n_chunks, |k| {
-                    let part = rows(k);
-                    if let Ok(mut slot) = slots[k].lock() {
-                        *slot = Some(part);
-                    }
-                });
-                // A slot is empty only if its lock was poisoned (a panic elsewhere): redo it.
-                slots
-                    .into_iter()
-                    .enumerate()
-                    .map(|(k, s)| s.into_inner().ok().flatten().unwrap_or_else(|| rows(k)))
-                    .collect()
-            }
-            _ => (0..n_chunks).map(rows).collect(),
-        };
+        let parts = map_items(pool, n_chunks, rows);
         // Concatenate the blocks in disc order (the same list whatever the thread count),
         // freeing the old list first and each block once copied, so that the peak memory is
         // about one list, not three.
@@ -225,7 +207,9 @@ impl NeighborBuilder {
     }
 
     /// Rebuilds `walls` with every disc–wall pair closer than R + `skin`: wall k is the segment
-    /// `wall_p[k]` → `wall_q[k]`, or the arc `arcs[k]` where `arcs` is given and holds one.
+    /// `wall_p[k]` → `wall_q[k]`, or the arc `arcs[k]` where `arcs` is given and holds one. On
+    /// `pool`'s threads in chunks of discs, each disc's row from its old one alone; the rows are
+    /// joined in disc order, so the list is the same whatever the thread count.
     #[allow(clippy::too_many_arguments)]
     pub fn build_walls(
         &mut self,
@@ -236,7 +220,16 @@ impl NeighborBuilder {
         arcs: Option<&[Option<ArcGeometry>]>,
         skin: f64,
         walls: &mut WallContactList,
+        pool: Option<&Threads>,
     ) {
+        let geometry = WallGeometry {
+            positions,
+            radius,
+            wall_p,
+            wall_q,
+            arcs,
+            skin,
+        };
         let next = &mut self.next_walls;
         next.first.clear();
         next.first.push(0);
@@ -248,13 +241,59 @@ impl NeighborBuilder {
         next.model.clear();
         next.incremental = walls.incremental;
         next.general = walls.general;
+        let n = positions.len();
+        let n_chunks = n.div_ceil(BUILD_CHUNK);
+        let chunk = |k: usize| k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n);
+        if pool.is_some() && n_chunks > 1 {
+            let parts = map_items(pool, n_chunks, |k| {
+                let mut part = WallContactList {
+                    incremental: walls.incremental,
+                    general: walls.general,
+                    ..WallContactList::default()
+                };
+                geometry.push_rows(chunk(k), walls, &mut part);
+                part
+            });
+            for part in parts {
+                let at = next.wall.len() as u32;
+                next.first.extend(part.first.iter().map(|&e| at + e));
+                next.wall.extend_from_slice(&part.wall);
+                next.disc.extend_from_slice(&part.disc);
+                next.state.extend_from_slice(&part.state);
+                next.side.extend_from_slice(&part.side);
+                next.f_n.extend_from_slice(&part.f_n);
+                next.model.extend_from_slice(&part.model);
+            }
+        } else {
+            geometry.push_rows(0..n, walls, next);
+        }
+        std::mem::swap(walls, next);
+    }
+}
+
+/// What the wall candidates are found from: the discs (m), the walls' segments or arcs, and
+/// the skin (m).
+struct WallGeometry<'a> {
+    positions: &'a [Vec2],
+    radius: &'a [f64],
+    wall_p: &'a [Vec2],
+    wall_q: &'a [Vec2],
+    arcs: Option<&'a [Option<ArcGeometry>]>,
+    skin: f64,
+}
+
+impl WallGeometry<'_> {
+    /// Appends the rows of discs `discs` to `next` (each row's end to `next.first`, counted
+    /// from `next`'s own start), each candidate with the history it had in `walls`.
+    fn push_rows(&self, discs: Range<usize>, walls: &WallContactList, next: &mut WallContactList) {
+        let (positions, wall_p, wall_q) = (self.positions, self.wall_p, self.wall_q);
         let old_rows = walls.first.len().saturating_sub(1);
-        for i in 0..positions.len() {
+        for i in discs {
             let old = if i < old_rows { walls.row(i) } else { 0..0 };
             let mut q = old.start;
-            let cut = radius[i] + skin;
+            let cut = self.radius[i] + self.skin;
             for w in 0..wall_p.len() {
-                let arc = arcs.and_then(|a| a[w].as_ref());
+                let arc = self.arcs.and_then(|a| a[w].as_ref());
                 let far = match arc {
                     // The annulus R ± cut first: most discs of a drum are far from its rim.
                     Some(a) => {
@@ -301,6 +340,5 @@ impl NeighborBuilder {
             }
             next.first.push(next.wall.len() as u32);
         }
-        std::mem::swap(walls, next);
     }
 }

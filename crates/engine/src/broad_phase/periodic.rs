@@ -15,8 +15,7 @@ use crate::contact::image_pairs::ImagePairs;
 use crate::contact::model::ModelState;
 use crate::contact::store::{ContactState, PairList};
 use crate::math::Vec2;
-use crate::threads::Threads;
-use std::sync::Mutex;
+use crate::threads::{map_items, Threads};
 
 /// Discs per task of a parallel build.
 const BUILD_CHUNK: usize = 4096;
@@ -347,24 +346,7 @@ impl PeriodicBuilder {
         };
         let n_chunks = n.div_ceil(BUILD_CHUNK);
         let rows = |k: usize| ctx.rows(k * BUILD_CHUNK..((k + 1) * BUILD_CHUNK).min(n));
-        let parts: Vec<Block> = match pool {
-            Some(pool) if n_chunks > 1 => {
-                let slots: Vec<Mutex<Option<Block>>> =
-                    (0..n_chunks).map(|_| Mutex::new(None)).collect();
-                pool.run(n_chunks, |k| {
-                    let part = rows(k);
-                    if let Ok(mut slot) = slots[k].lock() {
-                        *slot = Some(part);
-                    }
-                });
-                slots
-                    .into_iter()
-                    .enumerate()
-                    .map(|(k, s)| s.into_inner().ok().flatten().unwrap_or_else(|| rows(k)))
-                    .collect()
-            }
-            _ => (0..n_chunks).map(rows).collect(),
-        };
+        let parts = map_items(pool, n_chunks, rows);
         let mut next = PairList {
             incremental,
             general,
