@@ -90,17 +90,7 @@ impl Threads {
             let regions = Arc::clone(&self.regions);
             self.pool.spawn(move || {
                 let until = Instant::now() + STAY_AWAKE;
-                let mut spins = 0u32;
-                while regions.load(Ordering::Acquire) == region {
-                    if spins < 4096 {
-                        spins += 1;
-                        std::hint::spin_loop();
-                    } else if Instant::now() < until {
-                        std::thread::yield_now();
-                    } else {
-                        break;
-                    }
-                }
+                wait_until_or(|| regions.load(Ordering::Acquire) != region, Some(until));
             });
         }
     }
@@ -134,11 +124,18 @@ pub(crate) fn map_items<T: Send>(
 /// Returns once `ready()` is true: spins briefly, then yields the core between tries in case
 /// there are more threads than cores (the thread it waits for may need this one's core).
 pub(crate) fn wait_until(ready: impl Fn() -> bool) {
+    wait_until_or(ready, None);
+}
+
+/// [`wait_until`], giving up at `until` (checked only once past the spin) where it is given.
+fn wait_until_or(ready: impl Fn() -> bool, until: Option<Instant>) {
     let mut spins = 0u32;
     while !ready() {
         if spins < 4096 {
             spins += 1;
             std::hint::spin_loop();
+        } else if until.is_some_and(|t| Instant::now() >= t) {
+            return;
         } else {
             std::thread::yield_now();
         }
