@@ -149,46 +149,85 @@ impl PairList {
     /// Renumbers discs after a change of order or a removal: `map[old] = new` or `u32::MAX` for a
     /// removed disc; `n_new` discs remain. Pairs of removed discs are dropped; history is kept.
     pub(crate) fn remap(&mut self, map: &[u32], n_new: usize) {
-        type Entry = (u32, u32, ContactState, f64, ModelState);
-        let mut entries: Vec<Entry> = Vec::with_capacity(self.j.len());
+        // Each kept pair's new (first disc, second disc), and whether it turned round.
+        let mut keys: Vec<(u32, u32)> = Vec::with_capacity(self.j.len());
+        let mut flipped: Vec<bool> =
+            Vec::with_capacity(if self.general { self.j.len() } else { 0 });
         for i in 0..self.discs() {
             for p in self.row(i) {
                 let (a, b) = (map[i], map[self.j[p] as usize]);
-                if a != u32::MAX && b != u32::MAX {
-                    let f_n = if self.incremental { self.f_n[p] } else { 0.0 };
-                    let h = self
-                        .model
-                        .get(p)
-                        .map_or_else(Default::default, |h| h.history());
-                    // Seen from the other disc when the renumbering flips the pair's order.
-                    let h = if a < b { h } else { h.swapped() };
-                    entries.push((a.min(b), a.max(b), self.state[p].history(), f_n, h));
+                keys.push(if a != u32::MAX && b != u32::MAX {
+                    (a.min(b), a.max(b))
+                } else {
+                    (u32::MAX, 0)
+                });
+                if self.general {
+                    flipped.push(a > b);
                 }
             }
         }
-        entries.sort_unstable_by_key(|e| (e.0, e.1));
+        let (first, order) = regroup(n_new, &keys);
         self.live.clear();
-        self.first.clear();
-        self.first.resize(n_new + 1, 0);
-        self.j.clear();
-        self.state.clear();
-        self.f_n.clear();
-        self.model.clear();
-        for &(a, b, s, f_n, h) in &entries {
-            self.first[a as usize + 1] += 1;
-            self.j.push(b);
-            self.state.push(s);
-            if self.incremental {
-                self.f_n.push(f_n);
-            }
-            if self.general {
-                self.model.push(h);
-            }
+        self.first = first;
+        self.j = order.iter().map(|&e| keys[e as usize].1).collect();
+        let state = &self.state;
+        self.state = order.iter().map(|&e| state[e as usize].history()).collect();
+        if self.incremental {
+            let f_n = &self.f_n;
+            self.f_n = order.iter().map(|&e| f_n[e as usize]).collect();
         }
-        for k in 0..n_new {
-            self.first[k + 1] += self.first[k];
+        if self.general {
+            let model = &self.model;
+            self.model = (order.iter())
+                .map(|&e| {
+                    let h = model
+                        .get(e as usize)
+                        .map_or_else(Default::default, |h| h.history());
+                    // Seen from the other disc when the renumbering flips the pair's order.
+                    if flipped[e as usize] {
+                        h.swapped()
+                    } else {
+                        h
+                    }
+                })
+                .collect();
         }
     }
+}
+
+/// The order of a candidate list renumbered by rows: `keys[e]` is entry e's new (row, key), the
+/// row `u32::MAX` for an entry dropped. Returns the row offsets (`rows + 1` of them) and, for
+/// each entry of the new list, the index of the old one: rows ascending, each row by key (keys
+/// are distinct within a row) — the order a sort of the kept entries by (row, key) gives, in
+/// O(entries): a counting sort by row, then each row (a few entries) sorted on its own.
+fn regroup(rows: usize, keys: &[(u32, u32)]) -> (Vec<u32>, Vec<u32>) {
+    let mut first = vec![0u32; rows + 1];
+    for &(row, _) in keys {
+        if row != u32::MAX {
+            first[row as usize + 1] += 1;
+        }
+    }
+    for r in 0..rows {
+        first[r + 1] += first[r];
+    }
+    let mut order = vec![0u32; first[rows] as usize];
+    let mut fill = first[..rows].to_vec();
+    for (e, &(row, _)) in keys.iter().enumerate() {
+        if row != u32::MAX {
+            order[fill[row as usize] as usize] = e as u32;
+            fill[row as usize] += 1;
+        }
+    }
+    for r in 0..rows {
+        let seg = &mut order[first[r] as usize..first[r + 1] as usize];
+        if seg
+            .windows(2)
+            .any(|w| keys[w[0] as usize].1 > keys[w[1] as usize].1)
+        {
+            seg.sort_unstable_by_key(|&e| keys[e as usize].1);
+        }
+    }
+    (first, order)
 }
 
 impl PairList {
@@ -316,55 +355,35 @@ impl WallContactList {
 
     /// Renumbers discs as [`PairList::remap`] does.
     pub(crate) fn remap(&mut self, map: &[u32], n_new: usize) {
-        type Entry = (u32, u16, ContactState, i8, f64, ModelState);
-        let mut entries: Vec<Entry> = Vec::with_capacity(self.wall.len());
-        for (i, &new) in map
+        let rows = self.first.len().saturating_sub(1);
+        let mut keys: Vec<(u32, u32)> = Vec::with_capacity(self.wall.len());
+        for (i, &new) in map.iter().enumerate().take(rows) {
+            for p in self.row(i) {
+                keys.push((new, u32::from(self.wall[p])));
+            }
+        }
+        let (first, order) = regroup(n_new, &keys);
+        self.first = first;
+        let pick = |e: &u32| *e as usize;
+        self.wall = order.iter().map(|e| self.wall[pick(e)]).collect();
+        self.disc = order.iter().map(|e| keys[pick(e)].0).collect();
+        self.state = order
             .iter()
-            .enumerate()
-            .take(self.first.len().saturating_sub(1))
-        {
-            if new != u32::MAX {
-                for p in self.row(i) {
-                    let f_n = if self.incremental { self.f_n[p] } else { 0.0 };
-                    let h = self
-                        .model
-                        .get(p)
-                        .map_or_else(Default::default, |h| h.history());
-                    entries.push((
-                        new,
-                        self.wall[p],
-                        self.state[p].history(),
-                        self.side[p],
-                        f_n,
-                        h,
-                    ));
-                }
-            }
+            .map(|e| self.state[pick(e)].history())
+            .collect();
+        self.side = order.iter().map(|e| self.side[pick(e)]).collect();
+        if self.incremental {
+            self.f_n = order.iter().map(|e| self.f_n[pick(e)]).collect();
         }
-        entries.sort_unstable_by_key(|e| (e.0, e.1));
-        self.first.clear();
-        self.first.resize(n_new + 1, 0);
-        self.wall.clear();
-        self.disc.clear();
-        self.state.clear();
-        self.side.clear();
-        self.f_n.clear();
-        self.model.clear();
-        for &(a, w, s, side, f_n, h) in &entries {
-            self.first[a as usize + 1] += 1;
-            self.wall.push(w);
-            self.disc.push(a);
-            self.state.push(s);
-            self.side.push(side);
-            if self.incremental {
-                self.f_n.push(f_n);
-            }
-            if self.general {
-                self.model.push(h);
-            }
-        }
-        for k in 0..n_new {
-            self.first[k + 1] += self.first[k];
+        if self.general {
+            let model = &self.model;
+            self.model = (order.iter())
+                .map(|e| {
+                    model
+                        .get(pick(e))
+                        .map_or_else(Default::default, |h| h.history())
+                })
+                .collect();
         }
     }
 }
@@ -410,6 +429,148 @@ mod tests {
         p.drop_pairs(|i, _| i == 0);
         assert_eq!((p.j.len(), p.model.len()), (1, 1));
         assert_eq!(p.model[0].slots[SLOT_ROLLING], -2e-3);
+    }
+
+    /// A renumbering (a shuffle with a fifth of the discs removed) gives the lists a sort of
+    /// every kept pair by (new first disc, new second disc) gives, with each pair's history,
+    /// normal force and slots (turned for a flipped pair), and each wall candidate's.
+    #[test]
+    fn remap_is_a_sort_of_the_kept_pairs_by_their_new_discs() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rand = |n: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % n
+        };
+        let n = 400usize;
+        let (mut pairs, mut walls) = (
+            PairList {
+                incremental: true,
+                general: true,
+                ..PairList::default()
+            },
+            WallContactList {
+                incremental: true,
+                general: true,
+                ..WallContactList::default()
+            },
+        );
+        pairs.first.push(0);
+        walls.first.push(0);
+        let mut tag = 0.0;
+        for i in 0..n {
+            let mut js: Vec<u32> = (0..rand(8))
+                .map(|_| (i as u64 + 1 + rand(40)) as u32)
+                .collect();
+            js.retain(|&j| (j as usize) < n);
+            js.sort_unstable();
+            js.dedup();
+            for &j in &js {
+                tag += 1.0;
+                pairs.j.push(j);
+                pairs.state.push(ContactState {
+                    f_s: tag,
+                    force: Vec2::new(1.0, 2.0),
+                    f_t: 3.0,
+                });
+                pairs.f_n.push(-tag);
+                pairs.model.push(ModelState {
+                    slots: [tag, 2.0 * tag, 0.0, 0.0],
+                    torque: 5.0,
+                });
+            }
+            pairs.first.push(pairs.j.len() as u32);
+            for w in 0..rand(3) as u16 {
+                tag += 1.0;
+                walls.wall.push(2 * w + (i % 2) as u16);
+                walls.disc.push(i as u32);
+                walls.state.push(ContactState {
+                    f_s: tag,
+                    ..ContactState::default()
+                });
+                walls.side.push(if i % 3 == 0 { -1 } else { 1 });
+                walls.f_n.push(-tag);
+                walls.model.push(ModelState {
+                    slots: [tag, 0.0, 0.0, 0.0],
+                    torque: 1.0,
+                });
+            }
+            walls.first.push(walls.wall.len() as u32);
+        }
+        // A shuffle of the discs, a fifth of them removed.
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        for k in (1..n).rev() {
+            order.swap(k, rand(k as u64 + 1) as usize);
+        }
+        let mut map = vec![u32::MAX; n];
+        let mut kept = 0u32;
+        for &old in &order {
+            if rand(5) != 0 {
+                map[old as usize] = kept;
+                kept += 1;
+            }
+        }
+        // The lists by sorting every kept pair.
+        let mut want = Vec::new();
+        for i in 0..n {
+            for p in pairs.row(i) {
+                let (a, b) = (map[i], map[pairs.j[p] as usize]);
+                if a != u32::MAX && b != u32::MAX {
+                    let h = pairs.model[p].history();
+                    let h = if a < b { h } else { h.swapped() };
+                    want.push((
+                        a.min(b),
+                        a.max(b),
+                        pairs.state[p].history(),
+                        pairs.f_n[p],
+                        h,
+                    ));
+                }
+            }
+        }
+        want.sort_by_key(|e| (e.0, e.1));
+        let mut want_walls = Vec::new();
+        for (i, &new) in map.iter().enumerate() {
+            for p in walls.row(i) {
+                if new != u32::MAX {
+                    let h = walls.model[p].history();
+                    let s = walls.state[p].history();
+                    want_walls.push((new, walls.wall[p], s, walls.side[p], walls.f_n[p], h));
+                }
+            }
+        }
+        want_walls.sort_by_key(|e| (e.0, e.1));
+        pairs.remap(&map, kept as usize);
+        walls.remap(&map, kept as usize);
+        assert!(want.len() > 500 && want_walls.len() > 200);
+        assert_eq!(pairs.j.len(), want.len());
+        assert_eq!(pairs.first.len(), kept as usize + 1);
+        for (k, e) in want.iter().enumerate() {
+            assert!(
+                pairs.first[e.0 as usize] as usize <= k
+                    && k < pairs.first[e.0 as usize + 1] as usize
+            );
+            assert_eq!(pairs.j[k], e.1);
+            assert_eq!(pairs.state[k], e.2);
+            assert_eq!(pairs.f_n[k], e.3);
+            assert_eq!(pairs.model[k], e.4);
+        }
+        assert_eq!(walls.wall.len(), want_walls.len());
+        for (k, e) in want_walls.iter().enumerate() {
+            assert!(
+                walls.first[e.0 as usize] as usize <= k
+                    && k < walls.first[e.0 as usize + 1] as usize
+            );
+            assert_eq!(
+                (walls.disc[k], walls.wall[k], walls.side[k]),
+                (e.0, e.1, e.3)
+            );
+            assert_eq!(
+                (walls.state[k], walls.f_n[k], walls.model[k]),
+                (e.2, e.4, e.5)
+            );
+        }
     }
 
     #[test]
