@@ -584,6 +584,51 @@ pub(crate) struct CrossRead<'a> {
     pub at_b: usize,
 }
 
+/// One block's view of its discs' positions, velocities and spins, from disc `at` on.
+pub(crate) struct DiscView<'a> {
+    pub x: &'a [Vec2],
+    pub v: &'a [Vec2],
+    pub omega: &'a [f64],
+    pub at: usize,
+}
+
+impl<'a> DiscView<'a> {
+    /// The view of `x`, `v`, `omega` (from disc `at` on).
+    pub fn new(x: &'a [Vec2], v: &'a [Vec2], omega: &'a [f64], at: usize) -> Self {
+        Self { x, v, omega, at }
+    }
+}
+
+impl<'a> CrossRead<'a> {
+    /// The whole arrays, for the cross pairs of any block.
+    pub fn whole(x: &'a [Vec2], v: &'a [Vec2], omega: &'a [f64]) -> Self {
+        Self::blocks(DiscView::new(x, v, omega, 0), DiscView::new(x, v, omega, 0))
+    }
+
+    /// Two consecutive blocks' own views: the first disc of a pair in `a`, the second in `b`.
+    pub fn blocks(a: DiscView<'a>, b: DiscView<'a>) -> Self {
+        Self {
+            x: a.x,
+            v: a.v,
+            omega: a.omega,
+            at: a.at,
+            x_b: b.x,
+            v_b: b.v,
+            omega_b: b.omega,
+            at_b: b.at,
+        }
+    }
+}
+
+/// The pairs of disc `i`'s row whose second disc is at or past `end` (the next block's): the
+/// tail of the sorted row.
+#[inline(always)]
+pub(crate) fn cross_tail(inp: &SweepInput, i: usize, end: usize) -> std::ops::Range<usize> {
+    let row = inp.first[i] as usize..inp.first[i + 1] as usize;
+    let js = &inp.j[row.clone()];
+    row.start + js.partition_point(|&j| (j as usize) < end)..row.end
+}
+
 /// What one block's cross pairs write: the states of its cross rows' pairs, the accumulators
 /// of the discs they reach, and their overlaps.
 pub(crate) struct CrossBlock<'a> {
@@ -674,10 +719,8 @@ fn cross_rows<const INC: bool, const UNI: bool, const MONO: bool, const HELD: bo
     let mut dummy = 0.0;
     let mut k = 0;
     for i in plan.cross_from..end {
-        let row = inp.first[i] as usize..inp.first[i + 1] as usize;
-        let js = &inp.j[row.clone()];
-        let from = row.start + js.partition_point(|&j| (j as usize) < end);
-        if from == row.end {
+        let tail = cross_tail(inp, i, end);
+        if tail.is_empty() {
             continue;
         }
         let r = if MONO { mono.r } else { inp.radius[i] };
@@ -690,7 +733,7 @@ fn cross_rows<const INC: bool, const UNI: bool, const MONO: bool, const HELD: bo
             inv_m: if UNI { 1.0 } else { inp.inv_mass[i] },
             mat: if MONO { mono.mat } else { inp.material[i] },
         };
-        for p in from..row.end {
+        for p in tail {
             let j = inp.j[p] as usize;
             let f_n = if INC {
                 &mut b.pair_f_n[p - p_base]

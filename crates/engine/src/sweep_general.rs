@@ -8,11 +8,11 @@
 //! `((acc + row sum) + wall sum) + m g` and torque `((acc.t + row) + walls) R + pure torques`.
 //! Pure (rolling) torques are summed apart, in `acc_torque`.
 //!
-//! Threads as in the fast sweep: the discs are cut into blocks of whole chunks, the pairs whose
-//! second disc lies in a later block ("cross pairs") are computed first on one thread, in row
-//! order ([`cross_pairs_general`]), and the blocks then sweep in parallel, reading a cross
-//! pair's stored result. Every sum is made in the same order for any cut, so the results are
-//! bit-identical for any number of threads.
+//! Threads as in the fast sweep: the discs are cut into blocks of whole chunks, shrinking in
+//! work; the pairs of a block's rows whose second disc lies in the next block ("cross pairs")
+//! are computed by a task of their own before either block ([`cross_block_general`]), in row
+//! order, and each block's sweep reads a cross pair's stored result. Every sum is made in the
+//! same order for any cut, so the results are bit-identical for any number of threads.
 //!
 //! Each contact's law goes through one function per geometry: [`pair_law_model`] (disc–disc,
 //! the role of `sweep::pair_law` for any model) and [`wall_law_model`], both computing the
@@ -34,8 +34,8 @@ use crate::material::PairCoeffs;
 use crate::math::Vec2;
 use crate::stats::ChunkStats;
 use crate::sweep::{
-    wall_closest_point, wall_crossed, Acc, BlockPlan, Body, Kernels, SweepInput, SweepStats,
-    DISC_CHUNK, NO_MONO,
+    cross_tail, wall_closest_point, wall_crossed, Acc, BlockPlan, Body, CrossRead, Kernels,
+    SweepInput, SweepStats, DISC_CHUNK, NO_MONO,
 };
 use std::ops::Range;
 
@@ -70,25 +70,29 @@ pub(crate) struct GeneralBlock<'a> {
     pub walls: &'a mut [ContactState],
     pub wall_model: &'a mut [ModelState],
     /// The block's cross pairs' results, in row order: overlap (m) and elastic energy (J)
-    /// when they interact.
-    pub cross: &'a [Option<(f64, f64)>],
+    /// when they interact (written by [`cross_block_general`] first).
+    pub cross: &'a mut [Option<(f64, f64)>],
     /// One entry per chunk of the block.
     pub stats: &'a mut [SweepStats],
 }
 
-/// The whole system's arrays that the cross-pair pass reads and writes.
-pub(crate) struct GeneralCross<'a> {
-    pub x: &'a [Vec2],
-    pub v: &'a [Vec2],
-    pub omega: &'a [f64],
-    pub acc: &'a mut [Acc],
-    pub acc_torque: &'a mut [f64],
+/// What one block's cross pairs write in the general sweep: the records of its cross rows'
+/// pairs, the sums of the discs they reach, and their results.
+pub(crate) struct GeneralCrossBlock<'a> {
+    pub plan: &'a BlockPlan,
+    /// Pair records from pair `pair_at` on (at most the first pair of row `plan.cross_from`).
     pub pairs: &'a mut [ContactState],
     pub pair_model: &'a mut [ModelState],
-    /// The pairs' [`crate::contact::store::LiveFlags`].
+    /// The pairs' [`crate::contact::store::LiveFlags`], from the same pair on.
     pub pair_live: &'a mut [u8],
-    /// The results, in block and then row order.
-    pub out: &'a mut Vec<Option<(f64, f64)>>,
+    /// The index in the pair list of `pairs[0]`.
+    pub pair_at: usize,
+    /// Accumulators (force and pure torque) from disc `plan.discs.end` on, at least to
+    /// `plan.cross_reach`.
+    pub acc: &'a mut [Acc],
+    pub acc_torque: &'a mut [f64],
+    /// Out: each cross pair's result in row order (`plan.cross_pairs` of them).
+    pub out: &'a mut [Option<(f64, f64)>],
 }
 
 /// The law of any model for one disc–disc candidate, a first (its inverse moment of inertia
@@ -307,55 +311,129 @@ fn clear(s: &mut ContactState, h: &mut ModelState) {
     }
 }
 
-/// The cross pairs of every block but the last (`plan`), in block and row order: their law,
-/// their reactions added to `acc[j]` and `acc_torque[j]`, and their results stored for the
-/// blocks' sweeps (see the module's notes on threads).
-pub(crate) fn cross_pairs_general(
+/// Computes block `b`'s cross pairs in row order (the discs as `d` reads them: the state at
+/// the start of the step), storing their records and results and adding their reactions to
+/// their second disc's sums, in the compilation the block's sweep uses (`kernels`, and the
+/// class's choice of sub-models): the same bits as the sweep would compute for these pairs.
+/// Blocks whose cross pairs reach only the next block write disjoint sums and may run in
+/// parallel (see the fast sweep's [`crate::sweep::cross_pairs`]).
+pub(crate) fn cross_block_general(
     inp: &SweepInput,
     class: Option<&PairClass>,
-    plan: &[BlockPlan],
-    m: GeneralCross,
-    starts: &mut Vec<usize>,
+    d: &CrossRead,
+    b: GeneralCrossBlock,
+    want: bool,
+    kernels: Kernels,
 ) {
-    m.out.clear();
-    starts.clear();
-    for b in plan {
-        starts.push(m.out.len());
-        let end = b.discs.end;
-        for i in b.cross_from..end {
-            let row = inp.first[i] as usize..inp.first[i + 1] as usize;
-            let js = &inp.j[row.clone()];
-            let from = row.start + js.partition_point(|&j| (j as usize) < end);
-            if from == row.end {
-                continue;
+    match kernels {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `cross_general_avx2` needs only that the CPU supports AVX2; a world sets
+        // `Kernels::Avx2` only after `Kernels::Avx2.available()` returned true on this machine
+        // (`World::new`, `World::set_kernels`).
+        Kernels::Avx2 => unsafe { cross_general_avx2(inp, class, d, b, want) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above, with `Kernels::Avx512.available()` (AVX-512 F and VL detected).
+        Kernels::Avx512 => unsafe { cross_general_avx512(inp, class, d, b, want) },
+        _ => cross_choice(inp, class, d, b, want),
+    }
+}
+
+/// [`cross_choice`] compiled with AVX-512 F and VL enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl")]
+fn cross_general_avx512(
+    inp: &SweepInput,
+    class: Option<&PairClass>,
+    d: &CrossRead,
+    b: GeneralCrossBlock,
+    want: bool,
+) {
+    cross_choice(inp, class, d, b, want);
+}
+
+/// [`cross_choice`] compiled with AVX2 enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn cross_general_avx2(
+    inp: &SweepInput,
+    class: Option<&PairClass>,
+    d: &CrossRead,
+    b: GeneralCrossBlock,
+    want: bool,
+) {
+    cross_choice(inp, class, d, b, want);
+}
+
+/// The cross pairs compiled for the class's choice of sub-models, as [`general_choice`] picks
+/// the sweep's.
+#[inline(always)]
+fn cross_choice(
+    inp: &SweepInput,
+    class: Option<&PairClass>,
+    d: &CrossRead,
+    b: GeneralCrossBlock,
+    want: bool,
+) {
+    let code = match (class, want) {
+        (Some(c), false) => choice_code(c.pm.choice),
+        _ => DYNAMIC,
+    };
+    match code {
+        HM => cross_rows::<HM>(inp, class, d, b),
+        HM_CT => cross_rows::<HM_CT>(inp, class, d, b),
+        HM_EPSD => cross_rows::<HM_EPSD>(inp, class, d, b),
+        HL => cross_rows::<HL>(inp, class, d, b),
+        HL_CT => cross_rows::<HL_CT>(inp, class, d, b),
+        HL_EPSD => cross_rows::<HL_EPSD>(inp, class, d, b),
+        _ => cross_rows::<DYNAMIC>(inp, class, d, b),
+    }
+}
+
+/// The cross pairs of one block's rows, in row order, with the choice `CODE`.
+#[inline(always)]
+fn cross_rows<const CODE: u8>(
+    inp: &SweepInput,
+    class: Option<&PairClass>,
+    d: &CrossRead,
+    b: GeneralCrossBlock,
+) {
+    let plan = b.plan;
+    let end = plan.discs.end;
+    let p_base = b.pair_at;
+    let mut k = 0;
+    for i in plan.cross_from..end {
+        let tail = cross_tail(inp, i, end);
+        if tail.is_empty() {
+            continue;
+        }
+        let r = inp.radius[i];
+        let a = Body {
+            x: d.x[i - d.at],
+            v: d.v[i - d.at],
+            w_r: d.omega[i - d.at] * r,
+            r,
+            m: inp.mass[i],
+            inv_m: inp.inv_mass[i],
+            mat: inp.material[i],
+        };
+        let inv_i = inp.inv_inertia[i];
+        for p in tail {
+            let j = inp.j[p] as usize;
+            let q = p - p_base;
+            let (s, h) = (&mut b.pairs[q], &mut b.pair_model[q]);
+            let live = &mut b.pair_live[q];
+            let l = j - d.at_b;
+            let (x_b, v_b, w_b, r_b) = (d.x_b[l], d.v_b[l], d.omega_b[l], inp.radius[j]);
+            let hit =
+                pair_law_energy::<CODE>(inp, class, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h, live);
+            if hit.is_some() {
+                let acc = &mut b.acc[j - end];
+                acc.f -= s.force;
+                acc.t += s.f_t;
+                b.acc_torque[j - end] -= h.torque;
             }
-            let r = inp.radius[i];
-            let a = Body {
-                x: m.x[i],
-                v: m.v[i],
-                w_r: m.omega[i] * r,
-                r,
-                m: inp.mass[i],
-                inv_m: inp.inv_mass[i],
-                mat: inp.material[i],
-            };
-            let inv_i = inp.inv_inertia[i];
-            for p in from..row.end {
-                let j = inp.j[p] as usize;
-                let (s, h) = (&mut m.pairs[p], &mut m.pair_model[p]);
-                let live = &mut m.pair_live[p];
-                let (x_b, v_b, w_b, r_b) = (m.x[j], m.v[j], m.omega[j], inp.radius[j]);
-                let hit = pair_law_energy::<DYNAMIC>(
-                    inp, class, &a, inv_i, x_b, v_b, w_b, r_b, j, s, h, live,
-                );
-                if hit.is_some() {
-                    let acc = &mut m.acc[j];
-                    acc.f -= s.force;
-                    acc.t += s.f_t;
-                    m.acc_torque[j] -= h.torque;
-                }
-                m.out.push(hit);
-            }
+            b.out[k] = hit;
+            k += 1;
         }
     }
 }

@@ -33,10 +33,11 @@ use crate::stats::ChunkStats;
 use crate::summary::StepSummary;
 use crate::sweep::{
     chunk_work, cross_pairs, plan_blocks, sweep_block, Acc, BlockMut, BlockPlan, CrossBlock,
-    CrossRead, HeldLast, Kernels, Mono, SweepInput, SweepStats, DISC_CHUNK,
+    CrossRead, DiscView, HeldLast, Kernels, Mono, SweepInput, SweepStats, DISC_CHUNK,
 };
 use crate::sweep_general::{
-    alike_bodies, cross_pairs_general, sweep_general_block, GeneralBlock, GeneralCross, PairClass,
+    alike_bodies, cross_block_general, sweep_general_block, GeneralBlock, GeneralCrossBlock,
+    PairClass,
 };
 use crate::sweep_images::{image_pairs, image_pairs_general, ImageInput};
 use crate::threads::{wait_until, Threads};
@@ -56,7 +57,8 @@ pub use part::{Kinematics, CHUNK_DISCS};
 /// results are the same either way (see [`crate::sweep`]).
 const MIN_PARALLEL_CHUNKS: usize = 4;
 
-/// Blocks of the fast sweep per thread. The threads take the blocks one at a time, so a thread
+/// Blocks of the sweep per thread (the fast and the general sweep alike). The threads take the
+/// blocks one at a time, so a thread
 /// that a virtual machine's host slows down in some step (on this project's 2-core test machine
 /// the two halves of a step's sweep differ by 11–25 % on average, at random from step to step:
 /// lag-1 correlation 0.05) takes fewer; each cut adds the cross pairs of one block boundary,
@@ -65,10 +67,13 @@ const MIN_PARALLEL_CHUNKS: usize = 4;
 /// with 4 blocks per thread against 0.86–0.88 with 1, the step 5–11 % shorter in three paired
 /// runs, 2t/1t median 1.70 against 1.65 over eight paired runs of `--example scaling`
 /// (1.45–2.17 and 1.54–1.98: the host's scatter). 8 per thread gained no more (busy 0.94–0.96,
-/// but the cross pairs cost twice as much).
+/// but the cross pairs cost twice as much). The general sweep (contact models) kept one block
+/// per thread, its cross pairs serial before them, up to commit 8851ccf; with its cuts as tasks
+/// of the region too, Hertz–Mindlin dense 1e5 on two threads runs 1.13× faster (2t/1t 1.65 →
+/// 1.91, 2026-12-15).
 const BLOCKS_PER_THREAD: usize = 4;
 
-/// Each block of the fast sweep takes this fraction of the work of the block before it
+/// Each block of the sweep takes this fraction of the work of the block before it
 /// ([`plan_blocks`]): with 4 blocks per thread on two threads, 32 % of the work for the first
 /// down to 2.6 % for the last. The threads take the blocks in order, so what a thread slowed
 /// down by the host leaves for the other to wait for at the end is a small block, with the same
@@ -79,11 +84,6 @@ const BLOCKS_PER_THREAD: usize = 4;
 /// 0.989–1.066, median 1.013); 0.75 and 0.8 with 5, 6 or 8 blocks per thread gained less.
 const BLOCK_SHRINK: f64 = 0.7;
 
-/// Blocks of the general sweep per thread: its cross pairs still run on one thread, before the
-/// blocks, with the law read per contact, so each cut costs more than it balances.
-const BLOCKS_PER_THREAD_GENERAL: usize = 1;
-
-/// Takes the first `n` elements off the front of a mutable slice.
 /// The positions the skin test measures displacements from (in a sheared cell those of the
 /// last build carried along the affine flow, `x_affine`) and the walls' end points the law
 /// uses (their effective ends `eff` in a periodic cell), for both sweeps.
@@ -105,20 +105,20 @@ fn sweep_frame<'a>(
     }
 }
 
-/// The fast sweep's blocks (`work`, in disc order) and the cross pairs of each cut between
+/// The blocks of a sweep (`work`, in disc order) and the cross pairs of each cut between
 /// them, in one parallel region: the cross pairs of cut k (the pairs of block k's rows reaching
-/// block k + 1, which reach no further) are a task of their own, and block k starts once the
-/// cuts on either side of it are done (their pairs read its discs at the start of the step, the
-/// ones before it start its sums). The tasks are listed so that both are always taken before
-/// the block — cut 0, cut 1, block 0, cut 2, block 1, … — so a block waits at most for a cut
-/// another thread is computing, and the region needs no phase of its own for the cuts. The same
-/// operations on the same values as cuts first, then blocks: the same bits.
-fn pipelined_sweep(
+/// block k + 1, which reach no further) are a task of their own, `cut(block k, block k + 1)`,
+/// and `block(block k)` starts once the cuts on either side of it are done (their pairs read
+/// its discs at the start of the step, the ones before it start its sums). The tasks are listed
+/// so that both are always taken before the block — cut 0, cut 1, block 0, cut 2, block 1, … —
+/// so a block waits at most for a cut another thread is computing, and the region needs no
+/// phase of its own for the cuts. The same operations on the same values as cuts first, then
+/// blocks: the same bits. Serves the fast sweep and the general one.
+fn pipelined_sweep<B: Send>(
     pool: &Threads,
-    inp: &SweepInput,
-    work: Vec<BlockMut>,
-    want: bool,
-    kernels: Kernels,
+    work: Vec<B>,
+    cut: impl Fn(&mut B, &mut B) + Sync,
+    block: impl Fn(B) + Sync,
 ) {
     let blocks = work.len();
     let cuts = blocks - 1;
@@ -133,31 +133,12 @@ fn pipelined_sweep(
     let done: Vec<AtomicBool> = (0..cuts).map(|_| AtomicBool::new(false)).collect();
     // A cut's task locks the two blocks it reads; a block's task waits for its cuts first, so
     // it finds its lock free and takes the block out of its slot.
-    let slots: Vec<Mutex<Option<BlockMut>>> =
-        work.into_iter().map(|b| Mutex::new(Some(b))).collect();
+    let slots: Vec<Mutex<Option<B>>> = work.into_iter().map(|b| Mutex::new(Some(b))).collect();
     pool.run(tasks.len(), |t| match tasks[t] {
         Task::Cut(k) => {
             if let (Ok(mut a), Ok(mut b)) = (slots[k].lock(), slots[k + 1].lock()) {
                 if let (Some(a), Some(b)) = (a.as_mut(), b.as_mut()) {
-                    let read = CrossRead {
-                        x: a.x,
-                        v: a.v,
-                        omega: a.omega,
-                        at: a.plan.discs.start,
-                        x_b: b.x,
-                        v_b: b.v,
-                        omega_b: b.omega,
-                        at_b: b.plan.discs.start,
-                    };
-                    let cut = CrossBlock {
-                        plan: &a.plan,
-                        pairs: a.pairs,
-                        pair_at: inp.first[a.plan.discs.start] as usize,
-                        pair_f_n: a.pair_f_n,
-                        acc: b.acc,
-                        overlap: a.cross_overlap,
-                    };
-                    cross_pairs(inp, &read, cut, kernels);
+                    cut(a, b);
                 }
             }
             done[k].store(true, Ordering::Release);
@@ -169,12 +150,27 @@ fn pipelined_sweep(
                 before.is_none_or(|c| c.load(Ordering::Acquire))
                     && after.is_none_or(|c| c.load(Ordering::Acquire))
             });
-            let block = slots[k].lock().ok().and_then(|mut b| b.take());
-            if let Some(b) = block {
-                sweep_block(inp, b, want, kernels);
+            let taken = slots[k].lock().ok().and_then(|mut b| b.take());
+            if let Some(b) = taken {
+                block(b);
             }
         }
     });
+}
+
+/// The cross pairs of a step's blocks (`plan`): the first cross pair of each block but the
+/// last in the cuts' results (`starts`), their number, and whether they run as tasks of the
+/// blocks' region ([`pipelined_sweep`]: a pool, several blocks, and each block's pairs
+/// reaching only the next, so that the cuts write disjoint sums).
+fn plan_cuts(plan: &[BlockPlan], pool: bool, starts: &mut Vec<usize>) -> (usize, bool) {
+    starts.clear();
+    let mut n_cross = 0;
+    for b in &plan[..plan.len() - 1] {
+        starts.push(n_cross);
+        n_cross += b.cross_pairs;
+    }
+    let disjoint = (plan.windows(2)).all(|w| w[0].cross_reach <= w[1].discs.end);
+    (n_cross, pool && plan.len() > 1 && disjoint)
 }
 
 /// A task of [`pipelined_sweep`]: the cross pairs of cut k (between blocks k and k + 1), or
@@ -185,6 +181,7 @@ enum Task {
     Block(usize),
 }
 
+/// Takes the first `n` elements off the front of a mutable slice.
 fn take_front<'a, T>(s: &mut &'a mut [T], n: usize) -> &'a mut [T] {
     let (a, b) = std::mem::take(s).split_at_mut(n);
     *s = b;
@@ -1328,11 +1325,7 @@ impl World {
         let n_chunks = n.div_ceil(DISC_CHUNK);
         let (blocks, shrink) = match &self.pool {
             Some(pool) if n_chunks >= MIN_PARALLEL_CHUNKS => {
-                if self.general {
-                    (BLOCKS_PER_THREAD_GENERAL * pool.count(), 1.0)
-                } else {
-                    (BLOCKS_PER_THREAD * pool.count(), BLOCK_SHRINK)
-                }
+                (BLOCKS_PER_THREAD * pool.count(), BLOCK_SHRINK)
             }
             _ => (1, 1.0),
         };
@@ -1461,33 +1454,15 @@ impl World {
         // next block (their accumulators are then disjoint), they are tasks of the blocks'
         // parallel region (`pipelined_sweep`); else they are computed first, in block order.
         let cross_plan = &self.plan[..self.plan.len() - 1];
-        self.cross_starts.clear();
-        let mut n_cross = 0;
-        for b in cross_plan {
-            self.cross_starts.push(n_cross);
-            n_cross += b.cross_pairs;
-        }
+        let (n_cross, pipelined) =
+            plan_cuts(&self.plan, self.pool.is_some(), &mut self.cross_starts);
         self.cross_overlap.clear();
         self.cross_overlap.resize(n_cross, 0.0);
         let first = &self.pairs.first;
-        let disjoint = self
-            .plan
-            .windows(2)
-            .all(|w| w[0].cross_reach <= w[1].discs.end);
         let pool = self.pool.as_ref().filter(|_| self.plan.len() > 1);
-        let pipelined = pool.is_some() && disjoint;
         let started = Instant::now();
         if !pipelined {
-            let read = CrossRead {
-                x: &p.position,
-                v: &p.velocity,
-                omega: &p.omega,
-                at: 0,
-                x_b: &p.position,
-                v_b: &p.velocity,
-                omega_b: &p.omega,
-                at_b: 0,
-            };
+            let read = CrossRead::whole(&p.position, &p.velocity, &p.omega);
             for (b, &at) in cross_plan.iter().zip(&self.cross_starts) {
                 let r = first[b.cross_from] as usize..first[b.discs.end] as usize;
                 let f_n = if incremental {
@@ -1537,7 +1512,24 @@ impl World {
         }
         match pool {
             Some(pool) if pipelined => {
-                pipelined_sweep(pool, &inp, work, want, kernels);
+                let inp = &inp;
+                let cut = |a: &mut BlockMut, b: &mut BlockMut| {
+                    let (at, at_b) = (a.plan.discs.start, b.plan.discs.start);
+                    let read = CrossRead::blocks(
+                        DiscView::new(a.x, a.v, a.omega, at),
+                        DiscView::new(b.x, b.v, b.omega, at_b),
+                    );
+                    let cut = CrossBlock {
+                        plan: &a.plan,
+                        pairs: a.pairs,
+                        pair_at: inp.first[a.plan.discs.start] as usize,
+                        pair_f_n: a.pair_f_n,
+                        acc: b.acc,
+                        overlap: a.cross_overlap,
+                    };
+                    cross_pairs(inp, &read, cut, kernels);
+                };
+                pipelined_sweep(pool, work, cut, |b| sweep_block(inp, b, want, kernels));
                 self.pipelined_sweeps += 1;
             }
             Some(pool) => {
@@ -1643,23 +1635,34 @@ impl World {
             let acc = (&mut self.acc[..], &mut self.acc_torque[..]);
             image_pairs_general(&inp, &d, &mut self.images, acc, want, &mut image_stats);
         }
-        cross_pairs_general(
-            &inp,
-            class,
-            &self.plan[..self.plan.len() - 1],
-            GeneralCross {
-                x: &p.position,
-                v: &p.velocity,
-                omega: &p.omega,
-                acc: &mut self.acc,
-                acc_torque: &mut self.acc_torque,
-                pairs: &mut self.pairs.state,
-                pair_model: &mut self.pairs.model,
-                pair_live: self.pairs.live.flags_mut(),
-                out: &mut self.cross_general,
-            },
-            &mut self.cross_starts,
-        );
+        // The cross pairs of every block but the last: tasks of the blocks' region when each
+        // block's pairs reach only the next (`pipelined_sweep`), else first, in block order.
+        let cross_plan = &self.plan[..self.plan.len() - 1];
+        let (n_cross, pipelined) =
+            plan_cuts(&self.plan, self.pool.is_some(), &mut self.cross_starts);
+        self.cross_general.clear();
+        self.cross_general.resize(n_cross, None);
+        let first = &self.pairs.first;
+        let pool = self.pool.as_ref().filter(|_| self.plan.len() > 1);
+        let kernels = self.kernels;
+        if !pipelined {
+            let read = CrossRead::whole(&p.position, &p.velocity, &p.omega);
+            let live = self.pairs.live.flags_mut();
+            for (b, &at) in cross_plan.iter().zip(&self.cross_starts) {
+                let r = first[b.cross_from] as usize..first[b.discs.end] as usize;
+                let block = GeneralCrossBlock {
+                    plan: b,
+                    pair_at: r.start,
+                    pairs: &mut self.pairs.state[r.clone()],
+                    pair_model: &mut self.pairs.model[r.clone()],
+                    pair_live: &mut live[r],
+                    acc: &mut self.acc[b.discs.end..],
+                    acc_torque: &mut self.acc_torque[b.discs.end..],
+                    out: &mut self.cross_general[at..at + b.cross_pairs],
+                };
+                cross_block_general(&inp, class, &read, block, want, kernels);
+            }
+        }
         self.stats.clear();
         self.stats.resize(n_chunks, SweepStats::default());
         let (mut x, mut v) = (&mut p.position[..], &mut p.velocity[..]);
@@ -1669,15 +1672,12 @@ impl World {
         let mut pair_live = self.pairs.live.flags_mut();
         let (mut walls, mut wall_model) = (&mut wc.state[..], &mut wc.model[..]);
         let mut stats = &mut self.stats[..];
+        let mut crosses = &mut self.cross_general[..];
         let mut work = Vec::with_capacity(self.plan.len());
-        let n_cross = self.cross_general.len();
-        let kernels = self.kernels;
-        for (k, plan) in self.plan.iter().enumerate() {
+        for plan in &self.plan {
             let d = plan.discs.clone();
             let n_pairs = (inp.first[d.end] - inp.first[d.start]) as usize;
             let n_walls = (inp.wall_first[d.end] - inp.wall_first[d.start]) as usize;
-            let cross = self.cross_starts.get(k).map_or(n_cross, |&s| s);
-            let cross_end = self.cross_starts.get(k + 1).map_or(n_cross, |&s| s);
             work.push(GeneralBlock {
                 plan: plan.clone(),
                 x: take_front(&mut x, d.len()),
@@ -1691,12 +1691,36 @@ impl World {
                 pair_live: take_front(&mut pair_live, n_pairs),
                 walls: take_front(&mut walls, n_walls),
                 wall_model: take_front(&mut wall_model, n_walls),
-                cross: &self.cross_general[cross..cross_end],
+                cross: take_front(&mut crosses, plan.cross_pairs),
                 stats: take_front(&mut stats, d.len().div_ceil(DISC_CHUNK)),
             });
         }
-        match &self.pool {
-            Some(pool) if work.len() > 1 => {
+        match pool {
+            Some(pool) if pipelined => {
+                let inp = &inp;
+                let cut = |a: &mut GeneralBlock, b: &mut GeneralBlock| {
+                    let (at, at_b) = (a.plan.discs.start, b.plan.discs.start);
+                    let read = CrossRead::blocks(
+                        DiscView::new(a.x, a.v, a.omega, at),
+                        DiscView::new(b.x, b.v, b.omega, at_b),
+                    );
+                    let cut = GeneralCrossBlock {
+                        plan: &a.plan,
+                        pair_at: inp.first[a.plan.discs.start] as usize,
+                        pairs: a.pairs,
+                        pair_model: a.pair_model,
+                        pair_live: a.pair_live,
+                        acc: b.acc,
+                        acc_torque: b.acc_torque,
+                        out: a.cross,
+                    };
+                    cross_block_general(inp, class, &read, cut, want, kernels);
+                };
+                let block = |b| sweep_general_block(inp, class, b, want, kernels);
+                pipelined_sweep(pool, work, cut, block);
+                self.pipelined_sweeps += 1;
+            }
+            Some(pool) => {
                 // Each block is taken once, so its slot is full and its lock free.
                 let slots: Vec<Mutex<Option<GeneralBlock>>> =
                     work.into_iter().map(|b| Mutex::new(Some(b))).collect();
@@ -1707,7 +1731,7 @@ impl World {
                     }
                 });
             }
-            _ => work
+            None => work
                 .into_iter()
                 .for_each(|b| sweep_general_block(&inp, class, b, want, kernels)),
         }

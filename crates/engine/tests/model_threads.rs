@@ -1,5 +1,5 @@
 //! The general sweep in blocks (issue 14): a Hertz–Mindlin bed with EPSD rolling resistance
-//! gives the same bits on one and two threads, and the sweep compiled for the one pair class
+//! gives the same bits on one and two threads (its cross pairs tasks of the blocks' region), and the sweep compiled for the one pair class
 //! of a single material gives the bits of the choice read per contact (the same discs split
 //! between two materials with equal properties, which mix to the same coefficients) — also
 //! when the discs do not roll but their contacts with the walls do (an `[[interactions]]`
@@ -10,7 +10,7 @@ mod common;
 use common::{state_bits, RHO};
 use dem2d_engine::*;
 
-/// 4500 discs (five chunks of the sweep, so two threads cut them into two blocks) of radius
+/// 4500 discs (five chunks of the sweep, so two threads cut them into five blocks) of radius
 /// 2 mm on a jittered lattice above the floor of a 0.5 m wide box; with `split`, every other
 /// disc is of material 1, a copy of material 0 under another name; `wall_rolling`: the
 /// discs' pairs with the walls (material 2) take that rolling model instead.
@@ -157,6 +157,9 @@ fn hertz_bed_is_the_same_on_one_and_two_threads_and_with_the_choice_per_contact(
         }
         for (k, w) in runs.iter().enumerate().skip(1) {
             let case = format!("{rolling:?}, walls {wall_rolling:?}, run {k}");
+            // Two threads: every step's cross pairs were tasks of the blocks' region.
+            let pipelined = if k % 2 == 1 { 3000 } else { 0 };
+            assert_eq!(w.pipelined_sweeps(), pipelined, "{case}");
             assert_eq!(state_bits(first), state_bits(w), "{case}");
             assert_eq!(first.pairs().model, w.pairs().model, "{case}");
             assert_eq!(wc.model, w.wall_contacts().model, "{case}");
