@@ -9,7 +9,10 @@
 # (default) or hertz_mindlin — dem2d's `--model hertz_mindlin` (the general sweep) against
 # LAMMPS's `pair granular hertz/material … mindlin_rescale … tsuji` with the same restitution
 # (bench/hertz_compare.sh). STEPS (env): the timed steps of both codes (default: the case's
-# standard count for linear, 300 for hertz_mindlin).
+# standard count for linear, 300 for hertz_mindlin). TWO_PROGRAMS=1 (env): each round also runs
+# two one-thread dem2d runs side by side, each pinned to a core, and prints their summed rate
+# over the one-thread run's ("2 programs"): what the host gives two busy cores in that round,
+# the ceiling of any two threads.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$here/.."
@@ -30,15 +33,25 @@ case "$model" in
 esac
 dsteps=(); [ "$steps" = default ] || dsteps=(--steps "$steps")
 echo "# $(date -u +%FT%TZ) dem2d $(cd "$root" && git rev-parse --short HEAD) ($bin), case $case_ 1e5, model $model, steps $steps, load before: $(cut -d' ' -f1-3 /proc/loadavg)"
-d_all=(); l_all=()
+d_all=(); l_all=(); p_all=()
 for r in $(seq 1 "$rounds"); do
     d1=$("$bin" bench --case "$case_" --particles 1e5 --threads 1 --model "$model" "${dsteps[@]}" | rate)
+    two=""
+    if [ "${TWO_PROGRAMS:-0}" = 1 ]; then
+        side="$(mktemp)"
+        taskset -c 0 "$bin" bench --case "$case_" --particles 1e5 --threads 1 --model "$model" "${dsteps[@]}" | rate > "$side" &
+        pb=$(taskset -c 1 "$bin" bench --case "$case_" --particles 1e5 --threads 1 --model "$model" "${dsteps[@]}" | rate)
+        wait
+        pr=$(python3 -c "print(f'{($(cat "$side") + $pb)/$d1:.3f}')"); rm -f "$side"
+        p_all+=("$pr"); two="; dem2d 2 programs/1t $pr"
+    fi
     d2=$("$bin" bench --case "$case_" --particles 1e5 --threads 2 --model "$model" "${dsteps[@]}" | rate)
     l1=$(LMP_VARS="$lvars" "$here/lammps/run_lammps.sh" "$case_" 1e5 1 "$steps" "$pair" | rate)
     l2=$(LMP_VARS="$lvars" "$here/lammps/run_lammps.sh" "$case_" 1e5 2 "$steps" "$pair" | rate)
     dr=$(python3 -c "print(f'{$d2/$d1:.3f}')"); lr=$(python3 -c "print(f'{$l2/$l1:.3f}')")
     d_all+=("$dr"); l_all+=("$lr")
-    echo "round $r: dem2d 1t $d1 2t $d2 (2t/1t $dr); lammps 1 rank $l1 2 ranks $l2 (2/1 $lr)"
+    echo "round $r: dem2d 1t $d1 2t $d2 (2t/1t $dr); lammps 1 rank $l1 2 ranks $l2 (2/1 $lr)$two"
 done
 med() { python3 -c "import statistics,sys; print(f'{statistics.median(map(float, sys.argv[1:])):.3f}')" "$@"; }
-echo "# medians over $rounds rounds: dem2d 2t/1t $(med "${d_all[@]}"), lammps 2 ranks/1 rank $(med "${l_all[@]}"); load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+twos=""; [ ${#p_all[@]} -eq 0 ] || twos=", dem2d 2 programs/1t $(med "${p_all[@]}")"
+echo "# medians over $rounds rounds: dem2d 2t/1t $(med "${d_all[@]}"), lammps 2 ranks/1 rank $(med "${l_all[@]}")$twos; load after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -754,8 +754,9 @@ impl World {
     }
 
     /// How many sweeps so far computed the cross pairs of their blocks' cuts as tasks of the
-    /// blocks' parallel region (every fast sweep on more than one thread whose blocks' pairs
-    /// reach only the next block; the others compute them first, block by block). Either way
+    /// blocks' parallel region (every sweep, fast or general, on more than one thread whose
+    /// blocks' pairs reach only the next block; the others compute them first, block by
+    /// block). Either way
     /// gives the same bits; this is for tests.
     pub fn pipelined_sweeps(&self) -> u64 {
         self.pipelined_sweeps
