@@ -10,9 +10,12 @@
 # LAMMPS's `pair granular hertz/material … mindlin_rescale … tsuji` with the same restitution
 # (bench/hertz_compare.sh). STEPS (env): the timed steps of both codes (default: the case's
 # standard count for linear, 300 for hertz_mindlin). TWO_PROGRAMS=1 (env): each round also runs
-# two one-thread dem2d runs side by side, each pinned to a core, and prints their summed rate
-# over the one-thread run's ("2 programs"): what the host gives two busy cores in that round,
-# the ceiling of any two threads.
+# two one-thread dem2d runs of half the discs each (5e4, the same steps) side by side, each
+# pinned to a core, and prints their summed rate over the one-thread rate of all 1e5 ("2
+# halves"): what the host's two cores give the two halves of the problem with no
+# synchronisation at all in that round — the ceiling of two threads — and that sum over twice
+# the rate of one half alone ("side by side/alone": below 1 by what the two busy cores take
+# from each other; the rest of the ceiling is the smaller problem's own speed).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$here/.."
@@ -33,17 +36,24 @@ case "$model" in
 esac
 dsteps=(); [ "$steps" = default ] || dsteps=(--steps "$steps")
 echo "# $(date -u +%FT%TZ) dem2d $(cd "$root" && git rev-parse --short HEAD) ($bin), case $case_ 1e5, model $model, steps $steps, load before: $(cut -d' ' -f1-3 /proc/loadavg)"
-d_all=(); l_all=(); p_all=()
+d_all=(); l_all=(); p_all=(); i_all=()
 for r in $(seq 1 "$rounds"); do
-    d1=$("$bin" bench --case "$case_" --particles 1e5 --threads 1 --model "$model" "${dsteps[@]}" | rate)
+    one=$("$bin" bench --case "$case_" --particles 1e5 --threads 1 --model "$model" "${dsteps[@]}")
+    d1=$(rate <<< "$one")
     two=""
     if [ "${TWO_PROGRAMS:-0}" = 1 ]; then
+        n_steps=$(sed -n 's/.* steps: \([0-9]*\) .*/\1/p' <<< "$one" | head -1)
+        half=(bench --case "$case_" --particles 5e4 --threads 1 --model "$model" --steps "$n_steps")
+        alone=$(taskset -c 0 "$bin" "${half[@]}" | rate)
         side="$(mktemp)"
-        taskset -c 0 "$bin" bench --case "$case_" --particles 1e5 --threads 1 --model "$model" "${dsteps[@]}" | rate > "$side" &
-        pb=$(taskset -c 1 "$bin" bench --case "$case_" --particles 1e5 --threads 1 --model "$model" "${dsteps[@]}" | rate)
+        taskset -c 0 "$bin" "${half[@]}" | rate > "$side" &
+        pb=$(taskset -c 1 "$bin" "${half[@]}" | rate)
         wait
-        pr=$(python3 -c "print(f'{($(cat "$side") + $pb)/$d1:.3f}')"); rm -f "$side"
-        p_all+=("$pr"); two="; dem2d 2 programs/1t $pr"
+        pa=$(cat "$side"); rm -f "$side"
+        pr=$(python3 -c "print(f'{($pa + $pb)/$d1:.3f}')")
+        pi=$(python3 -c "print(f'{($pa + $pb)/(2*$alone):.3f}')")
+        p_all+=("$pr"); i_all+=("$pi")
+        two="; dem2d 2 halves/1t $pr (side by side/alone $pi)"
     fi
     d2=$("$bin" bench --case "$case_" --particles 1e5 --threads 2 --model "$model" "${dsteps[@]}" | rate)
     l1=$(LMP_VARS="$lvars" "$here/lammps/run_lammps.sh" "$case_" 1e5 1 "$steps" "$pair" | rate)
@@ -53,5 +63,5 @@ for r in $(seq 1 "$rounds"); do
     echo "round $r: dem2d 1t $d1 2t $d2 (2t/1t $dr); lammps 1 rank $l1 2 ranks $l2 (2/1 $lr)$two"
 done
 med() { python3 -c "import statistics,sys; print(f'{statistics.median(map(float, sys.argv[1:])):.3f}')" "$@"; }
-twos=""; [ ${#p_all[@]} -eq 0 ] || twos=", dem2d 2 programs/1t $(med "${p_all[@]}")"
+twos=""; [ ${#p_all[@]} -eq 0 ] || twos=", dem2d 2 halves/1t $(med "${p_all[@]}") (side by side/alone $(med "${i_all[@]}"))"
 echo "# medians over $rounds rounds: dem2d 2t/1t $(med "${d_all[@]}"), lammps 2 ranks/1 rank $(med "${l_all[@]}")$twos; load after: $(cut -d' ' -f1-3 /proc/loadavg)"
