@@ -1,6 +1,7 @@
 //! The general sweep in blocks (issue 14): a Hertz–Mindlin bed with EPSD rolling resistance
-//! gives the same bits on one and two threads (its cross pairs tasks of the blocks' region), and the sweep compiled for the one pair class
-//! of a single material gives the bits of the choice read per contact (the same discs split
+//! gives the same bits on one and two threads (its cross pairs tasks of the blocks' region),
+//! and the sweep compiled for the one pair class of a single material gives the bits of the
+//! choice read per contact (the same discs split
 //! between two materials with equal properties, which mix to the same coefficients) — also
 //! when the discs do not roll but their contacts with the walls do (an `[[interactions]]`
 //! override), where the compiled sweep adds only the walls' pure torques.

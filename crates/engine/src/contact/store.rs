@@ -175,8 +175,12 @@ impl PairList {
         if self.incremental {
             let f_n = &self.f_n;
             self.f_n = order.iter().map(|&e| f_n[e as usize]).collect();
+        } else {
+            self.f_n.clear();
         }
-        if self.general {
+        if !self.general {
+            self.model.clear();
+        } else {
             let model = &self.model;
             self.model = (order.iter())
                 .map(|&e| {
@@ -374,8 +378,12 @@ impl WallContactList {
         self.side = order.iter().map(|e| self.side[pick(e)]).collect();
         if self.incremental {
             self.f_n = order.iter().map(|e| self.f_n[pick(e)]).collect();
+        } else {
+            self.f_n.clear();
         }
-        if self.general {
+        if !self.general {
+            self.model.clear();
+        } else {
             let model = &self.model;
             self.model = (order.iter())
                 .map(|e| {
