@@ -170,19 +170,11 @@ impl PairList {
         self.live.clear();
         self.first = first;
         self.j = order.iter().map(|&e| keys[e as usize].1).collect();
-        let state = &self.state;
-        self.state = order.iter().map(|&e| state[e as usize].history()).collect();
-        if self.incremental {
-            let f_n = &self.f_n;
-            self.f_n = order.iter().map(|&e| f_n[e as usize]).collect();
-        } else {
-            self.f_n.clear();
-        }
-        if !self.general {
-            self.model.clear();
-        } else {
-            let model = &self.model;
-            self.model = (order.iter())
+        self.state = gather(&self.state, &order, ContactState::history);
+        self.f_n = kept(self.incremental, || gather(&self.f_n, &order, |&f| f));
+        let model = &self.model;
+        self.model = kept(self.general, || {
+            (order.iter())
                 .map(|&e| {
                     let h = model
                         .get(e as usize)
@@ -194,8 +186,23 @@ impl PairList {
                         h
                     }
                 })
-                .collect();
-        }
+                .collect()
+        });
+    }
+}
+
+/// `v`'s entries in a renumbered list's order (`order[k]`: the old index of entry k), each
+/// passed through `f`.
+fn gather<T: Copy>(v: &[T], order: &[u32], f: impl Fn(&T) -> T) -> Vec<T> {
+    order.iter().map(|&e| f(&v[e as usize])).collect()
+}
+
+/// `make()` where the list keeps the array (`keep`), else an empty one.
+fn kept<T>(keep: bool, make: impl FnOnce() -> Vec<T>) -> Vec<T> {
+    if keep {
+        make()
+    } else {
+        Vec::new()
     }
 }
 
@@ -368,31 +375,21 @@ impl WallContactList {
         }
         let (first, order) = regroup(n_new, &keys);
         self.first = first;
-        let pick = |e: &u32| *e as usize;
-        self.wall = order.iter().map(|e| self.wall[pick(e)]).collect();
-        self.disc = order.iter().map(|e| keys[pick(e)].0).collect();
-        self.state = order
-            .iter()
-            .map(|e| self.state[pick(e)].history())
-            .collect();
-        self.side = order.iter().map(|e| self.side[pick(e)]).collect();
-        if self.incremental {
-            self.f_n = order.iter().map(|e| self.f_n[pick(e)]).collect();
-        } else {
-            self.f_n.clear();
-        }
-        if !self.general {
-            self.model.clear();
-        } else {
-            let model = &self.model;
-            self.model = (order.iter())
-                .map(|e| {
+        self.wall = gather(&self.wall, &order, |&w| w);
+        self.disc = order.iter().map(|&e| keys[e as usize].0).collect();
+        self.state = gather(&self.state, &order, ContactState::history);
+        self.side = gather(&self.side, &order, |&s| s);
+        self.f_n = kept(self.incremental, || gather(&self.f_n, &order, |&f| f));
+        let model = &self.model;
+        self.model = kept(self.general, || {
+            (order.iter())
+                .map(|&e| {
                     model
-                        .get(pick(e))
+                        .get(e as usize)
                         .map_or_else(Default::default, |h| h.history())
                 })
-                .collect();
-        }
+                .collect()
+        });
     }
 }
 
